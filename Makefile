@@ -1,0 +1,52 @@
+# forceasm — every target sets itself up: a fresh clone needs only python3.
+#   make test       unit, property and golden-value tests
+#   make reproduce  every claim, figure and the report under build/
+#   make bench      speed targets of the issues -> build/bench.csv
+SHELL := /bin/bash
+PYTHON3 ?= python3
+VENV    := .venv
+PY      := $(VENV)/bin/python
+STAMP   := $(VENV)/.installed
+PAPERS  := schimmels1992 schimmels1994 simunovic1979 pham1979
+LIB     := $(shell find forceasm sims -name '*.py' -o -name '*.mplstyle')
+
+.PHONY: all test reproduce bench claims clean lock
+.DELETE_ON_ERROR:
+.SECONDEXPANSION:
+
+all: test reproduce
+
+$(STAMP): requirements.lock pyproject.toml
+	test -x $(PY) || $(PYTHON3) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.lock
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	touch $@
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+# One stamp per paper, so `make -j2 reproduce` runs papers in parallel and an
+# unchanged paper is not recomputed.
+build/papers/%.json: $(STAMP) $(LIB) $$(shell find papers/$$* data/$$* -type f 2>/dev/null)
+	$(PY) -m forceasm reproduce --paper $* --no-report
+
+build/report.html: $(PAPERS:%=build/papers/%.json)
+	$(PY) -m forceasm report
+
+reproduce: build/report.html
+	$(PY) -m forceasm claims --check
+
+claims: $(STAMP)
+	$(PY) -m forceasm claims
+
+bench: $(STAMP)
+	$(PY) -m forceasm bench
+
+lock:
+	rm -rf build/lockvenv && $(PYTHON3) -m venv build/lockvenv
+	build/lockvenv/bin/pip install --quiet -r requirements.in
+	{ echo "# Exact pins for Python 3.11 (x86_64 Linux). Regenerate with 'make lock'."; \
+	  build/lockvenv/bin/pip freeze --all | grep -v "^pip=="; } > requirements.lock.tmp && mv requirements.lock.tmp requirements.lock
+
+clean:
+	rm -rf build

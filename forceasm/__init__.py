@@ -1,0 +1,27 @@
+"""forceasm — reference reimplementation of four classic works on force-guided assembly.
+
+Modules (numpy/scipy only; none imports Drake):
+
+- :mod:`forceasm.conventions` — twist/wrench orderings, rotation parameterisations,
+  Drake and Pinocchio boundary converters (read this first).
+- :mod:`forceasm.fixtures` — Schimmels & Peshkin (1992), admittance design for
+  deterministic frictionless fixtures.
+- :mod:`forceasm.friction` — Schimmels & Peshkin (1994), force assembly with friction.
+- :mod:`forceasm.bias` — Simunovic (1979), bias estimation from contact.
+- :mod:`forceasm.pegs` — quasi-static peg-in-hole mechanics (Simunovic App. B, Pham §6.4).
+- :mod:`forceasm.bilateral`, :mod:`forceasm.worktable`, :mod:`forceasm.wrist` — Pham (1979).
+- :mod:`forceasm.unimate` — the Unimate 5000 kinematics of Simunovic App. E.
+
+The reproduction machinery (claim ledger, figure registry, report) lives in
+:mod:`forceasm.ledger`, :mod:`forceasm.registry` and :mod:`forceasm.report`;
+``python -m forceasm --help`` is its command line.
+"""
+
+from pathlib import Path
+
+__version__ = "0.1.0"
+
+#: Repository root (the package is installed in editable mode from it).
+ROOT = Path(__file__).resolve().parents[1]
+#: Where every generated artefact goes.
+BUILD = ROOT / "build"

@@ -1,0 +1,3 @@
+from forceasm.cli import main
+
+raise SystemExit(main())

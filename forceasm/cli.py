@@ -1,0 +1,141 @@
+"""Command line behind the Makefile.
+
+    python -m forceasm reproduce [--paper KEY] [--no-report]   claims + figures (+ report)
+    python -m forceasm report                                 merge papers into claims.csv and report
+    python -m forceasm claims [--paper KEY] [--failing] [--check]
+    python -m forceasm bench                                  -> build/bench.csv
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import sys
+import time
+
+from forceasm import BUILD, ledger, registry
+
+
+def _progress(i: int, n: int, label: str, seconds: float, status: str) -> None:
+    print(f"  [{i:>3}/{n}] {label:<48} {status:<8} {seconds:6.2f} s", flush=True)
+
+
+def reproduce_paper(paper: str) -> dict:
+    """Evaluate every claim and regenerate every figure of one paper."""
+    from forceasm import report
+
+    claims = ledger.load_claims(paper)
+    print(f"{paper}: {len(claims)} claims", flush=True)
+    results = []
+    for i, claim in enumerate(claims, 1):
+        result = ledger.evaluate(claim)
+        results.append(result)
+        _progress(i, len(claims), claim.id, result.seconds, result.status)
+        if result.error:
+            print(f"        {result.error}", flush=True)
+    recipes = registry.load_figures(paper)
+    print(f"{paper}: {len(recipes)} figures", flush=True)
+    figures = []
+    for i, recipe in enumerate(recipes, 1):
+        start = time.perf_counter()
+        figures.append(report.render_figure(recipe))
+        _progress(i, len(recipes), recipe.id, time.perf_counter() - start, "ok")
+    summary = {"paper": paper, "info": ledger.paper_info(paper),
+               "claims": ledger.results_to_json(results), "figures": figures}
+    ledger.write_atomic(BUILD / "papers" / f"{paper}.json", json.dumps(summary, indent=1, ensure_ascii=False))
+    return summary
+
+
+def load_paper_results() -> list[dict]:
+    out = []
+    for paper in registry.papers():
+        path = BUILD / "papers" / f"{paper}.json"
+        if not path.is_file():
+            raise SystemExit(f"{path} is missing: run `python -m forceasm reproduce --paper {paper}` first")
+        out.append(json.loads(path.read_text(encoding="utf-8")))
+    return out
+
+
+def write_report() -> None:
+    from forceasm import report
+
+    papers = load_paper_results()
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=ledger.CSV_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for p in papers:
+        for row in p["claims"]:
+            writer.writerow({k: row[k] for k in ledger.CSV_COLUMNS})
+    ledger.write_atomic(BUILD / "claims.csv", buf.getvalue())
+    report.write(papers)
+    print(f"wrote {BUILD / 'claims.csv'}, {BUILD / 'report.md'}, {BUILD / 'report.html'}")
+    print(report.summary_line(papers))
+
+
+def cmd_claims(args) -> int:
+    path = BUILD / "claims.csv"
+    if not path.is_file():
+        print(f"{path} is missing: run `make reproduce`", file=sys.stderr)
+        return 2
+    with path.open(encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    if args.paper:
+        rows = [r for r in rows if r["paper"] == args.paper]
+    bad = [r for r in rows if r["status"] == "fail"]
+    shown = bad if args.failing else rows
+    if not args.check or bad:
+        for r in shown:
+            print(f"{r['status']:<8} {r['paper']:<14} {r['claim_id']:<28} err={r['abs_error']:<9} tol={r['tolerance']:<10} {r['quantity'][:60]}")
+    n_ok = sum(r["status"] in ("pass", "erratum") for r in rows)
+    print(f"{n_ok} of {len(rows)} claims reproduced or documented as errata; {len(bad)} failing")
+    return 1 if (args.check and bad) else 0
+
+
+def cmd_bench(_args) -> int:
+    benches = registry.load_benchmarks()
+    rows = []
+    for i, b in enumerate(benches, 1):
+        value = float(b.func())
+        meets = value <= b.target if b.better == "lower" else value >= b.target
+        rows.append({"benchmark": b.name, "value": f"{value:.4g}", "unit": b.unit,
+                     "target": f"{'<=' if b.better == 'lower' else '>='} {b.target:g}",
+                     "meets_target": "yes" if meets else "no"})
+        _progress(i, len(benches), b.name, 0.0, f"{value:.3g} {b.unit}")
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]) if rows else ["benchmark"], lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    ledger.write_atomic(BUILD / "bench.csv", buf.getvalue())
+    print(buf.getvalue())
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m forceasm", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    rep = sub.add_parser("reproduce", help="evaluate claims and regenerate figures")
+    rep.add_argument("--paper", choices=registry.papers())
+    rep.add_argument("--no-report", action="store_true", help="skip the merged report")
+    sub.add_parser("report", help="merge per-paper results into build/claims.csv and the report")
+    cl = sub.add_parser("claims", help="list claims from build/claims.csv")
+    cl.add_argument("--paper")
+    cl.add_argument("--failing", action="store_true", help="only failing claims")
+    cl.add_argument("--check", action="store_true", help="exit 1 if any claim fails")
+    sub.add_parser("bench", help="run benchmarks, write build/bench.csv")
+    args = parser.parse_args(argv)
+
+    if args.command == "reproduce":
+        for paper in [args.paper] if args.paper else registry.papers():
+            reproduce_paper(paper)
+        if not args.no_report:
+            write_report()
+        return 0
+    if args.command == "report":
+        write_report()
+        return 0
+    if args.command == "claims":
+        return cmd_claims(args)
+    return cmd_bench(args)

@@ -1,0 +1,108 @@
+"""Registries for figure recipes and benchmarks.
+
+A paper's figure recipes live in ``papers/<key>/figures*.py``; each is a
+zero-argument function decorated with :func:`figure` that returns
+``(matplotlib_figure, tables)`` where ``tables`` maps a name to a
+``pandas.DataFrame`` (the data behind the figure; may be empty)::
+
+    @figure("fig07", title="Fig. 7 — detaching cone of the §VII fixture",
+            caption="Hatched: clockwise ...", data=["schimmels1992/fixture.toml"])
+    def fig07():
+        fig, ax = plt.subplots()
+        ...
+        return fig, {"regions": frame}
+
+``data`` names the data files whose *chosen* parameters the report shows beside
+the figure. Benchmarks (``benchmarks/bench_*.py``) use :func:`benchmark`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from dataclasses import dataclass, field
+from typing import Callable
+
+from forceasm import ROOT
+
+
+@dataclass(frozen=True)
+class FigureRecipe:
+    paper: str
+    id: str
+    title: str
+    caption: str
+    func: Callable
+    data: tuple[str, ...] = field(default_factory=tuple)
+
+
+@dataclass(frozen=True)
+class Benchmark:
+    name: str
+    func: Callable
+    unit: str
+    target: float
+    better: str  # "lower" or "higher"
+
+
+FIGURES: dict[tuple[str, str], FigureRecipe] = {}
+BENCHMARKS: dict[str, Benchmark] = {}
+
+
+def _paper_of(module_name: str) -> str:
+    parts = module_name.split(".")
+    if len(parts) < 2 or parts[0] != "papers":
+        raise ValueError(f"figure recipes belong in papers/<key>/, not in {module_name}")
+    return parts[1]
+
+
+def figure(fig_id: str, *, title: str, caption: str, data: list[str] | tuple[str, ...] = ()):
+    """Register a figure recipe of the paper whose package defines it."""
+
+    def register(func):
+        paper = _paper_of(func.__module__)
+        key = (paper, fig_id)
+        if key in FIGURES and FIGURES[key].func.__qualname__ != func.__qualname__:
+            raise ValueError(f"figure {fig_id!r} of {paper} is registered twice")
+        FIGURES[key] = FigureRecipe(paper, fig_id, title, caption, func, tuple(data))
+        return func
+
+    return register
+
+
+def benchmark(name: str, *, unit: str, target: float, better: str = "lower"):
+    """Register a benchmark: ``func()`` returns the measured value in ``unit``."""
+    if better not in ("lower", "higher"):
+        raise ValueError(f"better must be 'lower' or 'higher', got {better!r}")
+
+    def register(func):
+        BENCHMARKS[name] = Benchmark(name, func, unit, float(target), better)
+        return func
+
+    return register
+
+
+def papers() -> list[str]:
+    """Keys of the papers present (a folder under papers/ with a claims.toml)."""
+    return sorted(p.name for p in (ROOT / "papers").iterdir() if (p / "claims.toml").is_file())
+
+
+def load_figures(paper: str) -> list[FigureRecipe]:
+    """Import ``papers/<paper>/figures*.py`` and return its recipes in id order."""
+    for info in pkgutil.iter_modules([str(ROOT / "papers" / paper)]):
+        if info.name.startswith("figures"):
+            importlib.import_module(f"papers.{paper}.{info.name}")
+    return sorted((r for (p, _), r in FIGURES.items() if p == paper), key=lambda r: _natural(r.id))
+
+
+def load_benchmarks() -> list[Benchmark]:
+    for info in pkgutil.iter_modules([str(ROOT / "benchmarks")]):
+        if info.name.startswith("bench_"):
+            importlib.import_module(f"benchmarks.{info.name}")
+    return [BENCHMARKS[k] for k in sorted(BENCHMARKS)]
+
+
+def _natural(text: str):
+    import re
+
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", text)]
