@@ -22,11 +22,15 @@ def _progress(i: int, n: int, label: str, seconds: float, status: str) -> None:
     print(f"  [{i:>3}/{n}] {label:<48} {status:<8} {seconds:6.2f} s", flush=True)
 
 
-def reproduce_paper(paper: str) -> dict:
-    """Evaluate every claim and regenerate every figure of one paper."""
+def reproduce_paper(paper: str, only: str | None = None) -> dict:
+    """Evaluate every claim and regenerate every figure of one paper.
+
+    ``only`` keeps the claims and figures whose id contains it (a quick look while
+    developing); the per-paper summary is then not written.
+    """
     from forceasm import report
 
-    claims = ledger.load_claims(paper)
+    claims = [c for c in ledger.load_claims(paper) if only is None or only in c.id]
     print(f"{paper}: {len(claims)} claims", flush=True)
     results = []
     for i, claim in enumerate(claims, 1):
@@ -35,16 +39,20 @@ def reproduce_paper(paper: str) -> dict:
         _progress(i, len(claims), claim.id, result.seconds, result.status)
         if result.error:
             print(f"        {result.error}", flush=True)
-    recipes = registry.load_figures(paper)
+    recipes = [r for r in registry.load_figures(paper) if only is None or only in r.id]
     print(f"{paper}: {len(recipes)} figures", flush=True)
     figures = []
     for i, recipe in enumerate(recipes, 1):
         start = time.perf_counter()
         figures.append(report.render_figure(recipe))
         _progress(i, len(recipes), recipe.id, time.perf_counter() - start, "ok")
+    failing = [r.claim.id for r in results if r.status == "fail"]
+    if failing:
+        print(f"{paper}: FAILING claims: {', '.join(failing)}", flush=True)
     summary = {"paper": paper, "info": ledger.paper_info(paper),
                "claims": ledger.results_to_json(results), "figures": figures}
-    ledger.write_atomic(BUILD / "papers" / f"{paper}.json", json.dumps(summary, indent=1, ensure_ascii=False))
+    if only is None:
+        ledger.write_atomic(BUILD / "papers" / f"{paper}.json", json.dumps(summary, indent=1, ensure_ascii=False))
     return summary
 
 
@@ -119,6 +127,7 @@ def main(argv=None) -> int:
     rep = sub.add_parser("reproduce", help="evaluate claims and regenerate figures")
     rep.add_argument("--paper", choices=registry.papers())
     rep.add_argument("--no-report", action="store_true", help="skip the merged report")
+    rep.add_argument("--only", metavar="TEXT", help="only claims and figures whose id contains TEXT (no summary written)")
     sub.add_parser("report", help="merge per-paper results into build/claims.csv and the report")
     cl = sub.add_parser("claims", help="list claims from build/claims.csv")
     cl.add_argument("--paper")
@@ -129,8 +138,8 @@ def main(argv=None) -> int:
 
     if args.command == "reproduce":
         for paper in [args.paper] if args.paper else registry.papers():
-            reproduce_paper(paper)
-        if not args.no_report:
+            reproduce_paper(paper, args.only)
+        if not (args.no_report or args.only):
             write_report()
         return 0
     if args.command == "report":
