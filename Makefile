@@ -27,7 +27,7 @@ test: $(STAMP)
 
 # One stamp per paper, so `make -j2 reproduce` runs papers in parallel and an
 # unchanged paper is not recomputed.
-build/papers/%.json: $(STAMP) $(LIB) $$(shell find papers/$$* data/$$* -type f 2>/dev/null)
+build/papers/%.json: $(STAMP) $(LIB) $$(shell find papers/$$* data/$$* -type f -not -path '*/__pycache__/*' 2>/dev/null)
 	$(PY) -m forceasm reproduce --paper $* --no-report
 
 build/report.html: $(PAPERS:%=build/papers/%.json)
