@@ -1,0 +1,989 @@
+"""Bias estimation from contact — Simunovic (1979), Ch. II and Appendices C, D, F.
+
+A robot's measurement of the relative pose of two parts is the true pose plus an
+unknown constant *bias* plus resolution noise, ``z(n) = x(n) + b + v(n)`` (II‑1;
+in 3‑D the "+" is a composition of poses, F‑1). While the parts touch, the true
+pose satisfies a contact constraint ``h(x(n)) = 0`` of dimension ``k_h`` (II‑4),
+which makes the bias observable from ``N ≥ 6/k_h`` measurements (II‑6).
+
+Contents
+--------
+- 2‑D two-point contact of a round peg at the mouth of a round hole: the three
+  printed forms (Fig. II‑1, C‑1, C‑3) and the pivot parameterisation C‑26.
+- 3‑D two-point contact ``h(x^{HP})`` with its guard branches and analytic
+  Jacobian: :func:`tpc6d` (D‑1…D‑7, routine TPC6D, with the OCR fixes).
+- Appendix C: the exact Fisher information and Cramér–Rao bound of the 2‑D
+  problem (:func:`crb_2d`) and the closed forms C‑49/C‑50/C‑52.
+- Appendix F: the smooth (batch) estimator with the cost as the thesis codes it
+  or with maximum-likelihood weighting, and the recursive estimator (an
+  information-form extended Kalman filter with a marginalising prediction,
+  Newton solution of the dependent components and partition re-selection).
+  Both work with any :class:`ContactModel`; :class:`PlanarContactModel` is the
+  2‑D setting of Ch. II, :class:`TwoPointContactModel` the 3‑D one of App. F.
+
+Units: 2‑D lengths are normalised by the hole radius ``R`` (C‑2); ``c = (R − r)/R``
+is the clearance ratio; angles in radians. Component order in 2‑D is
+``(x1, x2, x6)`` = (axial, lateral, rotation about axis 3), as in the thesis.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from forceasm import kinematics as kin
+from forceasm.validation import as_array, positive
+
+
+class ContactModelError(ValueError):
+    """Measurements that the contact model cannot explain (residuals far beyond the noise)."""
+
+
+def _clearance(c) -> float:
+    c = float(c)
+    if not np.isfinite(c) or not 0.0 < c < 1.0:
+        raise ValueError(f"c (clearance ratio (R - r)/R) must lie in (0, 1), got {c!r}")
+    return c
+
+
+# --------------------------------------------------------------------------- #
+# dimension count (II-6)
+# --------------------------------------------------------------------------- #
+
+
+def minimum_measurements(k_h: int, *, k_b: int = 6, k_z: int = 6, k_x: int = 6) -> int:
+    """Smallest ``N`` with ``N (k_x − k_h) + k_b ≤ N k_z`` (II‑6): ``N ≥ k_b / (k_z + k_h − k_x)``.
+
+    In 3‑D (``k_b = k_z = k_x = 6``) this is ``6 / k_h``; TPC6D has ``k_h = 2``.
+
+    >>> minimum_measurements(2)
+    3
+    >>> minimum_measurements(1, k_b=3, k_z=3, k_x=3)    # the planar problem of App. C
+    3
+    """
+    for name, k in (("k_h", k_h), ("k_b", k_b), ("k_z", k_z), ("k_x", k_x)):
+        if int(k) != k or k < 1:
+            raise ValueError(f"{name} must be a positive integer, got {k!r}")
+    if k_h > k_x:
+        raise ValueError(f"k_h ({k_h}) cannot exceed k_x ({k_x})")
+    surplus = k_z + k_h - k_x
+    if surplus <= 0:
+        raise ValueError("k_z + k_h - k_x must be positive: the measurements never outnumber the unknowns")
+    return math.ceil(k_b / surplus)
+
+
+# --------------------------------------------------------------------------- #
+# 2-D contact geometry (Fig. II-1, C-1 ... C-3, C-26)
+# --------------------------------------------------------------------------- #
+
+
+def contact_residual_fig_ii1(x1, x2, theta, R, r) -> np.ndarray:
+    """The Fig. II‑1 form ``(x1/sinθ)² − (x2 + x1 cotθ)² − (r² − R²)`` (zero on contact; θ ≠ 0)."""
+    x1, x2, th = (np.asarray(v, dtype=float) for v in (x1, x2, theta))
+    return (x1 / np.sin(th)) ** 2 - (x2 + x1 / np.tan(th)) ** 2 - (r**2 - R**2)
+
+
+def contact_residual_c1(x1, x2, x6, R, r) -> np.ndarray:
+    """The C‑1 form ``(x2² − x1²) sin x6 + 2 x1 x2 cos x6 − (R² − r²) sin x6`` (lengths in any unit)."""
+    x1, x2, x6 = (np.asarray(v, dtype=float) for v in (x1, x2, x6))
+    return (x2**2 - x1**2) * np.sin(x6) + 2 * x1 * x2 * np.cos(x6) - (R**2 - r**2) * np.sin(x6)
+
+
+def contact_residual_2d(x, c) -> np.ndarray:
+    """Normalised two-point contact constraint C‑3: ``(x2² − x1²) sin x6 + 2 x1 x2 cos x6 − (2 − c) c sin x6``.
+
+    ``x = (x1, x2, x6)``: peg-tip position relative to the hole mouth in units of the
+    hole radius, and the tilt (rad). Vectorised over ``(..., 3)``. Note the spurious
+    zero set ``sin x6 = 0, x1 x2 = 0`` (no tilt): data must come from tilted poses.
+
+    >>> float(contact_residual_2d(pivot_contact_points([0.2], rho=0.5, c=0.012)[0], 0.012))  # doctest: +ELLIPSIS
+    ...e-1...
+    """
+    c = _clearance(c)
+    x = as_array(x, "x", (..., 3))
+    x1, x2, x6 = x[..., 0], x[..., 1], x[..., 2]
+    s, co = np.sin(x6), np.cos(x6)
+    return (x2**2 - x1**2) * s + 2 * x1 * x2 * co - (2 - c) * c * s
+
+
+def contact_gradient_2d(x, c) -> np.ndarray:
+    """``∂h/∂(x1, x2, x6)`` of C‑3; shape ``(..., 3)``."""
+    c = _clearance(c)
+    x = as_array(x, "x", (..., 3))
+    x1, x2, x6 = x[..., 0], x[..., 1], x[..., 2]
+    s, co = np.sin(x6), np.cos(x6)
+    return np.stack(
+        [
+            -2 * x1 * s + 2 * x2 * co,
+            2 * x2 * s + 2 * x1 * co,
+            (x2**2 - x1**2) * co - 2 * x1 * x2 * s - (2 - c) * c * co,
+        ],
+        axis=-1,
+    )
+
+
+def pivot_contact_points(phi, rho: float, c: float) -> np.ndarray:
+    """Contact poses of a peg rotating about a fixed point L of the hole mouth (C‑26).
+
+    ``x1 = ρ sin φ``, ``x2 = q − ρ cos φ``, ``x6 = φ`` with ``q² = c(2 − c) + ρ²``:
+    ρ is the distance from the peg frame P to the pivot L, q the lateral coordinate
+    of L. These satisfy C‑3 identically. Returns ``(N, 3)``.
+
+    >>> pivot_contact_points([0.0], rho=0.5, c=0.012).round(6)
+    array([[0.      , 0.023452, 0.      ]])
+    """
+    c = _clearance(c)
+    rho = positive(rho, "rho")
+    phi = as_array(phi, "phi", (None,))
+    q = np.sqrt(c * (2 - c) + rho**2)
+    return np.stack([rho * np.sin(phi), q - rho * np.cos(phi), phi], axis=-1)
+
+
+def lateral_offset_on_contact(x1, x6, c) -> np.ndarray:
+    """The lateral offset ``x2`` that puts a peg tilted by ``x6 ≠ 0`` at depth ``x1`` in two-point contact (C‑3).
+
+    C‑3 is quadratic in ``x2``: ``sin x6 · x2² + 2 x1 cos x6 · x2 − (x1² + c(2 − c)) sin x6 = 0``;
+    the root returned is the one with the tilt pointing along the offset (TPC6D's
+    first guard).
+    """
+    c = _clearance(c)
+    x1, x6 = np.broadcast_arrays(np.asarray(x1, float), np.asarray(x6, float))
+    if np.any(np.isclose(np.sin(x6), 0.0)):
+        raise ValueError("x6 must be non-zero: an untilted peg is not in two-point contact")
+    s, co = np.sin(x6), np.cos(x6)
+    disc = (x1 * co) ** 2 + s**2 * (x1**2 + c * (2 - c))
+    return (-x1 * co + np.sqrt(disc)) / s   # roots of opposite signs; this one has sign(x2) = sign(x6)
+
+
+# --------------------------------------------------------------------------- #
+# 3-D two-point contact: TPC6D (App. D, D-1 ... D-7)
+# --------------------------------------------------------------------------- #
+
+#: branch codes of :func:`tpc6d` (``MM`` in the listing)
+TPC6D_CONTACT, TPC6D_TILT_AWAY, TPC6D_INSIDE = 0, 1, 2
+
+
+def _dB_dx(x) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``B^{HP}`` pieces and their Jacobians: origin ``p`` of P in H, peg axis ``a1`` in H, ``∂p/∂x``, ``∂a1/∂x``.
+
+    From ``B = [[A, −A r], [0, 1]]`` with ``A = R(φ)ᵀ`` and ``dA = −[J_r dφ]× A``
+    (A‑41, A‑58): ``dp = −A dr + [p]× J_r dφ`` and ``da1 = [a1]× J_r dφ``
+    (the thesis' routine DBDX).
+    """
+    A = kin.rotvec_to_dcm(x[..., 3:])
+    p = -np.einsum("...ij,...j->...i", A, x[..., :3])
+    a1 = A[..., :, 0]
+    Jr = kin.right_jacobian(x[..., 3:])
+    dp = np.concatenate([-A, kin.skew(p) @ Jr], axis=-1)
+    da1 = np.concatenate([np.zeros(A.shape), kin.skew(a1) @ Jr], axis=-1)
+    return p, a1, dp, da1
+
+
+def tpc6d(x_hp, radius: float, c: float, *, full_output: bool = False):
+    """Two-point contact constraint ``h(x^{HP})`` of a round peg at a round hole's mouth and ``∂h/∂x^{HP}`` (D‑7, TPC6D).
+
+    Parameters
+    ----------
+    x_hp : array_like, shape (..., 6)
+        The thesis' ``x^{HP}`` (A‑6): the hole frame H relative to the peg frame P,
+        lengths in the unit of ``radius``, rotation vector in rad. Its matrix
+        ``B^{HP} = xtob(x_hp)`` holds the peg tip P and the peg axis ``e_1^P`` in
+        hole coordinates; axis 1 of both frames is the symmetry axis.
+    radius : float
+        Hole radius ``R`` (same length unit as ``x_hp``).
+    c : float
+        Clearance ratio ``(R − r)/R`` in (0, 1) (D‑3 prints ``(R − r)/r``; TPC6D and
+        C‑2 use ``R``).
+    full_output : bool
+        Also return the branch code per pose.
+
+    Returns
+    -------
+    h : ndarray, shape (..., 2)
+        ``h1`` (D‑4 normalised by ``R²``): with ``b`` the peg tip in units of ``R``,
+        ``ρ = √(b2² + b3²)``, ``cosθ = e_1^P·e_1^H`` and ``sinθ = √(1 − cos²θ)``,
+        ``h1 = sinθ (ρ² − b1² − c(2 − c)) + 2 b1 cosθ ρ``; ``h2 = −a3 b2 + a2 b3``
+        (D‑6: the two axes and the offset are coplanar; ``a = e_1^P``).
+        Two guards replace ``h1`` as in the listing: if ``a·b ≤ 0`` (tilted away from
+        the offset, branch 1) ``h1 = a2 b2 + a3 b3``; else if ``ρ − 1 + (1 − c) cosθ ≤ 0``
+        (the peg could drop in, branch 2) ``h1`` is that expression.
+    dh_dx : ndarray, shape (..., 2, 6)
+        Analytic Jacobian, chained through ``∂B/∂x`` as the listing does (routine DBDX).
+    branch : ndarray of int, shape (...)
+        Only with ``full_output``: 0 contact, 1 tilt-away guard, 2 inside guard.
+
+    Notes
+    -----
+    OCR fixes applied (see the paper README): ``U = V − HP1² − c(2 − c)`` (printed
+    ``V*HP1*HP1``), ``H1 = Y − 1 + (1 − c)·cosθ`` (printed ``H1= Y = 1.+…``) and, in
+    branch 1, the second ``D122 = 0`` is ``D112 = 0``.
+    """
+    c = _clearance(c)
+    radius = positive(radius, "radius")
+    x = as_array(x_hp, "x_hp", (..., 6))
+    p, a1, dp, da1 = _dB_dx(x)
+    b = p / radius
+    db = dp / radius
+    cos_t = a1[..., 0]
+    sin_t = np.sqrt(np.clip(1.0 - cos_t**2, 0.0, None))  # listing: Z treated as √(1 − b12²)
+    rho = np.sqrt(b[..., 1] ** 2 + b[..., 2] ** 2)
+    safe_rho = np.where(rho > 0, rho, 1.0)
+    safe_sin = np.where(sin_t > 0, sin_t, 1.0)
+    U = rho**2 - b[..., 0] ** 2 - c * (2 - c)
+
+    tilt_toward = a1[..., 2] * b[..., 2] + a1[..., 1] * b[..., 1]
+    inside = rho - 1.0 + (1.0 - c) * cos_t
+    branch = np.where(tilt_toward <= 0, TPC6D_TILT_AWAY, np.where(inside <= 0, TPC6D_INSIDE, TPC6D_CONTACT))
+
+    h1_contact = sin_t * U + 2 * b[..., 0] * cos_t * rho
+    h1 = np.select([branch == TPC6D_TILT_AWAY, branch == TPC6D_INSIDE], [tilt_toward, inside], h1_contact)
+
+    # ∂h1/∂(b1, b2, b3) and ∂h1/∂(a1, a2, a3) per branch (D111, D121, D131, D112, D122, D132)
+    zero = np.zeros_like(cos_t)
+    radial = 2 * (sin_t + b[..., 0] * cos_t / safe_rho)
+    d_b = np.select(
+        [branch[..., None] == TPC6D_TILT_AWAY, branch[..., None] == TPC6D_INSIDE],
+        [
+            np.stack([zero, a1[..., 1], a1[..., 2]], -1),
+            np.stack([zero, b[..., 1] / safe_rho, b[..., 2] / safe_rho], -1),
+        ],
+        np.stack([2 * (cos_t * rho - sin_t * b[..., 0]), radial * b[..., 1], radial * b[..., 2]], -1),
+    )
+    d_a = np.select(
+        [branch[..., None] == TPC6D_TILT_AWAY, branch[..., None] == TPC6D_INSIDE],
+        [np.stack([zero, b[..., 1], b[..., 2]], -1), np.stack([np.full_like(zero, 1.0 - c), zero, zero], -1)],
+        np.stack([2 * b[..., 0] * rho - cos_t * U / safe_sin, zero, zero], -1),
+    )
+    dh1 = np.einsum("...i,...ij->...j", d_b, db) + np.einsum("...i,...ij->...j", d_a, da1)
+
+    h2 = -a1[..., 2] * b[..., 1] + a1[..., 1] * b[..., 2]
+    dh2 = (-a1[..., 2, None] * db[..., 1, :] + a1[..., 1, None] * db[..., 2, :]
+           + b[..., 2, None] * da1[..., 1, :] - b[..., 1, None] * da1[..., 2, :])
+    h = np.stack([h1, h2], axis=-1)
+    dh = np.stack([dh1, dh2], axis=-2)
+    return (h, dh, branch) if full_output else (h, dh)
+
+
+# --------------------------------------------------------------------------- #
+# Appendix C: Fisher information and the Cramér–Rao bound (C-26 ... C-52)
+# --------------------------------------------------------------------------- #
+
+
+def uniform_angles(n_points: int, dphi: float, phi_start: float = 0.0) -> np.ndarray:
+    """``φ_i = φ_start + i Δφ/N``, ``i = 0…N−1``: N evenly spaced angles of sweep ``Δφ = Nε`` (C‑41, C‑43)."""
+    n = int(n_points)
+    if n != n_points or n < 1:
+        raise ValueError(f"n_points must be a positive integer, got {n_points!r}")
+    dphi = positive(dphi, "dphi")
+    return float(phi_start) + np.arange(n) * (dphi / n)
+
+
+def fisher_2d(phi, rho: float, r: float) -> np.ndarray:
+    """Full Fisher information of App. C (C‑28, C‑29) over ``(b1, b2′, b6, ρ, φ_1 … φ_N)``.
+
+    The data ``z(n) = (ρ sin φ_n + b1, −ρ cos φ_n + b2′, φ_n + b6) + v(n)`` with
+    ``b2′ = b2 + q`` (C‑26/C‑27) and ``E[v vᵀ] = r I`` (C‑6). ``B = (1/r) Σ_n J_nᵀ J_n``
+    with ``J_n`` the Jacobian of ``z(n)``. Size ``(N + 4)²``: use
+    :func:`bias_information_2d` for large N.
+    """
+    phi = as_array(phi, "phi", (None,))
+    rho = positive(rho, "rho")
+    r = positive(r, "r")
+    n = phi.size
+    J = np.zeros((n, 3, n + 4))
+    J[:, :, :3] = np.eye(3)
+    J[:, :, 3] = np.stack([np.sin(phi), -np.cos(phi), np.zeros(n)], -1)
+    J[np.arange(n), :, 4 + np.arange(n)] = np.stack([rho * np.cos(phi), rho * np.sin(phi), np.ones(n)], -1)
+    return np.einsum("nki,nkj->ij", J, J) / r
+
+
+def bias_information_2d(phi, rho: float, r: float) -> np.ndarray:
+    """Information on ``(b1, b2′, b6, ρ)`` after eliminating the angles: ``B11 − B12 B22⁻¹ B21`` (C‑30…C‑33).
+
+    ``B22`` is diagonal (``(ρ² + 1)/r`` per angle), so the Schur complement is a sum
+    over the points and costs O(N).
+    """
+    phi = as_array(phi, "phi", (None,))
+    rho = positive(rho, "rho")
+    r = positive(r, "r")
+    s, co = np.sin(phi), np.cos(phi)
+    A = np.zeros((phi.size, 3, 4))
+    A[:, :, :3] = np.eye(3)
+    A[:, 0, 3], A[:, 1, 3] = s, -co
+    d = np.stack([rho * co, rho * s, np.ones_like(phi)], -1)
+    Ad = np.einsum("nki,nk->ni", A, d)
+    info = np.einsum("nki,nkj->ij", A, A) - np.einsum("ni,nj->ij", Ad, Ad) / (rho**2 + 1)
+    return info / r
+
+
+@dataclass(frozen=True)
+class CramerRaoBound2D:
+    """Lower bounds (standard deviations, normalised units) of App. C for one design."""
+
+    bias: np.ndarray          #: σ of (b1, b2, b6)
+    position_principal: np.ndarray  #: principal σ of the position bias (b1, b2), ascending (C‑50)
+    rho: float                #: σ of the pivot distance ρ (C‑52)
+    covariance: np.ndarray    #: the 4×4 bound on (b1, b2′, b6, ρ)
+
+
+def crb_2d_detail(n_points: int, rho: float, dphi: float, r: float, *, phi_start: float = 0.0) -> CramerRaoBound2D:
+    """Exact Cramér–Rao bound of App. C for N points spread uniformly over ``dphi`` (see :func:`crb_2d`)."""
+    info = bias_information_2d(uniform_angles(n_points, dphi, phi_start), rho, r)
+    if n_points < minimum_measurements(1, k_b=3, k_z=3, k_x=3):
+        raise ValueError(f"n_points must be at least 3 (II-6 with k_h = 1), got {n_points}")
+    cov = np.linalg.inv(info)
+    return CramerRaoBound2D(
+        bias=np.sqrt(np.diag(cov)[:3]),
+        position_principal=np.sqrt(np.linalg.eigvalsh(cov[:2, :2])),
+        rho=float(np.sqrt(cov[3, 3])),
+        covariance=cov,
+    )
+
+
+def crb_2d(n_points: int, rho: float, dphi: float, r: float, *, phi_start: float = 0.0) -> np.ndarray:
+    """Lower bounds on the standard deviations of ``(b1, b2, b6)`` (App. C, exact Fisher information).
+
+    Parameters
+    ----------
+    n_points : int
+        Number of measurements N (≥ 3, II‑6).
+    rho : float
+        Distance from the peg frame to the pivot L, in units of the hole radius (C‑26).
+    dphi : float
+        Total rotation swept, rad (``Δφ = Nε``, C‑43); the angles are
+        ``phi_start + i·dphi/N``.
+    r : float
+        Measurement noise variance, normalised by ``R²`` (C‑6).
+
+    Notes
+    -----
+    Appendix C's setting: the peg rotates about a fixed pivot whose distance ρ is
+    unknown, and the pivot's lateral coordinate ``q`` is absorbed into ``b2`` (C‑27).
+    It is *not* the bound for an estimator that only knows the contact surface
+    C‑3 (see :func:`constrained_bias_crb`).
+
+    >>> crb_2d(50, rho=0.5, dphi=0.1, r=1e-4).round(4)
+    array([0.0548, 0.049 , 0.098 ])
+    """
+    return crb_2d_detail(n_points, rho, dphi, r, phi_start=phi_start).bias
+
+
+def crb_2d_closed_form(n_points: int, rho: float, dphi: float, r: float, *, printed: bool = False) -> dict:
+    """Closed-form bounds of App. C for small ``Δφ`` and large N (C‑49, C‑50, C‑52).
+
+    Returns ``{"position": (√(1/λ1), √(1/λ2)), "b6": σ(δb6), "rho": σ(δρ), "eigenvalues": (λ1, λ2)}``
+    with ``λ1 = NΔφ²/(12r)``, ``λ2 = NΔφ²/(12(ρ² + 1)r)·[ρ²Δφ²/60 + 1]`` (C‑49),
+    ``√(1/λ1) = √(12r/N)/Δφ``, ``√(1/λ2) = √(12r(ρ² + 1)/N)/Δφ·[1 − ρ²Δφ²/120]`` (C‑50),
+    ``σ(δρ) ≥ √(12(ρ² + 1)r/N)/Δφ`` and ``σ(δb6) ≥ √(12r/N)/(ρΔφ)`` (C‑52 corrected;
+    ``printed=True`` gives the printed ``√(12r/(Nρ))/Δφ``, which is wrong).
+    """
+    N, rho, dphi, r = float(n_points), positive(rho, "rho"), positive(dphi, "dphi"), positive(r, "r")
+    lam1 = N * dphi**2 / (12 * r)
+    lam2 = N * dphi**2 / (12 * (rho**2 + 1) * r) * (rho**2 * dphi**2 / 60 + 1)
+    position = (np.sqrt(12 * r / N) / dphi, np.sqrt(12 * r * (rho**2 + 1) / N) / dphi * (1 - rho**2 * dphi**2 / 120))
+    b6 = np.sqrt(12 * r / (N * rho)) / dphi if printed else np.sqrt(12 * r / N) / (rho * dphi)
+    return {
+        "position": np.array(position),
+        "b6": float(b6),
+        "rho": float(np.sqrt(12 * (rho**2 + 1) * r / N) / dphi),
+        "eigenvalues": np.array([lam1, lam2]),
+    }
+
+
+def angle_sums(phi) -> tuple[float, float]:
+    """``L1 = Σ_ij [1 − cos(φi − φj)]`` (C‑39) and ``L2 = (N/2) Σ_ijk [sin²(φi − φj) + cos(2φi − φj − φk) − cos(φi − φj)]`` (C‑40)."""
+    phi = as_array(phi, "phi", (None,))
+    n = phi.size
+    dij = phi[:, None] - phi[None, :]
+    L1 = float(np.sum(1 - np.cos(dij)))
+    triple = (np.sin(dij) ** 2)[:, :, None] + np.cos(2 * phi[:, None, None] - phi[None, :, None] - phi[None, None, :]) \
+        - np.cos(dij)[:, :, None]
+    return L1, float(n / 2 * triple.sum())
+
+
+def c46_polynomial_sum(n: int) -> int:
+    """``Σ_{i,j,k=1..N} (i⁴j² − i³j³ − i⁴jk + 2i³j²k − i²j²k²)`` evaluated exactly through power sums (C‑46)."""
+    i = np.arange(1, int(n) + 1, dtype=object)
+    s1, s2, s3, s4 = (sum(i**p) for p in (1, 2, 3, 4))
+    N = int(n)
+    return int(N * s4 * s2 - N * s3 * s3 - s4 * s1 * s1 + 2 * s3 * s2 * s1 - s2 * s2 * s2)
+
+
+# --------------------------------------------------------------------------- #
+# contact models for the estimators (F-1 ... F-3, F-21 ... F-32)
+# --------------------------------------------------------------------------- #
+
+
+class ContactModel:
+    """A measurement model ``z = g(b, x)`` with a contact constraint ``h(x) = 0``.
+
+    Subclasses define the dimensions and the vectorised methods below (leading
+    axes are points). The estimators only use this interface, so a new part
+    geometry needs only a new model (thesis Ch. II §6: "only the geometry model has
+    to be changed").
+    """
+
+    k_b: int
+    k_x: int
+    k_h: int
+    k_z: int
+
+    def measure(self, b, x) -> np.ndarray:  # pragma: no cover - interface
+        """``g(b, x)``, shape ``(..., k_z)``."""
+        raise NotImplementedError
+
+    def measure_jacobians(self, b, x) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+        """``(∂g/∂b, ∂g/∂x)``."""
+        raise NotImplementedError
+
+    def state_from_measurement(self, z, b) -> np.ndarray:  # pragma: no cover
+        """``x`` with ``g(b, x) = z`` (F‑15)."""
+        raise NotImplementedError
+
+    def state_jacobians(self, z, b) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+        """``(∂x/∂z, ∂x/∂b)`` of :meth:`state_from_measurement`."""
+        raise NotImplementedError
+
+    def constraint(self, x) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+        """``(h, ∂h/∂x)`` with shapes ``(..., k_h)`` and ``(..., k_h, k_x)``."""
+        raise NotImplementedError
+
+    def constraint_point(self, x) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`constraint` for one pose ``(k_x,)``; models may override it with a faster unchecked version."""
+        return self.constraint(x)
+
+
+_EYE3 = np.eye(3)
+
+
+class PlanarContactModel(ContactModel):
+    """The 2‑D problem of Ch. II and App. C: ``z = x + b + v`` (II‑1), ``h`` = C‑3.
+
+    ``x = (x1, x2, x6)`` normalised by the hole radius; ``c`` the clearance ratio.
+    """
+
+    k_b = k_x = k_z = 3
+    k_h = 1
+
+    def __init__(self, c: float):
+        self.c = _clearance(c)
+
+    def measure(self, b, x):
+        return np.asarray(x) + np.asarray(b)
+
+    def measure_jacobians(self, b, x):
+        if np.ndim(x) == 1:
+            return _EYE3, _EYE3
+        eye = np.broadcast_to(_EYE3, np.shape(x)[:-1] + (3, 3))
+        return eye, eye
+
+    def state_from_measurement(self, z, b):
+        return np.asarray(z) - np.asarray(b)
+
+    def state_jacobians(self, z, b):
+        eye = np.broadcast_to(np.eye(3), np.shape(z)[:-1] + (3, 3))
+        return eye, -eye
+
+    def constraint(self, x):
+        return contact_residual_2d(x, self.c)[..., None], contact_gradient_2d(x, self.c)[..., None, :]
+
+    def constraint_point(self, x):
+        # the recursive estimator calls this a few times per point: plain floats, no re-validation
+        x1, x2, x6 = float(x[0]), float(x[1]), float(x[2])
+        s, co, cc = math.sin(x6), math.cos(x6), (2 - self.c) * self.c
+        h = (x2 * x2 - x1 * x1) * s + 2 * x1 * x2 * co - cc * s
+        dh = [-2 * x1 * s + 2 * x2 * co, 2 * x2 * s + 2 * x1 * co, (x2 * x2 - x1 * x1) * co - 2 * x1 * x2 * s - cc * co]
+        return np.array([h]), np.array([dh])
+
+
+class TwoPointContactModel(ContactModel):
+    """The 3‑D problem of App. F: ``z^{RP} = x^{RP}(x^{HP}, x^{RH}) + v`` (F‑1), ``h`` = TPC6D (D‑7).
+
+    The bias is ``b = x^{RH}`` (jig reference frame R relative to the hole frame H),
+    the state ``x = x^{HP}`` and the measurement ``z = x^{RP} = compose_x(x^{RH}, x^{HP})``
+    (routine XXX), all in the thesis semantics of :mod:`forceasm.kinematics`.
+    Lengths in the unit of ``radius``.
+    """
+
+    k_b = k_x = k_z = 6
+    k_h = 2
+
+    def __init__(self, radius: float, c: float):
+        self.radius = positive(radius, "radius")
+        self.c = _clearance(c)
+
+    def measure(self, b, x):
+        return kin.compose_x(b, x)
+
+    def measure_jacobians(self, b, x):
+        _, dz_db, dz_dx = kin.compose_x_jacobians(b, x)
+        return dz_db, dz_dx
+
+    def state_from_measurement(self, z, b):
+        return kin.compose_x(kin.invert_x(b), z)
+
+    def state_jacobians(self, z, b):
+        _, dx_dbinv, dx_dz = kin.compose_x_jacobians(kin.invert_x(b), z)
+        return dx_dz, dx_dbinv @ kin.invert_x_jacobian(b)
+
+    def constraint(self, x):
+        return tpc6d(x, self.radius, self.c)
+
+
+# --------------------------------------------------------------------------- #
+# shared checks
+# --------------------------------------------------------------------------- #
+
+
+def _measurement_covariances(R, n: int, k_z: int) -> np.ndarray:
+    """``R`` as ``(n, k_z, k_z)``: a variance (scalar), one matrix, or one per point."""
+    R = np.asarray(R, dtype=float)
+    if R.ndim == 0:
+        if not np.isfinite(R) or R <= 0:
+            raise ValueError(f"r (noise variance) must be a finite positive number, got {R!r}")
+        return np.broadcast_to(R * np.eye(k_z), (n, k_z, k_z))
+    R = as_array(R, "R", (..., k_z, k_z))
+    if R.ndim == 3 and R.shape[0] != n:
+        raise ValueError(f"R must hold one {k_z}x{k_z} covariance per measurement ({n}), got {R.shape[0]}")
+    R = np.broadcast_to(R, (n, k_z, k_z))
+    if not np.allclose(R, np.swapaxes(R, -1, -2)) or np.any(np.linalg.eigvalsh(R)[..., 0] <= 0):
+        raise ValueError("R must be symmetric positive definite")
+    return R
+
+
+def _measurements(z, model: ContactModel) -> np.ndarray:
+    z = as_array(z, "z", (None, model.k_z))
+    need = minimum_measurements(model.k_h, k_b=model.k_b, k_z=model.k_z, k_x=model.k_x)
+    if z.shape[0] < need:
+        raise ValueError(
+            f"z has {z.shape[0]} measurements; at least {need} are needed (II-6: N >= k_b/(k_z + k_h - k_x))"
+        )
+    return z
+
+
+def _check_fit(normalised_sq: np.ndarray, k_h: int, limit: float, what: str) -> None:
+    """Raise when the median normalised squared residual is ``limit`` times its expected value ``k_h``."""
+    median = float(np.median(normalised_sq))
+    if median > limit * k_h:
+        raise ContactModelError(
+            f"{what}: the measurements violate the contact model far beyond their noise "
+            f"(median normalised squared residual {median:.3g}, expected about {k_h}); "
+            "check the geometry (radius, c), the noise level and that the parts stayed in contact"
+        )
+
+
+# --------------------------------------------------------------------------- #
+# recursive estimator (F-16 ... F-32; routines RCSV6, KF6D, ZHOFX)
+# --------------------------------------------------------------------------- #
+
+
+@dataclass
+class RecursiveEstimate:
+    """Output of :func:`recursive_estimator`; arrays have one row per processed measurement."""
+
+    bias: np.ndarray            #: (N, k_b) b̂(n|n)
+    bias_cov: np.ndarray        #: (N, k_b, k_b) covariance of b̂(n|n)
+    state: np.ndarray           #: (N, k_x) x̂(n|n), on the contact manifold
+    innovation: np.ndarray      #: (N, k_z) z(n) − g(b̂(n−1), x̂(n|n−1))
+    residual: np.ndarray        #: (N, k_z) z(n) − g(b̂(n), x̂(n|n))
+    nis: np.ndarray             #: (N,) normalised innovation, expectation k_h
+    dependent: np.ndarray       #: (N, k_h) indices of x solved from h = 0 at each step
+    newton_iterations: np.ndarray  #: (N,) Newton steps used for the dependent components
+
+    @property
+    def estimate(self) -> np.ndarray:
+        """The final bias estimate b̂(N|N)."""
+        return self.bias[-1]
+
+    @property
+    def cov(self) -> np.ndarray:
+        """Its covariance."""
+        return self.bias_cov[-1]
+
+    def filtered_nis(self) -> np.ndarray:
+        """Cumulative mean of the normalised innovations (the filtered log-likelihood of Figs II‑12, II‑16)."""
+        return np.cumsum(self.nis) / np.arange(1, self.nis.size + 1)
+
+
+def _dependent_components(dh: np.ndarray, k_h: int) -> np.ndarray:
+    """The ``k_h`` components of x whose minor of ``∂h/∂x`` has the largest |det| (App. F §2, ZHOFX)."""
+    if k_h == 1:
+        return np.array([int(np.argmax(np.abs(dh[0])))])
+    pairs = list(itertools.combinations(range(dh.shape[1]), k_h))
+    dets = np.abs(np.linalg.det(np.stack([dh[:, list(p)] for p in pairs])))
+    return np.array(pairs[int(np.argmax(dets))])
+
+
+def _solve_dependent(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: float, max_iter: int):
+    """Newton iteration on ``x[dep]`` so that ``h(x) = 0`` with the free components fixed (F‑29, ZHOFX)."""
+    for it in range(1, max_iter + 1):
+        h, dh = model.constraint_point(x)
+        if dep.size == 1:  # scalar Newton step: the planar case, called in bulk
+            i = int(dep[0])
+            step = float(h[0]) / float(dh[0, i])
+            x[i] -= step
+            if abs(step) <= tol * (1.0 + abs(x[i])):
+                return x, it
+            continue
+        step = np.linalg.solve(dh[:, dep], h)
+        x[dep] -= step
+        if np.all(np.abs(step) <= tol * (1.0 + np.abs(x[dep]))):
+            return x, it
+    raise ContactModelError(
+        f"the dependent components {dep.tolist()} did not converge onto h(x) = 0 in {max_iter} Newton steps "
+        f"(last step {np.max(np.abs(step)):.3g}); the measurement is far from the contact model"
+    )
+
+
+def recursive_estimator(
+    z,
+    R,
+    model: ContactModel,
+    *,
+    b0,
+    b0_cov,
+    iterations: int = 1,
+    linearize: str = "measurement",
+    newton_tol: float = 1e-10,
+    newton_max_iter: int = 50,
+    check_fit: float | None = 25.0,
+) -> RecursiveEstimate:
+    """Recursive bias estimator of App. F (F‑16…F‑32): an information-form EKF.
+
+    State ``[b; p]`` with ``p`` the ``k_x − k_h`` free components of ``x`` (F‑24). The
+    bias is constant (F‑21); ``p`` is a random walk with infinite process noise
+    (F‑23), so the prediction keeps only the marginal information on ``b``:
+    ``Σ⁻¹(n+1|n) = [[S11 − S12 S22⁻¹ S21, 0], [0, 0]]`` (F‑28). At each point the
+    dependent components ``q`` of ``x`` are chosen by the largest minor of ``∂h/∂x``
+    and solved from ``h = 0`` by Newton's method (ZHOFX), giving
+    ``H = [H_b, H_p] = [∂g/∂b, ∂g/∂p + ∂g/∂q ∂q/∂p]`` with
+    ``∂q/∂p = −(∂h/∂q)⁻¹ ∂h/∂p`` (F‑29…F‑32).
+
+    The update ``Σ⁻¹(n|n) = Hᵀ R⁻¹ H + Σ⁻¹(n|n−1)`` (F‑20) with the gain
+    ``Σ(n|n) Hᵀ R⁻¹`` (F‑19) followed by F‑28 is computed in its equivalent
+    marginal form: with ``W = R⁻¹ − R⁻¹ H_p (H_pᵀ R⁻¹ H_p)⁻¹ H_pᵀ R⁻¹`` (the
+    measurement information with the free pose directions projected out),
+    ``Λ_b ← Λ_b + H_bᵀ W H_b`` and ``b̂ ← b̂ + Λ_b⁻¹ H_bᵀ W ν``; then
+    ``p̂ ← p̂ + (H_pᵀ R⁻¹ H_p)⁻¹ H_pᵀ R⁻¹ (ν − H_b δb)``. (The test suite checks it
+    against a line-by-line transcription of the 10-state KF6D update.)
+
+    Parameters
+    ----------
+    z : array_like, shape (N, k_z)
+        Measurements in time order.
+    R : float or array_like, shape (k_z, k_z) or (N, k_z, k_z)
+        Measurement noise covariance (a scalar is ``r I``).
+    model : ContactModel
+        Measurement and contact model (:class:`PlanarContactModel`, :class:`TwoPointContactModel`).
+    b0, b0_cov : array_like
+        Prior mean and covariance of the bias. The thesis (RCSV6) starts from the
+        first measurement and a pose the user supplies, with ``Σ(0|0) = 10 R``. An
+        EKF started far from the truth with little noise locks in the errors of its
+        first linearisations (see the efficiency study in the paper README).
+    iterations : int
+        Gauss–Newton passes per point; 1 is the thesis' EKF, more re-linearise (an
+        iterated EKF, our extension).
+    linearize : {"measurement", "previous"}
+        Where the free components start at each point: ``"previous"`` is the thesis
+        (``Z`` and ``H`` evaluated at ``x̂(n−1|n−1)``, App. F §2); ``"measurement"``
+        (default) starts from ``x(z(n), b̂(n−1))`` as the smooth estimator does (F‑15).
+        With ``"previous"`` the motion between two points enters as a
+        second-order linearisation error that the filter mistakes for information
+        when the noise is small compared with the step.
+    newton_tol : float
+        Relative tolerance of the Newton solution of ``q`` (the thesis: 1e-6).
+    check_fit : float or None
+        Raise :class:`ContactModelError` when the median normalised innovation
+        exceeds this multiple of ``k_h``; ``None`` disables the check.
+
+    Returns
+    -------
+    RecursiveEstimate
+        With ``.estimate``, ``.cov`` and the per-point history. ``nis`` is the
+        innovation ``ν = z − g(b̂(n−1), x̂)`` weighted by
+        ``S⁻¹ − S⁻¹ H_p (H_pᵀ S⁻¹ H_p)⁻¹ H_pᵀ S⁻¹``, ``S = H_b Σ_b H_bᵀ + R``: its
+        expectation is ``k_z − k_p = k_h`` (1 in 2‑D, 2 in 3‑D), the value the
+        thesis' normalised log-likelihood "should converge to" (Ch. II §5).
+    """
+    z = _measurements(z, model)
+    n, kb, kx, kh = z.shape[0], model.k_b, model.k_x, model.k_h
+    Rn = _measurement_covariances(R, n, model.k_z)
+    Rinv = np.linalg.inv(Rn)
+    b = as_array(b0, "b0", (kb,)).copy()
+    P0 = as_array(b0_cov, "b0_cov", (kb, kb))
+    if not np.allclose(P0, P0.T) or np.any(np.linalg.eigvalsh(P0) <= 0):
+        raise ValueError("b0_cov must be symmetric positive definite")
+    if int(iterations) != iterations or iterations < 1:
+        raise ValueError(f"iterations must be a positive integer, got {iterations!r}")
+    if linearize not in ("measurement", "previous"):
+        raise ValueError(f"linearize must be 'measurement' or 'previous', got {linearize!r}")
+    info_b = np.linalg.inv(P0)
+    cov_b = P0.copy()
+    all_idx = range(kx)
+    free_of: dict[tuple, np.ndarray] = {}
+
+    out = RecursiveEstimate(
+        bias=np.empty((n, kb)), bias_cov=np.empty((n, kb, kb)), state=np.empty((n, kx)),
+        innovation=np.empty((n, model.k_z)), residual=np.empty((n, model.k_z)), nis=np.empty(n),
+        dependent=np.empty((n, kh), dtype=int), newton_iterations=np.empty(n, dtype=int),
+    )
+    x = np.array(model.state_from_measurement(z[0], b), dtype=float)
+    for k in range(n):
+        b_prior, info_prior = b.copy(), info_b
+        if linearize == "measurement" and k > 0:
+            x = np.array(model.state_from_measurement(z[k], b), dtype=float)
+        _, dh = model.constraint_point(x)
+        dep = _dependent_components(dh, kh)
+        free = free_of.setdefault(tuple(dep), np.array([i for i in all_idx if i not in dep]))
+        x, newton_steps = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
+        for it in range(iterations):
+            nu = z[k] - model.measure(b, x)
+            Hb, Jx = model.measure_jacobians(b, x)
+            _, dh = model.constraint_point(x)
+            if kh == 1:
+                Hp = Jx[:, free] - np.outer(Jx[:, dep[0]], dh[0, free] / dh[0, dep[0]])
+            else:
+                Hp = Jx[:, free] - Jx[:, dep] @ np.linalg.solve(dh[:, dep], dh[:, free])
+            RinvHp = Rinv[k] @ Hp
+            Ainv = np.linalg.inv(Hp.T @ RinvHp)
+            W = Rinv[k] - RinvHp @ Ainv @ RinvHp.T
+            HbtW = Hb.T @ W
+            info_b = info_prior + HbtW @ Hb
+            cov_b = np.linalg.inv(info_b)
+            gradient = HbtW @ nu
+            if it == 0:
+                # ν (S + H_p Q H_pᵀ)⁻¹ ν for Q → ∞, by Woodbury: νᵀWν − gᵀ Λ_b⁻¹ g
+                out.innovation[k] = nu
+                out.nis[k] = nu @ W @ nu - gradient @ cov_b @ gradient
+            delta_b = cov_b @ (gradient - info_prior @ (b - b_prior))
+            delta_p = Ainv @ (RinvHp.T @ (nu - Hb @ delta_b))
+            b = b + delta_b
+            x[free] += delta_p
+            x, more = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
+            newton_steps += more
+        out.bias[k], out.bias_cov[k], out.state[k] = b, cov_b, x
+        out.residual[k] = z[k] - model.measure(b, x)
+        out.dependent[k], out.newton_iterations[k] = dep, newton_steps
+    if check_fit is not None:
+        _check_fit(out.nis, kh, check_fit, "recursive_estimator")
+    return out
+
+
+# --------------------------------------------------------------------------- #
+# smooth estimator (F-4 ... F-15; routines STT6D, LKFCT)
+# --------------------------------------------------------------------------- #
+
+
+@dataclass
+class SmoothEstimate:
+    """Output of :func:`smooth_estimator`."""
+
+    estimate: np.ndarray        #: b̂ minimising the cost
+    cov: np.ndarray             #: first-order covariance of b̂ (sandwich form for cost="thesis")
+    state: np.ndarray           #: (N, k_x) x̂(n) = x(z(n), b̂) (F‑15)
+    constraint: np.ndarray      #: (N, k_h) h(x̂(n))
+    normalised_residual: np.ndarray  #: (N,) hᵀ (J R Jᵀ)⁻¹ h, expectation k_h
+    cost: float                 #: the minimised cost (L″ of F‑14, or the ML cost)
+    history: np.ndarray         #: (iterations, k_b) the iterates of the minimiser
+    success: bool
+    message: str
+    nfev: int
+    method: str = field(default="thesis")
+
+
+def _smooth_terms(z, b, model: ContactModel, Rn):
+    x = model.state_from_measurement(z, b)
+    h, dh = model.constraint(x)
+    dx_dz, dx_db = model.state_jacobians(z, b)
+    J = dh @ dx_dz                      # ∂h/∂z (F‑12: ∂h/∂x^{HP} ∂x^{HP}/∂x^{RP})
+    V = J @ Rn @ np.swapaxes(J, -1, -2)  # propagated constraint variance J R Jᵀ
+    return x, h, V, dh @ dx_db
+
+
+def smooth_cost_terms(b, z, R, model: ContactModel, cost: str = "thesis") -> np.ndarray:
+    """Per-point terms of the smooth estimator's cost (their sum is the cost).
+
+    ``cost="thesis"``: ``hᵀ (J R Jᵀ) h`` — L″ of F‑14 exactly as LKFCT codes it, which
+    *multiplies* the constraint residual by its propagated variance.
+    ``cost="ml"``: ``hᵀ (J R Jᵀ)⁻¹ h`` — the first-order maximum-likelihood weighting
+    (our labelled extension).
+    """
+    z = as_array(z, "z", (None, model.k_z))
+    Rn = _measurement_covariances(R, z.shape[0], model.k_z)
+    _, h, V, _ = _smooth_terms(z, as_array(b, "b", (model.k_b,)), model, Rn)
+    if cost == "thesis":
+        return np.einsum("ni,nij,nj->n", h, V, h)
+    if cost == "ml":
+        return np.einsum("ni,ni->n", h, np.linalg.solve(V, h[..., None])[..., 0])
+    raise ValueError(f"cost must be 'thesis' or 'ml', got {cost!r}")
+
+
+def smooth_estimator(
+    z,
+    R,
+    model: ContactModel,
+    *,
+    b0,
+    cost: str = "thesis",
+    xtol: float = 1e-12,
+    check_fit: float | None = 25.0,
+) -> SmoothEstimate:
+    """Smooth (batch) bias estimator of App. F (F‑4…F‑15).
+
+    Each state is evaluated from its measurement and the current bias,
+    ``x̂(n) = x(z(n), b)`` (F‑15), so the search is over ``b`` alone; the cost is
+    :func:`smooth_cost_terms` summed. The thesis minimised it with a pattern search
+    (PATSH, whose listing is lost); we use ``scipy.optimize.least_squares`` on the
+    per-point square roots of the terms, with central-difference Jacobians.
+
+    Parameters
+    ----------
+    z, R, model
+        As for :func:`recursive_estimator`.
+    b0 : array_like, shape (k_b,)
+        Starting bias (the thesis: ``6*0.1`` in STT6D).
+    cost : {"thesis", "ml"}
+        See :func:`smooth_cost_terms`.
+
+    Returns
+    -------
+    SmoothEstimate
+        ``.cov`` is the first-order covariance: ``M⁻¹`` with ``M = Σ Gᵀ V⁻¹ G`` for
+        ``"ml"`` and the sandwich ``M⁻¹ (Σ Gᵀ W V W G) M⁻¹``, ``M = Σ Gᵀ W G``, ``W = V``
+        for ``"thesis"`` (``G = ∂h/∂b``).
+    """
+    if cost not in ("thesis", "ml"):
+        raise ValueError(f"cost must be 'thesis' or 'ml', got {cost!r}")
+    z = _measurements(z, model)
+    Rn = _measurement_covariances(R, z.shape[0], model.k_z)
+    b0 = as_array(b0, "b0", (model.k_b,))
+
+    def residuals(b):
+        _, h, V, _ = _smooth_terms(z, b, model, Rn)
+        L = np.linalg.cholesky(V)
+        if cost == "thesis":
+            return np.einsum("nji,nj->ni", L, h).ravel()          # Lᵀh: |Lᵀh|² = hᵀVh
+        return np.linalg.solve(L, h[..., None])[..., 0].ravel()   # L⁻¹h: |L⁻¹h|² = hᵀV⁻¹h
+
+    history = []
+
+    def jacobian(b):
+        history.append(np.array(b, dtype=float))
+        step = 1e-7 * (1.0 + np.abs(b))
+        cols = []
+        for i in range(b.size):
+            e = np.zeros_like(b)
+            e[i] = step[i]
+            cols.append((residuals(b + e) - residuals(b - e)) / (2 * step[i]))
+        return np.stack(cols, axis=-1)
+
+    sol = least_squares(residuals, b0, jac=jacobian, method="lm", xtol=xtol, ftol=1e-15, gtol=1e-15)
+    b = sol.x
+    x, h, V, G = _smooth_terms(z, b, model, Rn)
+    Vinv = np.linalg.inv(V)
+    W = V if cost == "thesis" else Vinv
+    Gt = np.swapaxes(G, -1, -2)
+    M = np.einsum("nij,njk,nkl->il", Gt, W, G)
+    Minv = np.linalg.inv(M)
+    meat = np.einsum("nij,njk,nkl,nlm,nmo->io", Gt, W, V, W, G)
+    normalised = np.einsum("ni,nij,nj->n", h, Vinv, h)
+    if check_fit is not None:
+        _check_fit(normalised, model.k_h, check_fit, "smooth_estimator")
+    return SmoothEstimate(
+        estimate=b, cov=Minv @ meat @ Minv, state=x, constraint=h, normalised_residual=normalised,
+        cost=float(np.sum(smooth_cost_terms(b, z, Rn, model, cost))), history=np.array(history),
+        success=bool(sol.success), message=str(sol.message), nfev=int(sol.nfev), method=cost,
+    )
+
+
+def constrained_bias_crb(x_true, b_true, R, model: ContactModel) -> np.ndarray:
+    """Cramér–Rao bound on ``b`` for the estimators' own model: every pose free on the contact manifold.
+
+    Eliminating each pose's ``k_x − k_h`` tangent coordinates leaves the information
+    ``Σ_n Gᵀ (J R Jᵀ)⁻¹ G`` (``G = ∂h/∂b``, ``J = ∂h/∂z`` at the truth) — for the planar
+    model ``Σ ν νᵀ / r`` with ``ν`` the unit normals of C‑3. Returns the covariance bound.
+    It is larger than App. C's bound, which also knows that the peg turns about a
+    fixed pivot (one unknown per pose instead of two).
+    """
+    x_true = as_array(x_true, "x_true", (None, model.k_x))
+    b_true = as_array(b_true, "b_true", (model.k_b,))
+    Rn = _measurement_covariances(R, x_true.shape[0], model.k_z)
+    z_clean = model.measure(b_true, x_true)
+    _, _, V, G = _smooth_terms(z_clean, b_true, model, Rn)
+    info = np.einsum("nji,njk,nkl->il", G, np.linalg.inv(V), G)
+    return np.linalg.inv(info)
+
+
+# --------------------------------------------------------------------------- #
+# the 2-D entry point
+# --------------------------------------------------------------------------- #
+
+
+def estimate_bias_2d(
+    z,
+    r: float,
+    c: float,
+    method: str = "recursive",
+    *,
+    b0=None,
+    b0_std: float = 0.1,
+    cost: str = "ml",
+    iterations: int = 1,
+    full_output: bool = False,
+):
+    """Bias ``(b1, b2, b6)`` of a peg kept in two-point contact, from ``z(n) = x(n) + b + v(n)`` (Ch. II).
+
+    Parameters
+    ----------
+    z : array_like, shape (N, 3)
+        Measured ``(x1, x2, x6)``, lengths in units of the hole radius, N ≥ 3 (II‑6).
+    r : float
+        Noise variance per component, normalised by ``R²`` (C‑6).
+    c : float
+        Clearance ratio ``(R − r_peg)/R`` in (0, 1).
+    method : {"recursive", "smooth"}
+        :func:`recursive_estimator` or :func:`smooth_estimator`.
+    b0 : array_like, optional
+        Prior mean (recursive) or starting point (smooth) of the bias; default 0,
+        the robot's belief.
+    b0_std : float
+        Prior standard deviation of each bias component for the recursive
+        estimator (default 0.1 = 10 % of the hole radius, a gross-motion error).
+    cost : {"ml", "thesis"}
+        Smooth estimator's cost (see :func:`smooth_cost_terms`). The default is the
+        maximum-likelihood weighting; ``"thesis"`` is L″ as coded in LKFCT, which is
+        biased under noise (see the paper README).
+    iterations : int
+        Recursive estimator's Gauss–Newton passes per point.
+    full_output : bool
+        Return the :class:`RecursiveEstimate` / :class:`SmoothEstimate` instead.
+
+    Returns
+    -------
+    b_hat : ndarray, shape (3,)
+    cov : ndarray, shape (3, 3)
+
+    >>> from forceasm.bias import pivot_contact_points, estimate_bias_2d
+    >>> x = pivot_contact_points(np.linspace(0.1, 0.7, 100), rho=1.0, c=0.012)
+    >>> b = np.array([0.05, -0.03, 0.02])
+    >>> z = x + b + np.random.default_rng(0).normal(scale=0.001, size=x.shape)
+    >>> b_hat, cov = estimate_bias_2d(z, r=1e-6, c=0.012)
+    >>> bool(np.all(np.abs(b_hat - b) < 4 * np.sqrt(np.diag(cov))))
+    True
+    """
+    r = positive(r, "r")
+    model = PlanarContactModel(c)
+    z = _measurements(z, model)
+    b0 = np.zeros(3) if b0 is None else as_array(b0, "b0", (3,))
+    if method == "recursive":
+        b0_std = positive(b0_std, "b0_std")
+        est = recursive_estimator(z, r, model, b0=b0, b0_cov=b0_std**2 * np.eye(3), iterations=iterations)
+    elif method == "smooth":
+        est = smooth_estimator(z, r, model, b0=b0, cost=cost)
+    else:
+        raise ValueError(f"method must be 'recursive' or 'smooth', got {method!r}")
+    return est if full_output else (est.estimate, est.cov)

@@ -1,0 +1,443 @@
+"""EXTENSION — quasi-static insertion of a planar workpiece into a frictionless fixture.
+
+Not in Schimmels & Peshkin (1992), which analyses only the first-order behaviour at
+the mated pose. This module integrates the generalized damper of their Eq. (13)
+with frictionless unilateral contacts and finite motions, to check that a designed
+``(v0, A)`` really assembles from finite misalignments, and to give a reference for
+dynamic (Drake) simulations of the same fixture.
+
+Model
+-----
+- Pose ``q = (x, y, θ)``: a body point with body coordinates ``a`` is at
+  ``R(θ) a + (x, y)`` in the fixture (world) frame. ``q* = (0, 0, 0)`` is the mated
+  pose, at which body and world frames coincide.
+- Fixels are points ``p_i`` fixed in the world. Fixel ``i`` touches the workpiece
+  face ``i``: a segment in body coordinates with inward unit normal ``n_i``.
+  The gap is ``g_i(q) = (R a_i + d − p_i)·(R n_i)`` (≥ 0 apart, < 0 penetrating),
+  with ``a_i`` the contact point on the face at ``q*`` (so ``g(q*) = 0``).
+- Control law (Eq. 13) with twist and wrench referred to the *world origin*, and
+  ``v0``, ``A`` constant in the world frame: ``t = v0 + A W(q) φ``, where
+  ``W(q)`` has columns ``w_i(q) = [R n_i; p_i × R n_i]`` (the force of fixel ``i``
+  acts at the fixel point along the current face normal). Exactly
+  ``ġ_i = w_i(q)ᵀ t`` (Eq. 1): the contact Jacobian is the wrench matrix.
+- Time stepping (Stewart–Trinkle style, first order in ``dt``): per step solve the
+  LCP ``0 ≤ φ ⊥ g + dt W(q)ᵀ(v0 + A W(q) φ) ≥ 0`` exactly by enumerating contact
+  sets (2^m; m = 3 here), then move the pose along the constant twist ``t`` for
+  ``dt`` (exact screw motion, so the pose stays rigid).
+- A trial *inserts* when every fixel is in contact with every gap closed to
+  ``gap_tol``; it *slides off* if a contact point leaves its face segment; it
+  *times out* at ``max_time``. Only the designated fixel–face pairs are modelled,
+  which is exact for a convex workpiece while each contact stays on its face
+  (a fixel outside a face's half-plane is outside a convex polygon).
+
+Units: lengths in the fixture's length unit, time in s, forces in the force unit of
+``A`` (``(length/s)/force``). Everything is vectorised over trials.
+
+Interface for other simulators: :func:`simulate_insertion` takes initial poses
+``(n, 3)`` and returns, per trial, the status, the time each fixel first made
+contact (``contact_times``, NaN if never), the contact order, the final forces and
+the final pose; ``record=True`` adds per-step histories.
+
+    >>> from forceasm import quasistatic
+    >>> fixture = quasistatic.example_fixture()
+    >>> result = quasistatic.simulate_insertion(fixture, [[0.03, 0.01, 0.0]], dt=1e-3)   # a detaching shift
+    >>> str(result.status[0]), np.round(result.final_forces[0], 6)
+    ('inserted', array([1., 1., 1.]))
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from forceasm import fixtures
+from forceasm.validation import as_array, positive
+
+STATUSES = ("inserted", "timeout", "slid_off", "no_lcp_solution")
+
+
+@dataclass(frozen=True)
+class PlanarFixture:
+    """A planar workpiece, its fixels and the damper controller ``(v0, A)``.
+
+    ``fixel_points`` (m, 2): world positions of the fixels (= the contact points at q*).
+    ``face_normals`` (m, 2): inward unit normals of the contacted faces, body frame.
+    ``face_segments`` (m, 2, 2): end points of each contacted face, body frame.
+    ``v0`` (3,), ``A`` (3, 3): the Eq. (13) controller, world-origin referred.
+    """
+
+    fixel_points: np.ndarray
+    face_normals: np.ndarray
+    face_segments: np.ndarray
+    v0: np.ndarray
+    A: np.ndarray
+    outline: np.ndarray = field(default=None, repr=False)
+
+    @property
+    def wrench_matrix(self) -> np.ndarray:
+        """W at the mated pose q*."""
+        return fixtures.planar_wrench(self.fixel_points, self.face_normals).T
+
+
+def fixture_from_polygon(vertices, fixel_points, fixel_normals, v0, A, tol: float = 1e-9) -> PlanarFixture:
+    """Build a :class:`PlanarFixture` from a convex workpiece outline (CCW or CW vertices, body = world at q*).
+
+    Each fixel must lie on an edge of the outline whose inward normal is its force
+    direction; ``ValueError`` names the fixel otherwise.
+    """
+    V = as_array(vertices, "vertices", (None, 2))
+    P = as_array(fixel_points, "fixel_points", (None, 2))
+    N = as_array(fixel_normals, "fixel_normals", P.shape)
+    N = N / np.linalg.norm(N, axis=1, keepdims=True)
+    v0 = as_array(v0, "v0", (3,))
+    A = as_array(A, "A", (3, 3))
+    centroid = V.mean(axis=0)
+    segments = []
+    for i, (p, n) in enumerate(zip(P, N)):
+        found = None
+        for a, b in zip(V, np.roll(V, -1, axis=0)):
+            edge = b - a
+            length = np.linalg.norm(edge)
+            inward = np.array([-edge[1], edge[0]]) / length
+            if inward @ (centroid - a) < 0:
+                inward = -inward
+            along = (p - a) @ edge / length**2
+            off = abs((p - a) @ inward)
+            if off < tol and -tol <= along <= 1 + tol and np.allclose(inward, n, atol=1e-9):
+                found = (a, b)
+                break
+        if found is None:
+            raise ValueError(f"fixel {i} at {p} with normal {n} lies on no edge of the outline with that inward normal")
+        segments.append(found)
+    return PlanarFixture(P, N, np.array(segments, dtype=float), v0, A, outline=V)
+
+
+def example_fixture(nu=None, alpha=None) -> PlanarFixture:
+    """The §VII fixture on the chosen workpiece of ``data/schimmels1992/fixture.toml``, with the designed ``(v0, A)``."""
+    from forceasm import data
+
+    geometry = data.load("schimmels1992/fixture.toml")
+    W = fixtures.wrench_matrix(geometry["fixel_points"], geometry["fixel_normals"])
+    v0, A = fixtures.design_admittance(W, nu=geometry["approach_rates"] if nu is None else nu,
+                                       alpha=geometry["accommodation_coefficients"] if alpha is None else alpha)
+    return fixture_from_polygon(geometry["workpiece_vertices"], geometry["fixel_points"], geometry["fixel_normals"], v0, A)
+
+
+# --------------------------------------------------------------------------- #
+# kinematics
+# --------------------------------------------------------------------------- #
+
+
+def _rotations(theta: np.ndarray) -> np.ndarray:
+    c, s = np.cos(theta), np.sin(theta)
+    return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
+
+
+def gaps(fixture: PlanarFixture, poses) -> np.ndarray:
+    """Signed gaps ``g_i(q)`` (n, m) of every fixel at poses ``(n, 3)``; ≥ 0 apart, < 0 penetrating."""
+    q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
+    R = _rotations(q[:, 2])
+    a = fixture.fixel_points                       # contact points at q*, body frame
+    face_pts = np.einsum("nij,mj->nmi", R, a) + q[:, None, :2]
+    normals = np.einsum("nij,mj->nmi", R, fixture.face_normals)
+    return np.einsum("nmi,nmi->nm", face_pts - fixture.fixel_points[None], normals)
+
+
+def wrench_matrices(fixture: PlanarFixture, poses) -> np.ndarray:
+    """``W(q)`` (n, 3, m) at poses ``(n, 3)``: columns ``[R n_i; p_i × R n_i]``."""
+    q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
+    normals = np.einsum("nij,mj->nmi", _rotations(q[:, 2]), fixture.face_normals)
+    p = fixture.fixel_points[None]
+    torque = p[..., 0] * normals[..., 1] - p[..., 1] * normals[..., 0]
+    return np.concatenate([normals, torque[..., None]], axis=-1).transpose(0, 2, 1)
+
+
+def _face_parameters(fixture: PlanarFixture, q: np.ndarray) -> np.ndarray:
+    """Position (0..1) of each fixel's projection along its face segment, body frame; (n, m)."""
+    R = _rotations(q[:, 2])
+    local = np.einsum("nji,nmj->nmi", R, fixture.fixel_points[None] - q[:, None, :2])
+    a, b = fixture.face_segments[:, 0], fixture.face_segments[:, 1]
+    edge = b - a
+    return np.einsum("nmi,mi->nm", local - a[None], edge) / np.einsum("mi,mi->m", edge, edge)[None]
+
+
+def screw_step(poses: np.ndarray, twists: np.ndarray, dt: float) -> np.ndarray:
+    """Move poses ``(n, 3)`` along constant world-origin twists ``(n, 3)`` for ``dt`` (exact rigid motion).
+
+    A body point ``r`` obeys ``ṙ = v + ω ẑ × r``, so after ``dt``
+    ``r′ = R(ωdt) r + [sin(ωdt)/ω I + (1 − cos ωdt)/ω J] v``, ``J = [[0, −1], [1, 0]]``.
+    """
+    v, w = twists[:, :2], twists[:, 2]
+    angle = w * dt
+    s1 = dt * np.sinc(angle / np.pi)                              # sin(ωdt)/ω
+    s2 = dt * (angle / 2) * np.sinc(angle / (2 * np.pi)) ** 2     # (1 − cos ωdt)/ω
+    Jv = np.stack([-v[:, 1], v[:, 0]], -1)
+    R = _rotations(angle)
+    d = np.einsum("nij,nj->ni", R, poses[:, :2]) + s1[:, None] * v + s2[:, None] * Jv
+    return np.concatenate([d, (poses[:, 2] + angle)[:, None]], axis=1)
+
+
+@lru_cache(maxsize=None)
+def _subset_masks(m: int) -> np.ndarray:
+    """Inclusion masks (2^m, m) of every contact set, smallest sets first."""
+    subsets = fixtures.contact_subsets(m)
+    mask = np.zeros((len(subsets), m), dtype=bool)
+    for s, C in enumerate(subsets):
+        mask[s, list(C)] = True
+    return mask
+
+
+def solve_lcp(M: np.ndarray, q: np.ndarray, tol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
+    """Solve ``0 ≤ z ⊥ M z + q ≥ 0`` for a batch ``M (n, m, m)``, ``q (n, m)`` by enumerating complementary sets.
+
+    Every contact set ``C`` is tried at once: ``M_CC z_C = −q_C`` (padded with the
+    identity outside ``C``), kept if ``z_C ≥ 0`` and ``(Mz + q)_C̄ ≥ 0``. Returns
+    ``(z, solved)``; the solution is unique for a P-matrix ``M`` (the designed
+    ``dt·α*`` near q*); otherwise the one with the fewest contacts is returned.
+    """
+    n, m = q.shape
+    mask = _subset_masks(m)                                       # (S, m)
+    block = mask[:, :, None] & mask[:, None, :]
+    padded = np.where(block[None], M[:, None], np.eye(m))         # (n, S, m, m)
+    hadamard = np.prod(np.linalg.norm(padded, axis=3), axis=2)
+    regular = np.abs(np.linalg.det(padded)) > 1e-14 * hadamard
+    padded[~regular] = np.eye(m)                                  # singular sets cannot be the solution
+    z = np.linalg.solve(padded, np.where(mask[None], -q[:, None], 0.0)[..., None])[..., 0]
+    w = np.einsum("nij,nsj->nsi", M, z) + q[:, None]
+    valid = regular & np.all(~mask | (z >= -tol), axis=2) & np.all(mask | (w >= -tol), axis=2)
+    first = np.argmax(valid, axis=1)
+    solved = valid[np.arange(n), first]
+    return np.where(solved[:, None], np.maximum(z[np.arange(n), first], 0.0), 0.0), solved
+
+
+# --------------------------------------------------------------------------- #
+# simulation
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True)
+class InsertionResult:
+    """Per-trial outcome of :func:`simulate_insertion` (n trials, m fixels).
+
+    ``status`` (n,) one of ``STATUSES``; ``contact_times`` (n, m) s, time at the end of
+    the step in which each fixel first carried force (NaN if never);
+    ``contact_order`` (n, m) fixel indices sorted by contact time (−1 if never);
+    ``final_forces`` (n, m), the static forces once settled; ``final_poses`` (n, 3);
+    ``insertion_time`` (n,) s, when the last fixel made contact (NaN if not inserted); ``peak_force`` (n,); ``lost_contacts`` (n,) how often a fixel that
+    carried force lost it again; ``initial_gaps`` (n, m). ``history`` (with ``record``):
+    ``time`` (k,), ``poses`` (k, n, 3), ``forces`` (k, n, m), ``gaps`` (k, n, m).
+    """
+
+    status: np.ndarray
+    contact_times: np.ndarray
+    contact_order: np.ndarray
+    final_forces: np.ndarray
+    final_poses: np.ndarray
+    insertion_time: np.ndarray
+    peak_force: np.ndarray
+    lost_contacts: np.ndarray
+    initial_gaps: np.ndarray
+    history: dict | None = field(default=None, repr=False)
+
+    @property
+    def success(self) -> np.ndarray:
+        return self.status == "inserted"
+
+
+def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, max_time: float = 1.0,
+                       gap_tol: float = 1e-12, record: bool = False) -> InsertionResult:
+    """Quasi-static LCP time stepping of Eq. (13) from each initial pose ``(n, 3)`` (or one ``(3,)``).
+
+    Initial poses must not penetrate (every gap ≥ 0) and every fixel must face its
+    segment; ``ValueError`` names the offending trials otherwise.
+    """
+    q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
+    dt = positive(dt, "dt")
+    max_time = positive(max_time, "max_time")
+    n, m = q.shape[0], fixture.fixel_points.shape[0]
+    g0 = gaps(fixture, q)
+    bad = np.flatnonzero(np.any(g0 < -gap_tol, axis=1))
+    if bad.size:
+        raise ValueError(f"initial_poses penetrate the fixture (a gap < 0) in trials {bad[:10].tolist()}")
+    u0 = _face_parameters(fixture, q)
+    off = np.flatnonzero(np.any((u0 < 0) | (u0 > 1), axis=1))
+    if off.size:
+        raise ValueError(f"in trials {off[:10].tolist()} a fixel does not face its workpiece face")
+
+    status = np.full(n, "timeout", dtype=object)
+    running = np.ones(n, dtype=bool)
+    contact_times = np.full((n, m), np.nan)
+    final_forces = np.zeros((n, m))
+    insertion_time = np.full(n, np.nan)
+    peak = np.zeros(n)
+    lost = np.zeros(n, dtype=int)
+    was_active = np.zeros((n, m), dtype=bool)
+    hist = {"time": [0.0], "poses": [q.copy()], "forces": [np.zeros((n, m))], "gaps": [g0]} if record else None
+
+    steps = int(np.ceil(max_time / dt))
+    for step in range(steps):
+        idx = np.flatnonzero(running)
+        if idx.size == 0:
+            break
+        qi = q[idx]
+        W = wrench_matrices(fixture, qi)                       # (k, 3, m)
+        g = gaps(fixture, qi)
+        AW = np.einsum("ij,kjm->kim", fixture.A, W)
+        M = dt * np.einsum("kin,kim->knm", W, AW)
+        b = g + dt * np.einsum("kin,i->kn", W, fixture.v0)
+        phi, solved = solve_lcp(M, b)
+        twist = fixture.v0 + np.einsum("kim,km->ki", AW, phi)
+        q_new = screw_step(qi, twist, dt)
+        time = (step + 1) * dt
+
+        active = phi > 0
+        first = active & np.isnan(contact_times[idx])
+        ct = contact_times[idx]
+        ct[first] = time
+        contact_times[idx] = ct
+        lost[idx] += np.sum(was_active[idx] & ~active, axis=1)
+        was_active[idx] = active
+        peak[idx] = np.maximum(peak[idx], phi.max(axis=1, initial=0.0))
+        final_forces[idx] = phi
+        q[idx] = q_new
+
+        g_new = gaps(fixture, q_new)
+        u = _face_parameters(fixture, q_new)
+        slid = np.any(active & ((u < 0) | (u > 1)), axis=1)
+        # settled: every fixel pushing, and the gaps closed both before and after the step
+        done = np.all(active, axis=1) & np.all(np.abs(g) <= gap_tol, axis=1) & np.all(np.abs(g_new) <= gap_tol, axis=1)
+        failed = ~solved
+        status[idx[done]] = "inserted"
+        insertion_time[idx[done]] = np.max(contact_times[idx[done]], axis=1)
+        status[idx[slid & ~done]] = "slid_off"
+        status[idx[failed]] = "no_lcp_solution"
+        running[idx[done | slid | failed]] = False
+        if record:
+            hist["time"].append(time)
+            hist["poses"].append(q.copy())
+            forces = np.zeros((n, m))
+            forces[idx] = phi
+            hist["forces"].append(forces)
+            all_g = hist["gaps"][-1].copy()
+            all_g[idx] = g_new
+            hist["gaps"].append(all_g)
+
+    order_key = np.where(np.isnan(contact_times), np.inf, contact_times)
+    order = np.argsort(order_key, axis=1, kind="stable")
+    order = np.where(np.take_along_axis(np.isnan(contact_times), order, axis=1), -1, order)
+    history = None
+    if record:
+        history = {k: np.array(v) for k, v in hist.items()}
+    return InsertionResult(status=status.astype(str), contact_times=contact_times, contact_order=order,
+                           final_forces=final_forces, final_poses=q, insertion_time=insertion_time,
+                           peak_force=peak, lost_contacts=lost, initial_gaps=g0, history=history)
+
+
+# --------------------------------------------------------------------------- #
+# initial misalignments
+# --------------------------------------------------------------------------- #
+
+
+def pose_from_twist(fixture: PlanarFixture, twists) -> np.ndarray:
+    """Pose reached from q* by moving along the world-origin twist ``d`` for unit time (Eq. 7, ``q = q* + d δt``)."""
+    d = as_array(twists, "twists", (..., 3)).reshape(-1, 3)
+    return screw_step(np.zeros_like(d), d, 1.0)
+
+
+def sample_cone_poses(fixture: PlanarFixture, n: int, magnitude: float, seed: int,
+                      gap_tol: float = 0.0) -> tuple[np.ndarray, int]:
+    """Initial errors of Eq. (7): detaching twists ``d = −B_v λ`` (``λ_i`` ~ Exp(1)), scaled to ``‖d‖ = magnitude``.
+
+    First-order gaps are ``Wᵀd = λ·magnitude/‖d‖ ≥ 0``; finite rotation can still make
+    a few poses penetrate. Those are redrawn; returns ``(poses (n, 3), redrawn)``.
+    """
+    positive(magnitude, "magnitude")
+    rng = np.random.default_rng(seed)
+    Bv = fixtures.nominal_velocity_basis(fixture.wrench_matrix)
+    out, redrawn = [], 0
+    while sum(len(o) for o in out) < n:
+        lam = rng.exponential(size=(n, Bv.shape[1]))
+        d = -lam @ Bv.T
+        d *= magnitude / np.linalg.norm(d, axis=1, keepdims=True)
+        poses = pose_from_twist(fixture, d)
+        ok = np.all(gaps(fixture, poses) >= gap_tol, axis=1) & _faces_ok(fixture, poses)
+        redrawn += int(np.sum(~ok))
+        out.append(poses[ok])
+    return np.concatenate(out)[:n], redrawn
+
+
+def sample_box_poses(fixture: PlanarFixture, n: int, half_widths, seed: int) -> tuple[np.ndarray, int]:
+    """Uniform random poses in ``|x|, |y|, |θ| ≤ half_widths`` (length, length, rad), keeping the non-penetrating ones.
+
+    Returns ``(poses (n, 3), rejected)``.
+    """
+    h = as_array(half_widths, "half_widths", (3,))
+    if np.any(h <= 0):
+        raise ValueError(f"half_widths must be positive, got {h}")
+    rng = np.random.default_rng(seed)
+    out, rejected = [], 0
+    while sum(len(o) for o in out) < n:
+        poses = rng.uniform(-h, h, size=(4 * n, 3))
+        ok = np.all(gaps(fixture, poses) >= 0, axis=1) & _faces_ok(fixture, poses)
+        rejected += int(np.sum(~ok))
+        out.append(poses[ok])
+    return np.concatenate(out)[:n], rejected
+
+
+def _faces_ok(fixture: PlanarFixture, poses: np.ndarray) -> np.ndarray:
+    u = _face_parameters(fixture, poses)
+    return np.all((u >= 0) & (u <= 1), axis=1)
+
+
+def monte_carlo(fixture: PlanarFixture, magnitudes, n: int = 1000, seed: int = 0, dt: float = 1e-3,
+                max_time: float = 1.0, mode: str = "cone") -> list[dict]:
+    """Success rate, contact orders and final forces over random initial misalignments, per magnitude.
+
+    ``mode="cone"`` samples Eq. (7) errors of norm ``magnitude`` (:func:`sample_cone_poses`);
+    ``mode="box"`` samples poses uniformly in ``±magnitude`` (x, y) and ``±magnitude/2`` rad
+    (:func:`sample_box_poses`). Returns one summary dict per magnitude.
+    """
+    if mode not in ("cone", "box"):
+        raise ValueError(f"mode must be 'cone' or 'box', got {mode!r}")
+    rows = []
+    for k, mag in enumerate(np.atleast_1d(np.asarray(magnitudes, dtype=float))):
+        if mode == "cone":
+            poses, rejected = sample_cone_poses(fixture, n, mag, seed + k)
+        else:
+            poses, rejected = sample_box_poses(fixture, n, [mag, mag, mag / 2], seed + k)
+        res = simulate_insertion(fixture, poses, dt=dt, max_time=max_time)
+        ok = res.success
+        orders = ["".join(str(i + 1) for i in o if i >= 0) for o in res.contact_order[ok]]
+        predicted = res.initial_gaps.max(axis=1) / np.min(-(fixture.wrench_matrix.T @ fixture.v0))
+        rows.append({
+            "mode": mode, "magnitude": float(mag), "trials": n, "rejected_samples": rejected,
+            "success_rate": float(ok.mean()),
+            "slid_off": int(np.sum(res.status == "slid_off")), "timeout": int(np.sum(res.status == "timeout")),
+            "orders": {o: orders.count(o) for o in sorted(set(orders))},
+            "final_force_max_error": float(np.abs(res.final_forces[ok] - 1.0).max()) if ok.any() else np.nan,
+            "peak_force_max": float(res.peak_force.max()),
+            "lost_contacts": int(res.lost_contacts.sum()),
+            "insertion_time_error_max": float(np.nanmax(np.abs(res.insertion_time - predicted)[ok])) if ok.any() else np.nan,
+        })
+    return rows
+
+
+def main(argv=None) -> None:
+    """``python -m forceasm.quasistatic [--sweep]``: Monte Carlo summary of the §VII design (EXTENSION)."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description=main.__doc__)
+    parser.add_argument("--sweep", action="store_true", help="10 000 trials per magnitude over a wide range")
+    args = parser.parse_args(argv)
+    fixture = example_fixture()
+    n = 10_000 if args.sweep else 1000
+    mags = [0.01, 0.03, 0.1, 0.3, 0.6, 1.0] if args.sweep else [0.03, 0.1]
+    for mode in ("cone", "box"):
+        for row in monte_carlo(fixture, mags, n=n, mode=mode, max_time=5.0 if args.sweep else 1.0):
+            print(row, flush=True)
+
+
+if __name__ == "__main__":
+    main()

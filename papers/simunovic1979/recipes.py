@@ -1,0 +1,306 @@
+"""Claim computations and shared simulations for the bias-estimation part of Simunovic (1979).
+
+Every function named in ``claims.toml`` is a zero-argument callable that computes its
+value from the models in :mod:`forceasm.bias` / :mod:`forceasm.kinematics` and the
+parameters in ``data/simunovic1979/``. The Monte Carlo runs are cached so that the
+claims and the figures share them.
+
+Long sweep (not part of ``make reproduce``)::
+
+    python -m papers.simunovic1979.recipes --sweep     # efficiency vs N and noise, 200 runs per cell
+"""
+
+from __future__ import annotations
+
+import argparse
+from functools import lru_cache
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from forceasm import bias as B
+from forceasm import data
+from forceasm import kinematics as K
+
+SIM = "simunovic1979/bias_2d_simulation.toml"
+CRB = "simunovic1979/crb_study.toml"
+PARTS = "simunovic1979/part_sizes.toml"
+
+
+# --------------------------------------------------------------------------- #
+# the 2-D simulation of Fig. II-5
+# --------------------------------------------------------------------------- #
+
+
+def simulation() -> dict:
+    """The chosen parameters of the 2-D simulation, as plain values."""
+    return data.load(SIM)
+
+
+def true_poses(n_points: int | None = None) -> np.ndarray:
+    """x(n) on the contact model: the peg turning about a fixed mouth point (C-26)."""
+    p = simulation()
+    n = p["n_points"] if n_points is None else n_points
+    return B.pivot_contact_points(np.linspace(*p["tilt_range"], n), p["pivot_distance"], p["clearance_ratio"])
+
+
+def simulated_measurements(noise: float, run: int = 0, n_points: int | None = None):
+    """The Fig. II-5 pipeline: x(n) → y(n) = x(n) + b → z(n) = y(n) + v(n), v white Gaussian of σ = noise."""
+    p = simulation()
+    x = true_poses(n_points)
+    y = x + np.asarray(p["bias"])
+    v = np.random.default_rng(p["seed"] + run).normal(scale=noise, size=x.shape)
+    return x, y, y + v
+
+
+def run_recursive(noise: float, run: int = 0, n_points: int | None = None) -> B.RecursiveEstimate:
+    p = simulation()
+    _, _, z = simulated_measurements(noise, run, n_points)
+    return B.estimate_bias_2d(z, noise**2, p["clearance_ratio"], b0_std=p["prior_std"], full_output=True)
+
+
+def run_smooth(noise: float, run: int = 0, cost: str = "ml", n_points: int | None = None) -> B.SmoothEstimate:
+    p = simulation()
+    _, _, z = simulated_measurements(noise, run, n_points)
+    model = B.PlanarContactModel(p["clearance_ratio"])
+    return B.smooth_estimator(z, noise**2, model, b0=np.zeros(3), cost=cost, check_fit=None)
+
+
+def surface_bound(noise: float, n_points: int | None = None) -> np.ndarray:
+    """σ bound on (b1, b2, b6) for the estimators' model (poses free on the contact surface)."""
+    p = simulation()
+    cov = B.constrained_bias_crb(true_poses(n_points), np.asarray(p["bias"]), noise**2,
+                                 B.PlanarContactModel(p["clearance_ratio"]))
+    return np.sqrt(np.diag(cov))
+
+
+def appendix_c_bound(noise: float, n_points: int | None = None) -> np.ndarray:
+    """σ bound on (b1, b2, b6) of App. C (fixed pivot, q absorbed in b2) for the simulated design."""
+    p = simulation()
+    n = p["n_points"] if n_points is None else n_points
+    lo, hi = p["tilt_range"]
+    sweep = (hi - lo) * n / (n - 1)  # uniform_angles spaces N points over Δφ with step Δφ/N
+    return B.crb_2d(n, p["pivot_distance"], sweep, noise**2, phi_start=lo)
+
+
+@lru_cache(maxsize=None)
+def monte_carlo(noise: float, estimator: str, n_points: int | None = None, runs: int | None = None) -> dict:
+    """Final bias errors over Monte Carlo runs: ``{"errors": (runs, 3), "rms": (3,), "failures": int, "nis": float}``.
+
+    ``estimator`` is ``"recursive"``, ``"smooth-ml"`` or ``"smooth-thesis"``. A run whose
+    estimator raises (diverges) counts as a failure and is left out of the RMS.
+    """
+    p = simulation()
+    runs = p["monte_carlo_runs"] if runs is None else runs
+    errors, nis, failures = [], [], 0
+    for k in range(runs):
+        try:
+            if estimator == "recursive":
+                est = run_recursive(noise, k, n_points)
+                nis.append(est.nis[20:].mean())
+            else:
+                est = run_smooth(noise, k, estimator.split("-")[1], n_points)
+        except (B.ContactModelError, np.linalg.LinAlgError):
+            failures += 1
+            continue
+        errors.append(est.estimate - np.asarray(p["bias"]))
+    errors = np.array(errors).reshape(-1, 3)
+    rms = np.sqrt(np.mean(errors**2, axis=0)) if len(errors) else np.full(3, np.nan)
+    return {"errors": errors, "rms": rms, "failures": failures, "nis": float(np.mean(nis)) if nis else np.nan}
+
+
+def efficiency(noise: float, estimator: str) -> np.ndarray:
+    """RMS bias error / the bound for the estimators' model, per component."""
+    return monte_carlo(noise, estimator)["rms"] / surface_bound(noise)
+
+
+# --------------------------------------------------------------------------- #
+# claims: Ch. II
+# --------------------------------------------------------------------------- #
+
+
+def clearance_ratio_from_diameters() -> float:
+    """(hole − peg diameter) / hole diameter of the big parts (Ch. II §4)."""
+    d = data.load(PARTS)
+    return (d["hole_diameter"] - d["peg_diameter"]) / d["hole_diameter"]
+
+
+def minimum_points_tpc6d() -> int:
+    """II-6 with the two-component constraint of D-7."""
+    return B.minimum_measurements(2)
+
+
+def filtered_nis_limit() -> float:
+    """Mean normalised innovation (steps 20…N) over the Monte Carlo runs at the smallest noise level."""
+    return monte_carlo(simulation()["noise_levels"][0], "recursive")["nis"]
+
+
+# --------------------------------------------------------------------------- #
+# claims: Appendix C
+# --------------------------------------------------------------------------- #
+
+
+def _case(name: str) -> dict:
+    return data.value(CRB, name)
+
+
+def crb_position_principal() -> list:
+    """Exact principal σ of the position bias for the claim case (compare C-50)."""
+    c = _case("claim_case")
+    return B.crb_2d_detail(c["n_points"], c["rho"], c["dphi"], c["r"]).position_principal.tolist()
+
+
+def crb_rho() -> float:
+    c = _case("claim_case")
+    return B.crb_2d_detail(c["n_points"], c["rho"], c["dphi"], c["r"]).rho
+
+
+def crb_bias_angle() -> float:
+    c = _case("claim_case")
+    return float(B.crb_2d(c["n_points"], c["rho"], c["dphi"], c["r"])[2])
+
+
+def information_eigenvalue_ratio() -> list:
+    """Exact eigenvalues of (C11)⁻¹ divided by C-49's λ1, λ2 for the large-N case."""
+    c = _case("large_n_case")
+    cov = B.crb_2d_detail(c["n_points"], c["rho"], c["dphi"], c["r"]).covariance
+    exact = np.sort(1.0 / np.linalg.eigvalsh(cov[:2, :2]))[::-1]
+    closed = B.crb_2d_closed_form(c["n_points"], c["rho"], c["dphi"], c["r"])["eigenvalues"]
+    return (exact / closed).tolist()
+
+
+def _angle_case():
+    c = _case("angle_sum_case")
+    return c["n_points"], c["step"], c["step"] * np.arange(c["n_points"])
+
+
+def angle_sum_l1() -> float:
+    """Exact L1 of C-39 for evenly spaced angles (compare C-45)."""
+    return B.angle_sums(_angle_case()[2])[0]
+
+
+def angle_sum_discriminant() -> float:
+    """4 L2 / L1² from the exact C-39/C-40 sums (C-47 uses Δφ²/15)."""
+    L1, L2 = B.angle_sums(_angle_case()[2])
+    return 4 * L2 / L1**2
+
+
+def c46_sum_n10() -> int:
+    return B.c46_polynomial_sum(10)
+
+
+def _fisher_case():
+    c = _case("fisher_entry_case")
+    phi = B.uniform_angles(c["n_points"], c["dphi"], c["phi_start"])
+    return phi, c["rho"], c["r"]
+
+
+def fisher_b2_rho_entry() -> float:
+    """Fisher entry (b2′, ρ) of C-29 (row 2, column 4) for the entry case."""
+    return float(B.fisher_2d(*_fisher_case())[1, 3])
+
+
+def schur_b6_rho_entry() -> float:
+    """Entry (3, 4) — (b6, ρ) — of the reduced information C-33."""
+    return float(B.bias_information_2d(*_fisher_case())[2, 3])
+
+
+# --------------------------------------------------------------------------- #
+# claims: Appendix A and D
+# --------------------------------------------------------------------------- #
+
+
+def a54_outer_coefficient(angle: float = 0.5) -> float:
+    """The φφᵀ coefficient of dω/dφ measured from central differences of the body increment at |φ| = angle.
+
+    J = a I + b φφᵀ + c [φ]× ; with ``u ⟂ φ``: ``uᵀJu = a`` and ``φ̂ᵀJφ̂ = a + b φ²``.
+    """
+    axis = np.array([1.0, 2.0, 2.0]) / 3.0
+    phi = angle * axis
+    R0 = Rotation.from_rotvec(phi)
+    step = 1e-6
+    J = np.column_stack([
+        ((R0.inv() * Rotation.from_rotvec(phi + step * e)).as_rotvec()
+         - (R0.inv() * Rotation.from_rotvec(phi - step * e)).as_rotvec()) / (2 * step)
+        for e in np.eye(3)
+    ])
+    perpendicular = np.cross(axis, [1.0, 0.0, 0.0])
+    perpendicular /= np.linalg.norm(perpendicular)
+    a = perpendicular @ J @ perpendicular
+    return float((axis @ J @ axis - a) / angle**2)
+
+
+def _contact_pose_mm():
+    """x^{HP} of a planar two-point contact of the big parts: tip 10 mm deep, tilt 0.2 rad (App. D check)."""
+    radius, c = 95.25, 0.012
+    x1 = 10.0 / radius
+    x2 = B.lateral_offset_on_contact(x1, 0.2, c)
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_rotvec([0.0, 0.0, 0.2]).as_matrix()
+    T[:3, 3] = np.array([x1, float(x2), 0.0]) * radius
+    return K.btox(T), radius, c
+
+
+def tpc6d_h1_on_contact() -> float:
+    """h1 of TPC6D (as corrected) on a true two-point contact."""
+    x_hp, radius, c = _contact_pose_mm()
+    return float(B.tpc6d(x_hp, radius, c)[0][0])
+
+
+def tpc6d_h1_with_printed_u() -> float:
+    """h1 on the same pose with the listing's line as printed, ``U = V*HP1*HP1 - c(2 - c)``."""
+    x_hp, radius, c = _contact_pose_mm()
+    T = K.xtob(x_hp)
+    hp = T[:3, 3] / radius
+    cos_t = T[0, 0]
+    sin_t = np.sqrt(1 - cos_t**2)
+    V = hp[1] ** 2 + hp[2] ** 2
+    U_printed = V * hp[0] * hp[0] - c * (2 - c)
+    return float(sin_t * U_printed + 2 * hp[0] * cos_t * np.sqrt(V))
+
+
+def d2_residual_on_contact() -> float:
+    """D-2 (with sin²θ) on a 3-D two-point contact, in mm²."""
+    x_hp, radius, c = _contact_pose_mm()
+    T = K.xtob(x_hp)
+    p, cos_t = T[:3, 3], T[0, 0]
+    s = np.sqrt(1 - cos_t**2)
+    rho = np.hypot(p[1], p[2])
+    r = radius * (1 - c)
+    return float((rho * s + p[0] * cos_t) ** 2 - p[0] ** 2 - (radius**2 - r**2) * s**2)
+
+
+def contact_forms_max_residual() -> float:
+    """Largest |residual| of the Fig. II-1, C-1 and C-3 forms on C-26 points of the simulation."""
+    p = simulation()
+    x = true_poses()
+    c = p["clearance_ratio"]
+    return float(max(
+        np.abs(B.contact_residual_2d(x, c)).max(),
+        np.abs(B.contact_residual_c1(*x.T, 1.0, 1.0 - c)).max(),
+        np.abs(B.contact_residual_fig_ii1(*x.T, 1.0, 1.0 - c)).max(),
+    ))
+
+
+# --------------------------------------------------------------------------- #
+# long sweep
+# --------------------------------------------------------------------------- #
+
+
+def sweep(runs: int = 200) -> None:  # pragma: no cover - manual command
+    """Efficiency of the estimators against N and noise (printed table; not part of reproduce)."""
+    for n in (25, 50, 100, 200):
+        for noise in simulation()["noise_levels"]:
+            bound = surface_bound(noise, n)
+            cells = [monte_carlo(noise, est, n, runs)["rms"] / bound for est in ("recursive", "smooth-ml", "smooth-thesis")]
+            print(f"N={n:4d} √r={noise:<6g} " + "  ".join(f"{name}: {np.round(v, 2)}" for name, v in
+                                                      zip(("recursive", "smooth-ml", "smooth-thesis"), cells)))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sweep", action="store_true", help="efficiency vs N and noise, many runs")
+    parser.add_argument("--runs", type=int, default=200)
+    args = parser.parse_args()
+    if args.sweep:
+        sweep(args.runs)

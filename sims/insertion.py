@@ -1,0 +1,909 @@
+"""Peg-in-hole insertion through Pham's compliant wrist, simulated in Drake (Pham 1979, §6.4).
+
+The experiment of Plates 6.1–6.2: a robot flange (the Unimate 2000B, or the drill-press
+quill) carries the compliant device of Fig. 6.5 (:mod:`sims.wrist`); a cylindrical peg is
+welded to the platform with its tip a distance ``compliance_offset_m`` below the
+platform centroid O (the compliance centre, §6.3); the flange moves down the nominal
+hole axis at a constant speed with a pose error drawn per trial; the hole is a rigid
+bore with a 45° chamfer. The thesis prints no success rates, forces or times — every
+outcome here is a new, simulated result (extension E12 of the inventory).
+
+Model (world frame: z up, hole axis = z axis, bore top edge at z = 0):
+
+- hole: ``n_segments`` ``Box`` pieces whose inner faces are tangent to the bore radius,
+  ``n_segments`` boxes lying behind the 45° chamfer plane and ending on the bore edge,
+  running on beyond the chamfer's outer edge (a contact out there means the peg missed
+  the chamfer). Point contact sees a ``Mesh`` as its convex hull, hence the convex pieces;
+- peg: a ``Cylinder`` welded to the platform; the platform hangs from the flange on
+  six ``LinearSpringDamper`` rams (or is welded to it: the rigid baseline);
+- flange: on a ``PrismaticJoint`` along z, driven by an implicit PD actuator that
+  tracks a constant-speed reference;
+- contact: point contact, ``lagged`` approximation (``sap``/``similar`` chatter on
+  sliding contacts at this clearance; see the README).
+
+A trial's outcome is ``inserted`` (tip reaches ``target_depth``), ``missed`` (the peg
+lands outside the chamfer), ``wedged`` (stuck in two-point contact
+at a depth ``l < μ D``, Whitney's wedging geometry) or ``jammed`` (stuck otherwise:
+the contact force reaches ``force_limit`` or the stroke ends). Every run records its
+maximum penetration; a run whose penetration exceeds ``penetration_fraction`` of
+the radial clearance is flagged ``valid = False`` and is not counted.
+
+Run the reduced sweep with ``python -m sims.insertion`` and the full one with
+``python -m sims.insertion --sweep`` (writes ``data/pham1979/insertion_sweep.csv``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+from concurrent.futures import Executor, ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field, replace
+from functools import lru_cache
+
+import numpy as np
+
+from forceasm import data as fdata
+from forceasm.validation import as_array, nonnegative, positive
+from sims.wrist import WristDesign, add_wrist, stiffness_matrix_si
+
+DATA_FILE = "pham1979/insertion.toml"
+OUTCOMES = ("inserted", "jammed", "wedged", "missed")
+#: Device frame (i, j, k) of Fig. 6.5 in the flange/platform body frames: k points from
+#: the base (robot side) to the platform, i.e. down, so it is a half-turn about i.
+DEVICE_IN_BODY = np.diag([1.0, -1.0, -1.0])
+
+
+# --------------------------------------------------------------------------- #
+# configuration
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True)
+class SimSettings:
+    """Numerical and contact settings shared by every trial (values in ``data/pham1979/insertion.toml``)."""
+
+    time_step_s: float
+    contact_stiffness_N_per_m: float
+    hunt_crossley_dissipation_s_per_m: float
+    stiction_tolerance_m_per_s: float
+    approach_speed_m_per_s: float
+    start_gap_m: float
+    n_segments: int
+    wall_thickness_m: float
+    chamfer_width_m: float
+    force_limit_N: float
+    force_filter_time_s: float
+    target_depth_fraction: float
+    min_target_depth_m: float
+    overtravel_m: float
+    penetration_fraction: float
+    peg_density_kg_per_m3: float
+    platform_mass_kg: float
+    flange_mass_kg: float
+    flange_pd_gains: tuple[float, float]
+    trace_period_s: float
+
+    def __post_init__(self):
+        for name in ("time_step_s", "contact_stiffness_N_per_m", "approach_speed_m_per_s",
+                     "chamfer_width_m", "wall_thickness_m", "force_limit_N", "penetration_fraction",
+                     "peg_density_kg_per_m3", "platform_mass_kg", "flange_mass_kg", "trace_period_s",
+                     "force_filter_time_s",
+                     "target_depth_fraction", "min_target_depth_m", "stiction_tolerance_m_per_s"):
+            positive(getattr(self, name), name)
+        for name in ("hunt_crossley_dissipation_s_per_m", "start_gap_m", "overtravel_m"):
+            nonnegative(getattr(self, name), name)
+        if int(self.n_segments) != self.n_segments or self.n_segments < 8:
+            raise ValueError(f"n_segments must be an integer ≥ 8, got {self.n_segments!r}")
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One insertion: peg, hole, pose error, friction and wrist (SI units, radians).
+
+    ``lateral_error_m`` is the (x, y) offset of the peg tip from the hole axis and
+    ``tilt_rad`` the angle of the peg axis from the hole axis (tilted towards the
+    azimuth ``tilt_azimuth_rad``), both at the wrist's rest pose — the robot's
+    positioning error as seen at the peg. ``compliance_offset_m`` is the distance L from
+    the compliance centre O down to the peg tip (§6.4: L = D/2 for a 45° chamfer).
+    ``wrist = None`` welds the platform to the flange (the rigid baseline).
+    """
+
+    peg_diameter_m: float
+    peg_length_m: float
+    diametral_clearance_m: float
+    lateral_error_m: tuple[float, float]
+    tilt_rad: float
+    tilt_azimuth_rad: float
+    friction: float
+    compliance_offset_m: float
+    wrist: WristDesign | None
+    label: str = ""
+
+    def __post_init__(self):
+        positive(self.peg_diameter_m, "peg_diameter_m")
+        positive(self.peg_length_m, "peg_length_m")
+        positive(self.diametral_clearance_m, "diametral_clearance_m")
+        as_array(self.lateral_error_m, "lateral_error_m", (2,))
+        nonnegative(self.tilt_rad, "tilt_rad")
+        if self.tilt_rad >= math.radians(30):
+            raise ValueError(f"tilt_rad must be below 30°, got {math.degrees(self.tilt_rad):.1f}°")
+        as_array(self.tilt_azimuth_rad, "tilt_azimuth_rad")
+        nonnegative(self.friction, "friction")
+        nonnegative(self.compliance_offset_m, "compliance_offset_m")
+        if self.compliance_offset_m > self.peg_length_m:
+            raise ValueError(
+                f"compliance_offset_m ({self.compliance_offset_m} m) must not exceed peg_length_m "
+                f"({self.peg_length_m} m): the compliance centre O lies on the peg")
+
+    @property
+    def hole_radius_m(self) -> float:
+        return 0.5 * (self.peg_diameter_m + self.diametral_clearance_m)
+
+
+@dataclass
+class TrialResult:
+    """Outcome of one :class:`Trial` (SI units)."""
+
+    trial: Trial
+    outcome: str
+    valid: bool
+    depth_m: float
+    target_depth_m: float
+    peak_force_N: float
+    peak_impact_force_N: float
+    insertion_time_s: float
+    max_penetration_m: float
+    max_penetration_bore_m: float
+    max_penetration_chamfer_m: float
+    final_tilt_rad: float
+    wall_seconds: float
+    trace: dict = field(default_factory=dict, repr=False)
+
+    def row(self) -> dict:
+        """A flat dict (trial parameters + outcome) for a results table."""
+        t = self.trial
+        row = {k: v for k, v in asdict(t).items() if k not in ("wrist", "lateral_error_m")}
+        row["lateral_error_x_m"], row["lateral_error_y_m"] = t.lateral_error_m
+        row["wrist"] = "rigid" if t.wrist is None else "compliant"
+        if t.wrist is not None:
+            row.update(wrist_b_m=t.wrist.b_m, wrist_h_m=t.wrist.h_m,
+                       wrist_k_N_per_m=t.wrist.ram_stiffness_N_per_m)
+        row.update({k: getattr(self, k) for k in (
+            "outcome", "valid", "depth_m", "target_depth_m", "peak_force_N", "peak_impact_force_N", "insertion_time_s",
+            "max_penetration_m", "max_penetration_bore_m", "max_penetration_chamfer_m",
+            "final_tilt_rad", "wall_seconds")})
+        return row
+
+
+def settings_from_data() -> SimSettings:
+    """The :class:`SimSettings` recorded in ``data/pham1979/insertion.toml``."""
+    d = fdata.load(DATA_FILE)
+    return SimSettings(
+        time_step_s=d["time_step"], contact_stiffness_N_per_m=d["contact_stiffness"],
+        hunt_crossley_dissipation_s_per_m=d["hunt_crossley_dissipation"],
+        stiction_tolerance_m_per_s=d["stiction_tolerance"],
+        approach_speed_m_per_s=d["approach_speed"], start_gap_m=d["start_gap"],
+        n_segments=int(d["hole_segments"]), wall_thickness_m=d["hole_wall_thickness"],
+        chamfer_width_m=d["chamfer_width"], force_limit_N=d["force_limit"],
+        force_filter_time_s=d["force_filter_time"],
+        target_depth_fraction=d["target_depth_fraction"], min_target_depth_m=d["min_target_depth"],
+        overtravel_m=d["overtravel"], penetration_fraction=d["penetration_fraction"],
+        peg_density_kg_per_m3=d["peg_density"], platform_mass_kg=d["platform_mass"],
+        flange_mass_kg=d["flange_mass"], flange_pd_gains=tuple(d["flange_pd_gains"]),
+        trace_period_s=d["trace_period"])
+
+
+def wrist_from_data() -> WristDesign:
+    """The device dimensions and ram rates chosen in ``data/pham1979/insertion.toml``."""
+    d = fdata.load(DATA_FILE)
+    return WristDesign(b_m=d["wrist_b"], h_m=d["wrist_h"], ram_stiffness_N_per_m=d["ram_stiffness"],
+                       ram_damping_N_s_per_m=d["ram_damping"])
+
+
+def target_depth_m(trial: Trial, settings: SimSettings) -> float:
+    """Depth at which a trial counts as inserted: ``max(fraction·D, minimum)``.
+
+    With the default fraction 0.25, a peg this deep is past ``l = μD`` for every
+    μ ≤ 0.25, where two-point contact can no longer wedge (Whitney's condition).
+    """
+    return max(settings.target_depth_fraction * trial.peg_diameter_m, settings.min_target_depth_m)
+
+
+# --------------------------------------------------------------------------- #
+# the Drake model
+# --------------------------------------------------------------------------- #
+
+
+def plant_config(settings: SimSettings):
+    """``MultibodyPlantConfig`` with every field set (point contact, ``lagged``)."""
+    from pydrake.multibody.plant import MultibodyPlantConfig
+
+    return MultibodyPlantConfig(
+        time_step=settings.time_step_s,
+        contact_model="point",
+        discrete_contact_approximation="lagged",
+        sap_near_rigid_threshold=0.0,
+        penetration_allowance=1e-4,  # unused: stiffness is set per geometry below
+        stiction_tolerance=settings.stiction_tolerance_m_per_s,
+        contact_surface_representation="polygon",
+        adjacent_bodies_collision_filters=True,
+        use_sampled_output_ports=True,
+    )
+
+
+def _contact_properties(settings: SimSettings, friction: float):
+    from pydrake.geometry import AddContactMaterial, ProximityProperties
+    from pydrake.multibody.plant import CoulombFriction
+
+    props = ProximityProperties()
+    # Point stiffnesses of the two geometries combine in series: 2k on each gives k.
+    AddContactMaterial(dissipation=settings.hunt_crossley_dissipation_s_per_m,
+                       point_stiffness=2.0 * settings.contact_stiffness_N_per_m,
+                       friction=CoulombFriction(friction, friction), properties=props)
+    return props
+
+
+def hole_pieces(hole_radius_m: float, chamfer_width_m: float, n_segments: int,
+                wall_thickness_m: float, bore_depth_m: float) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
+    """Convex pieces of a chamfered bore: ``(kind, size, R_WB, p_WB)`` for each ``Box``.
+
+    ``kind`` is ``"bore"`` or ``"chamfer"``. Bore boxes have their inner face tangent
+    to the bore radius, so a round peg meets the clearance exactly at the face centres
+    and ``1/cos(π/n)`` times it between them (+2 % for n = 16). Chamfer boxes lie
+    behind the 45° plane through the bore edge, start on that edge and run
+    ``2 × chamfer_width`` up the slant, so a tip that lands beyond the chamfer
+    (contact higher than ``chamfer_width``) still meets a face and is classed ``missed``. Boxes may overlap their neighbours behind the faces.
+    """
+    r, w, t = hole_radius_m, chamfer_width_m, wall_thickness_m
+    positive(r, "hole_radius_m")
+    positive(w, "chamfer_width_m")
+    half = math.pi / n_segments
+    z = np.array([0.0, 0.0, 1.0])
+    pieces = []
+    for i in range(n_segments):
+        phi = 2 * math.pi * i / n_segments
+        u = np.array([math.cos(phi), math.sin(phi), 0.0])
+        v = np.array([-math.sin(phi), math.cos(phi), 0.0])
+        width = 2 * (r + t) * math.tan(half) * 1.02
+        pieces.append(("bore", np.array([t, width, bore_depth_m]), np.column_stack([u, v, z]),
+                       (r + t / 2) * u - 0.5 * bore_depth_m * z))
+        # Chamfer plane through (r, 0) and (r + w, w) in the (u, z) half-plane; its
+        # normal points into the free space (towards the axis and up).
+        slant = (u + z) / math.sqrt(2.0)
+        normal = (z - u) / math.sqrt(2.0)
+        length = 2 * w * math.sqrt(2.0)
+        width_c = 2 * (r + 2 * w + t) * math.tan(half) * 1.02
+        centre = r * u + 0.5 * length * slant - 0.5 * t * normal
+        pieces.append(("chamfer", np.array([length, width_c, t]), np.column_stack([slant, v, normal]), centre))
+    return pieces
+
+
+def _tilt_rotation(tilt_rad: float, azimuth_rad: float) -> np.ndarray:
+    """Rotation that tilts the z axis by ``tilt_rad`` towards the azimuth ``azimuth_rad``."""
+    from forceasm.conventions import axis_angle_to_matrix
+
+    axis = np.array([-math.sin(azimuth_rad), math.cos(azimuth_rad), 0.0])
+    return axis_angle_to_matrix(axis, tilt_rad)
+
+
+@dataclass
+class _Model:
+    diagram: object
+    plant: object
+    peg: object
+    platform: object
+    flange: object
+    slide: object
+    geometry_kind: dict
+    X_W_rest_platform: object
+    z_flange0: float
+    trajectory_end_s: float
+
+
+def build_model(trial: Trial, settings: SimSettings) -> _Model:
+    """Assemble the Drake diagram of one trial (hole, flange, wrist, peg, reference)."""
+    from pydrake.geometry import Box, Cylinder
+    from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.multibody.plant import AddMultibodyPlant
+    from pydrake.multibody.tree import (FixedOffsetFrame, PdControllerGains, PrismaticJoint,
+                                        SpatialInertia, default_model_instance)
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import TrajectorySource
+    from pydrake.trajectories import PiecewisePolynomial
+
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(plant_config(settings), builder)
+    props = _contact_properties(settings, trial.friction)
+
+    depth = target_depth_m(trial, settings) + 2 * settings.min_target_depth_m
+    geometry_kind = {}
+    for i, (kind, size, R, p) in enumerate(hole_pieces(
+            trial.hole_radius_m, settings.chamfer_width_m, settings.n_segments,
+            settings.wall_thickness_m, depth)):
+        gid = plant.RegisterCollisionGeometry(
+            plant.world_body(), RigidTransform(RotationMatrix(R), p), Box(*size), f"{kind}_{i}", props)
+        geometry_kind[gid] = (kind, math.atan2(p[1], p[0]))
+
+    radius, length = 0.5 * trial.peg_diameter_m, trial.peg_length_m
+    peg_mass = settings.peg_density_kg_per_m3 * math.pi * radius**2 * length
+    peg = plant.AddRigidBody("peg", SpatialInertia.SolidCylinderWithMass(peg_mass, radius, length, [0, 0, 1]))
+    plant.RegisterCollisionGeometry(peg, RigidTransform(), Cylinder(radius, length), "peg", props)
+    platform = plant.AddRigidBody("platform", SpatialInertia.SolidCylinderWithMass(
+        settings.platform_mass_kg, 0.01, 0.005, [0, 0, 1]))
+    flange = plant.AddRigidBody("flange", SpatialInertia.SolidBoxWithMass(settings.flange_mass_kg, 0.05, 0.05, 0.05))
+    # Peg frame at the cylinder centre; its tip is L below O along the peg axis.
+    X_PlatformPeg = RigidTransform([0.0, 0.0, -(trial.compliance_offset_m - 0.5 * length)])
+    plant.WeldFrames(platform.body_frame(), peg.body_frame(), X_PlatformPeg)
+
+    # Rest pose of the platform (device frame at O): tip at the lateral error, axis tilted.
+    R_rest = _tilt_rotation(trial.tilt_rad, trial.tilt_azimuth_rad)
+    tip_rest = np.array([*trial.lateral_error_m, settings.chamfer_width_m + settings.start_gap_m])
+    p_O = tip_rest + R_rest @ np.array([0.0, 0.0, trial.compliance_offset_m])
+    # Flange and platform body frames coincide at rest, origin at O, z up the peg axis.
+    X_W_rest = RigidTransform(RotationMatrix(R_rest), p_O)
+    slide_parent = plant.AddFrame(FixedOffsetFrame(
+        "robot_path", plant.world_frame(), RigidTransform([p_O[0], p_O[1], 0.0])))
+    flange_child = plant.AddFrame(FixedOffsetFrame(
+        "flange_slide", flange.body_frame(), RigidTransform(RotationMatrix(R_rest)).inverse()))
+    slide = plant.AddJoint(PrismaticJoint("robot_z", slide_parent, flange_child, [0.0, 0.0, 1.0]))
+    actuator = plant.AddJointActuator("robot_z_drive", slide)
+    actuator.set_controller_gains(PdControllerGains(p=settings.flange_pd_gains[0], d=settings.flange_pd_gains[1]))
+
+    if trial.wrist is None:
+        plant.WeldFrames(flange.body_frame(), platform.body_frame(), RigidTransform())
+    else:
+        add_wrist(plant, flange, platform, trial.wrist, R_body_device=DEVICE_IN_BODY)
+    plant.Finalize()
+
+    travel = settings.chamfer_width_m + settings.start_gap_m + target_depth_m(trial, settings) + settings.overtravel_m
+    t_end = travel / settings.approach_speed_m_per_s
+    z0 = p_O[2]
+    reference = PiecewisePolynomial.FirstOrderHold(
+        [0.0, t_end], np.array([[z0, z0 - travel], [-settings.approach_speed_m_per_s] * 2]))
+    source = builder.AddSystem(TrajectorySource(reference))
+    builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(default_model_instance()))
+    diagram = builder.Build()
+    return _Model(diagram, plant, peg, platform, flange, slide, geometry_kind, X_W_rest, z0, t_end)
+
+
+
+
+# --------------------------------------------------------------------------- #
+# one trial
+# --------------------------------------------------------------------------- #
+
+
+def _static_sag(trial: Trial, settings: SimSettings, model: _Model) -> np.ndarray:
+    """Small displacement ``[δp; δθ]`` of the platform about O (body frame) under gravity, ``K⁻¹ w``.
+
+    Starting the trial from the static equilibrium keeps the approach free of a
+    gravity-release transient (the wrist's axial stiffness is only a few N/mm).
+    """
+    plant = model.plant
+    g = plant.gravity_field().gravity_vector()
+    R_rest = model.X_W_rest_platform.rotation().matrix()
+    radius, length = 0.5 * trial.peg_diameter_m, trial.peg_length_m
+    peg_mass = settings.peg_density_kg_per_m3 * math.pi * radius**2 * length
+    # Centres of mass about O in the body frame: the platform at O, the peg on its axis.
+    peg_centre = np.array([0.0, 0.0, 0.5 * length - trial.compliance_offset_m])
+    force_body = R_rest.T @ ((peg_mass + settings.platform_mass_kg) * g)
+    torque_body = np.cross(peg_centre, R_rest.T @ (peg_mass * g))
+    K_device = stiffness_matrix_si(trial.wrist)
+    flip = np.kron(np.eye(2), DEVICE_IN_BODY)
+    K_body = flip @ K_device @ flip.T
+    return np.linalg.solve(K_body, np.concatenate([force_body, torque_body]))
+
+
+def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: bool = False) -> TrialResult:
+    """Simulate one insertion and classify it (see the module docstring for the outcomes)."""
+    from pydrake.systems.framework import EventStatus
+
+    settings = settings_from_data() if settings is None else settings
+    started = time.perf_counter()
+    model, simulator, ctx = _initialised_simulator(trial, settings)
+    plant, peg = model.plant, model.peg
+
+    depth_goal = target_depth_m(trial, settings)
+    radial_clearance = 0.5 * trial.diametral_clearance_m
+    tip_in_peg = np.array([0.0, 0.0, -0.5 * trial.peg_length_m])
+    contact_port = plant.get_contact_results_output_port()
+    peg_index = peg.index()
+    blend = min(1.0, settings.time_step_s / settings.force_filter_time_s)
+    state = dict(outcome=None, first_contact=None, reached=None, peak=0.0, impact=0.0, filtered=0.0, depth=-np.inf,
+                 pen_bore=0.0, pen_chamfer=0.0, last_trace=-np.inf, stuck_pair=False)
+    trace = {k: [] for k in ("t_s", "depth_m", "axial_force_N", "lateral_force_N",
+                             "tip_lateral_m", "tilt_rad", "flange_travel_m")}
+
+    def monitor(root_context):
+        t = root_context.get_time()
+        results = contact_port.Eval(ctx)
+        force = np.zeros(3)
+        bore_contacts = []
+        missed = False
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            pair = info.point_pair()
+            kind, azimuth = model.geometry_kind.get(pair.id_A) or model.geometry_kind[pair.id_B]
+            sign = 1.0 if info.bodyB_index() == peg_index else -1.0
+            force += sign * info.contact_force()
+            state["pen_" + kind] = max(state["pen_" + kind], pair.depth)
+            point = info.contact_point()
+            if kind == "bore":
+                bore_contacts.append((azimuth, point[2]))
+            elif point[2] > settings.chamfer_width_m:  # on the slant beyond the chamfer's top edge
+                missed = True
+        if results.num_point_pair_contacts() and state["first_contact"] is None:
+            state["first_contact"] = t
+        X_WP = plant.EvalBodyPoseInWorld(ctx, peg)
+        tip = X_WP.multiply(tip_in_peg)
+        axis = X_WP.rotation().matrix()[:, 2]
+        depth = -tip[2]
+        state["depth"] = max(state["depth"], depth)
+        # Impacts last a step or two; the stuck test and the peak force use the
+        # axial force low-passed over force_filter_time_s.
+        state["filtered"] += blend * (force[2] - state["filtered"])
+        state["peak"] = max(state["peak"], state["filtered"])
+        state["impact"] = max(state["impact"], force[2])
+        if keep_trace and t - state["last_trace"] >= settings.trace_period_s - 1e-12:
+            state["last_trace"] = t
+            trace["t_s"].append(t)
+            trace["depth_m"].append(depth)
+            trace["axial_force_N"].append(force[2])
+            trace["lateral_force_N"].append(float(np.hypot(force[0], force[1])))
+            trace["tip_lateral_m"].append(float(np.hypot(tip[0], tip[1])))
+            trace["tilt_rad"].append(float(np.arccos(np.clip(axis[2], -1.0, 1.0))))
+            trace["flange_travel_m"].append(settings.approach_speed_m_per_s * t)
+        if missed:
+            state["outcome"] = "missed"
+        elif depth >= depth_goal:
+            state["outcome"], state["reached"] = "inserted", t
+        elif state["filtered"] >= settings.force_limit_N or t >= model.trajectory_end_s:
+            state["outcome"] = "wedged" if _is_wedge(bore_contacts, trial) else "jammed"
+        else:
+            return EventStatus.DidNothing()
+        state["tilt"] = float(np.arccos(np.clip(axis[2], -1.0, 1.0)))
+        return EventStatus.ReachedTermination(None, state["outcome"])
+
+    simulator.set_monitor(monitor)
+    simulator.Initialize()
+    simulator.AdvanceTo(model.trajectory_end_s + 10 * settings.time_step_s)
+    if state["outcome"] is None:  # the stroke ended between monitor calls
+        state["outcome"], state["tilt"] = "jammed", float("nan")
+    pen_counted = max(state["pen_bore"], state["pen_chamfer"])
+    insertion_time = (state["reached"] - state["first_contact"]) if state["reached"] is not None else float("nan")
+    return TrialResult(
+        trial=trial, outcome=state["outcome"],
+        valid=pen_counted <= settings.penetration_fraction * radial_clearance,
+        depth_m=float(state["depth"]), target_depth_m=depth_goal, peak_force_N=float(state["peak"]),
+        peak_impact_force_N=float(state["impact"]),
+        insertion_time_s=float(insertion_time), max_penetration_m=float(pen_counted),
+        max_penetration_bore_m=float(state["pen_bore"]), max_penetration_chamfer_m=float(state["pen_chamfer"]),
+        final_tilt_rad=state["tilt"], wall_seconds=time.perf_counter() - started,
+        trace={k: np.asarray(v) for k, v in trace.items()} if keep_trace else {})
+
+
+def _spatial_velocity_down(settings: SimSettings):
+    from pydrake.multibody.math import SpatialVelocity
+
+    return SpatialVelocity(np.zeros(3), np.array([0.0, 0.0, -settings.approach_speed_m_per_s]))
+
+
+def _is_wedge(bore_contacts: list[tuple[float, float]], trial: Trial) -> bool:
+    """Two-point contact on opposite walls with axial spacing ``l < μ D`` (Whitney's wedging geometry)."""
+    for i, (az_i, z_i) in enumerate(bore_contacts):
+        for az_j, z_j in bore_contacts[i + 1:]:
+            if math.cos(az_i - az_j) < 0 and abs(z_i - z_j) < trial.friction * trial.peg_diameter_m:
+                return True
+    return False
+
+
+def _initialised_simulator(trial: Trial, settings: SimSettings):
+    """The model of ``trial`` in a ``Simulator`` at its initial state (flange moving, wrist at equilibrium)."""
+    from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.systems.analysis import Simulator
+
+    from forceasm.conventions import rotvec_to_matrix
+
+    model = build_model(trial, settings)
+    plant = model.plant
+    simulator = Simulator(model.diagram)
+    ctx = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    model.slide.set_translation(ctx, model.z_flange0)
+    model.slide.set_translation_rate(ctx, -settings.approach_speed_m_per_s)
+    if trial.wrist is not None:
+        sag = _static_sag(trial, settings, model)
+        X_rest = model.X_W_rest_platform
+        R = X_rest.rotation().matrix() @ rotvec_to_matrix(sag[3:])
+        p = X_rest.translation() + X_rest.rotation().matrix() @ sag[:3]
+        plant.SetFreeBodyPose(ctx, model.platform, RigidTransform(RotationMatrix(R), p))
+        plant.SetFreeBodySpatialVelocity(ctx, model.platform, _spatial_velocity_down(settings))
+    return model, simulator, ctx
+
+
+def first_chamfer_contact(trial: Trial, settings: SimSettings | None = None, *,
+                          lateral_fraction: float = 0.5) -> dict:
+    """Contact point, force on the peg and tip position while the peg slides down the chamfer.
+
+    Runs ``trial`` until the tip's lateral offset has fallen to ``lateral_fraction``
+    of its initial value (mid-chamfer for 0.5) with exactly one chamfer contact, and
+    returns ``{"point", "force", "tip", "t_s"}`` (world frame, SI). Used to locate the
+    line of action of the chamfer reaction (§6.4, Fig. 6.10d).
+    """
+    from pydrake.systems.framework import EventStatus
+
+    settings = settings_from_data() if settings is None else settings
+    if not 0 < lateral_fraction < 1:
+        raise ValueError(f"lateral_fraction must be in (0, 1), got {lateral_fraction!r}")
+    model, simulator, ctx = _initialised_simulator(trial, settings)
+    plant, peg = model.plant, model.peg
+    tip_in_peg = np.array([0.0, 0.0, -0.5 * trial.peg_length_m])
+    start = math.hypot(*trial.lateral_error_m)
+    found = {}
+
+    def monitor(root_context):
+        X_WP = plant.EvalBodyPoseInWorld(ctx, peg)
+        tip = X_WP.multiply(tip_in_peg)
+        if math.hypot(tip[0], tip[1]) > lateral_fraction * start:
+            return EventStatus.DidNothing()
+        results = plant.get_contact_results_output_port().Eval(ctx)
+        if results.num_point_pair_contacts() != 1:
+            return EventStatus.DidNothing()
+        info = results.point_pair_contact_info(0)
+        sign = 1.0 if info.bodyB_index() == peg.index() else -1.0
+        found.update(point=np.array(info.contact_point()), force=sign * np.array(info.contact_force()),
+                     tip=np.array(tip), t_s=root_context.get_time())
+        return EventStatus.ReachedTermination(None, "sampled")
+
+    simulator.set_monitor(monitor)
+    simulator.Initialize()
+    simulator.AdvanceTo(model.trajectory_end_s)
+    if not found:
+        raise RuntimeError(f"trial {trial.label!r} never slid half-way down the chamfer in single contact")
+    return found
+
+
+# --------------------------------------------------------------------------- #
+# sweeps
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True)
+class TrialSpace:
+    """Where the trials of one sweep cell are drawn from (SI units, degrees for tilt).
+
+    Every ``(lo, hi)`` pair is sampled uniformly; ``lo == hi`` fixes the value.
+    ``lateral_mode = "radial"`` draws the tip offset's magnitude from
+    ``lateral_error_m`` at a uniform azimuth (the drill-press "1 mm to 2 mm");
+    ``"per_axis"`` draws x and y independently from ``±lateral_error_m[1]`` (a robot's
+    "± 1.2 mm" repeatability). The tilt azimuth is uniform and independent.
+    ``compliance_ratio`` is L/D, the compliance centre's height above the tip over
+    the peg diameter; ``rigid`` welds the platform to the flange.
+    """
+
+    peg_diameter_m: tuple[float, float]
+    peg_length_m: tuple[float, float]
+    diametral_clearance_m: tuple[float, float]
+    lateral_error_m: tuple[float, float]
+    tilt_deg: tuple[float, float]
+    friction: tuple[float, float]
+    lateral_mode: str = "radial"
+    compliance_ratio: float = 0.5
+    rigid: bool = False
+
+    def __post_init__(self):
+        for name in ("peg_diameter_m", "peg_length_m", "diametral_clearance_m", "lateral_error_m",
+                     "tilt_deg", "friction"):
+            lo, hi = as_array(getattr(self, name), name, (2,))
+            if not 0 <= lo <= hi:
+                raise ValueError(f"{name} must be a range (lo, hi) with 0 ≤ lo ≤ hi, got {getattr(self, name)!r}")
+        if self.lateral_mode not in ("radial", "per_axis"):
+            raise ValueError(f"lateral_mode must be 'radial' or 'per_axis', got {self.lateral_mode!r}")
+        positive(self.compliance_ratio, "compliance_ratio")
+
+
+def sample_trials(space: TrialSpace, n: int, *, seed: int, wrist: WristDesign | None = None,
+                  label: str = "") -> list[Trial]:
+    """``n`` trials drawn from ``space`` with ``numpy.random.default_rng(seed)`` (deterministic).
+
+    ``wrist`` defaults to the device of ``data/pham1979/insertion.toml``; it is
+    ignored when ``space.rigid``. A 50 mm peg may be longer than the compliance
+    offset L = ratio·D requires; pegs shorter than L are lengthened to L.
+    """
+    if int(n) != n or n < 0:
+        raise ValueError(f"n must be a non-negative integer, got {n!r}")
+    rng = np.random.default_rng(seed)
+    wrist = None if space.rigid else (wrist_from_data() if wrist is None else wrist)
+
+    def draw(bounds):
+        lo, hi = bounds
+        return float(lo if lo == hi else rng.uniform(lo, hi))
+
+    trials = []
+    for i in range(int(n)):
+        diameter = draw(space.peg_diameter_m)
+        length = draw(space.peg_length_m)
+        clearance = draw(space.diametral_clearance_m)
+        if space.lateral_mode == "radial":
+            radius, azimuth = draw(space.lateral_error_m), rng.uniform(0.0, 2 * math.pi)
+            lateral = (radius * math.cos(azimuth), radius * math.sin(azimuth))
+        else:
+            bound = space.lateral_error_m[1]
+            lateral = (float(rng.uniform(-bound, bound)), float(rng.uniform(-bound, bound)))
+        tilt = math.radians(draw(space.tilt_deg))
+        tilt_azimuth = float(rng.uniform(0.0, 2 * math.pi))
+        friction = draw(space.friction)
+        offset = space.compliance_ratio * diameter
+        trials.append(Trial(diameter, max(length, offset), clearance, lateral, tilt, tilt_azimuth,
+                            friction, offset, wrist, label=f"{label}#{i}"))
+    return trials
+
+
+def _run_one(args) -> TrialResult:
+    trial, settings, keep_trace = args
+    return run_trial(trial, settings, keep_trace=keep_trace)
+
+
+def default_executor(max_workers: int | None = None) -> Executor:
+    """A local process pool sized to the machine (``os.cpu_count()``), with ``spawn`` workers.
+
+    Any ``concurrent.futures.Executor`` works in its place, e.g. a Dask cluster's
+    ``distributed.Client(...).get_executor()`` (see the paper README).
+    """
+    import multiprocessing
+
+    return ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1,
+                               mp_context=multiprocessing.get_context("spawn"))
+
+
+def run_trials(trials: list[Trial], settings: SimSettings | None = None, *,
+               executor: Executor | None = None, keep_trace: bool = False) -> list[TrialResult]:
+    """Run ``trials`` through ``executor.map`` and return their results in order.
+
+    ``executor`` is any ``concurrent.futures.Executor`` (a trial and its result are
+    plain picklable dataclasses; the Drake model is built inside the worker). By
+    default a local process pool (:func:`default_executor`) is created and shut down.
+    """
+    settings = settings_from_data() if settings is None else settings
+    jobs = [(trial, settings, keep_trace) for trial in trials]
+    if not jobs:
+        return []
+    if executor is not None:
+        return list(executor.map(_run_one, jobs))
+    with default_executor(min(len(jobs), os.cpu_count() or 1)) as pool:
+        return list(pool.map(_run_one, jobs))
+
+
+def success_rate(results: list[TrialResult], confidence: float = 0.95) -> dict:
+    """Success rate over the *valid* runs with its Wilson score interval.
+
+    Returns ``{"n": valid runs, "inserted": count, "rate", "low", "high", "invalid": count}``;
+    the rate and bounds are NaN when no run is valid.
+    """
+    from scipy.stats import binomtest
+
+    valid = [r for r in results if r.valid]
+    inserted = sum(r.outcome == "inserted" for r in valid)
+    out = {"n": len(valid), "inserted": inserted, "invalid": len(results) - len(valid)}
+    if not valid:
+        return out | {"rate": math.nan, "low": math.nan, "high": math.nan}
+    ci = binomtest(inserted, len(valid)).proportion_ci(confidence_level=confidence, method="wilson")
+    return out | {"rate": inserted / len(valid), "low": float(ci.low), "high": float(ci.high)}
+
+
+def results_frame(results: list[TrialResult]):
+    """One row per trial (parameters and outcome) as a ``pandas.DataFrame``."""
+    import pandas as pd
+
+    return pd.DataFrame([r.row() for r in results])
+
+
+def wrist_for_stiffness(lateral_N_per_m: float, tilt_N_m_per_rad: float, b_m: float,
+                        ram_damping_ratio_s: float) -> WristDesign:
+    """The Fig. 6.5 device with a given lateral and tilt stiffness about O (Eq. 6.3 inverted).
+
+    Eq. 6.3 gives ``S_xx = 3b²k/ℓ0²`` and ``S_θxθx = b²h²k/ℓ0²``, so their ratio ``h²/3``
+    fixes ``h = sqrt(3 S_θx/S_xx)`` and then ``k = S_xx ℓ0²/(3b²)``; ``b`` stays free (it
+    sets the axial and twist stiffness). Ram damping is ``ram_damping_ratio_s · k``.
+
+    >>> w = wrist_for_stiffness(7500.0, 64.0, 0.04, 4e-3)
+    >>> round(w.h_m, 6), round(w.ram_stiffness_N_per_m, 1)
+    (0.16, 42500.0)
+    """
+    lateral = positive(lateral_N_per_m, "lateral_N_per_m")
+    tilt = positive(tilt_N_m_per_rad, "tilt_N_m_per_rad")
+    b = positive(b_m, "b_m")
+    h = math.sqrt(3 * tilt / lateral)
+    k = lateral * (b * b + h * h) / (3 * b * b)
+    return WristDesign(b, h, k, nonnegative(ram_damping_ratio_s, "ram_damping_ratio_s") * k)
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One cell of a sweep: a trial space, its trial counts (reduced, full) and a wrist."""
+
+    name: str
+    space: TrialSpace
+    n_reduced: int
+    n_full: int
+    wrist: WristDesign | None = None
+    group: str = ""
+    keys: tuple = ()
+
+
+def _seed(name: str) -> int:
+    import zlib
+
+    return zlib.crc32(name.encode())
+
+
+def sweep_cells() -> list[Cell]:
+    """The cells of the §6.4 reproduction (Plates 6.1–6.2) and the design-rule maps.
+
+    - ``headline``: the Plate 6.1 peg (50.00 mm into 50.02 mm) carried by a robot with
+      uniform ±1.0 or ±1.2 mm error per axis (the two figures the thesis gives), first
+      with positional error only, then adding the drill-press tilts of 1.5°–2.5°;
+    - ``drill_press``: every range of the drill-press trials at once;
+    - ``rigid``: the same with the platform welded to the flange (baseline);
+    - ``clearance_tilt``: clearance × initial tilt for a 20 mm peg;
+    - ``ld_mu``: compliance offset L/D × friction for a 20 mm peg;
+    - ``stiffness``: the wrist's tilt stiffness × L/D at fixed lateral stiffness.
+    """
+    d = fdata.load(DATA_FILE)
+    mu = tuple(d["friction"])
+    plate_D = d["plate_6_1_peg_diameter"]
+    plate_c = d["plate_6_1_hole_diameter"] - plate_D
+    plate = dict(peg_diameter_m=(plate_D, plate_D), peg_length_m=(0.05, 0.05),
+                 diametral_clearance_m=(plate_c, plate_c))
+    drill = dict(peg_diameter_m=tuple(d["drill_press_peg_diameters"]),
+                 peg_length_m=tuple(d["drill_press_peg_lengths"]),
+                 diametral_clearance_m=tuple(d["drill_press_clearances"]),
+                 lateral_error_m=tuple(d["drill_press_lateral_misalignments"]),
+                 tilt_deg=tuple(d["drill_press_angular_misalignments"]), friction=mu)
+    tilts = tuple(d["drill_press_angular_misalignments"])
+    cells = []
+    for rep in d["unimate_repeatability"]:
+        tag = f"{rep * 1e3:.1f}"
+        cells.append(Cell(f"unimate_{tag}mm", TrialSpace(**plate, lateral_error_m=(0.0, rep), tilt_deg=(0, 0),
+                                                          friction=mu, lateral_mode="per_axis"),
+                          3, 40, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", False))))
+        cells.append(Cell(f"unimate_{tag}mm_tilted", TrialSpace(**plate, lateral_error_m=(0.0, rep), tilt_deg=tilts,
+                                                                 friction=mu, lateral_mode="per_axis"),
+                          2, 40, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", True))))
+    cells.append(Cell("drill_press", TrialSpace(**drill), 3, 100, group="drill_press"))
+    cells.append(Cell("unimate_1.2mm_rigid", TrialSpace(**plate, lateral_error_m=(0.0, 1.2e-3), tilt_deg=(0, 0),
+                                                         friction=mu, lateral_mode="per_axis", rigid=True),
+                      2, 20, group="rigid", keys=(("case", "Unimate ±1.2 mm, no tilt"),)))
+    cells.append(Cell("drill_press_rigid", TrialSpace(**drill, rigid=True), 2, 20, group="rigid",
+                      keys=(("case", "drill-press ranges"),)))
+    small = dict(peg_diameter_m=(0.02, 0.02), peg_length_m=(0.04, 0.04))
+    for clearance in (12e-6, 18e-6, 24e-6):
+        for tilt in (0.0, 0.25, 0.5, 1.0, 1.5, 2.5):
+            reduced = 1 if clearance != 18e-6 and tilt in (0.0, 0.5, 1.5, 2.5) else 0
+            cells.append(Cell(f"clearance_tilt_{clearance * 1e6:.0f}um_{tilt}deg", TrialSpace(
+                **small, diametral_clearance_m=(clearance, clearance), lateral_error_m=(1.5e-3, 1.5e-3),
+                tilt_deg=(tilt, tilt), friction=(0.1, 0.1)), reduced, 10, group="clearance_tilt",
+                keys=(("clearance_um", clearance * 1e6), ("tilt_deg", tilt))))
+    for ratio in (0.25, 0.5, 0.75, 1.0, 1.5):
+        for friction in (0.05, 0.1, 0.2):
+            reduced = 1 if ratio in (0.25, 0.5, 1.0) and friction in (0.05, 0.2) else 0
+            cells.append(Cell(f"ld_mu_{ratio}_{friction}", TrialSpace(
+                **small, diametral_clearance_m=(20e-6, 20e-6), lateral_error_m=(1e-3, 2e-3), tilt_deg=(0, 0),
+                friction=(friction, friction), compliance_ratio=ratio), reduced, 10, group="ld_mu",
+                keys=(("ld", ratio), ("mu", friction))))
+    lateral = d["design_lateral_stiffness"]
+    for tilt_stiffness in (4.0, 16.0, 64.0, 256.0):
+        design = wrist_for_stiffness(lateral, tilt_stiffness, d["wrist_b"], d["ram_damping"] / d["ram_stiffness"])
+        for ratio in (0.25, 0.5, 1.0):
+            reduced = 1 if tilt_stiffness in (4.0, 64.0) else 0
+            cells.append(Cell(f"stiffness_{tilt_stiffness:g}_{ratio}", TrialSpace(
+                **small, diametral_clearance_m=(20e-6, 20e-6), lateral_error_m=(1e-3, 2e-3), tilt_deg=(0.5, 0.5),
+                friction=(0.1, 0.1), compliance_ratio=ratio), reduced, 10, wrist=design, group="stiffness",
+                keys=(("tilt_stiffness_N_m_per_rad", tilt_stiffness), ("ld", ratio))))
+    return cells
+
+
+def cell_trials(cell: Cell, *, full: bool) -> list[Trial]:
+    """The deterministic trials of ``cell`` (seeded by its name): ``n_full`` or ``n_reduced`` of them."""
+    n = cell.n_full if full else cell.n_reduced
+    return sample_trials(cell.space, n, seed=_seed(cell.name), wrist=cell.wrist, label=cell.name)
+
+
+# --------------------------------------------------------------------------- #
+# a content-keyed result cache (claims, figures and tests share the runs)
+# --------------------------------------------------------------------------- #
+
+
+@lru_cache(maxsize=1)
+def _code_fingerprint() -> str:
+    import hashlib
+
+    import pydrake
+
+    from forceasm import ROOT
+
+    digest = hashlib.sha256(getattr(pydrake, "__version__", "drake").encode())
+    for rel in ("sims/insertion.py", "sims/wrist.py", "forceasm/wrist.py", f"data/{DATA_FILE}"):
+        digest.update((ROOT / rel).read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _cache_path(trial: Trial, settings: SimSettings, keep_trace: bool):
+    import hashlib
+
+    from forceasm import ROOT
+
+    key = hashlib.sha256(repr((trial, settings, keep_trace, _code_fingerprint())).encode()).hexdigest()[:24]
+    return ROOT / "build" / "sims" / "insertion" / f"{key}.pkl"
+
+
+def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, *,
+                      executor: Executor | None = None, keep_trace: bool = False) -> list[TrialResult]:
+    """:func:`run_trials` with a result cache under ``build/sims/insertion/``.
+
+    A result is reused only if the trial, the settings and the source of the model
+    (this module, :mod:`sims.wrist`, :mod:`forceasm.wrist`, the data file, the Drake
+    version) are unchanged — the key hashes all of them — so a cached result is
+    the result the code would compute now. ``build/`` is never committed.
+    """
+    import pickle
+
+    settings = settings_from_data() if settings is None else settings
+    paths = [_cache_path(t, settings, keep_trace) for t in trials]
+    todo = [i for i, p in enumerate(paths) if not p.is_file()]
+    fresh = run_trials([trials[i] for i in todo], settings, executor=executor, keep_trace=keep_trace)
+    for i, result in zip(todo, fresh):
+        paths[i].parent.mkdir(parents=True, exist_ok=True)
+        tmp = paths[i].with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_bytes(pickle.dumps(result))
+        tmp.replace(paths[i])
+    done = dict(zip(todo, fresh))
+    return [done[i] if i in done else pickle.loads(paths[i].read_bytes()) for i in range(len(trials))]
+
+
+def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True):
+    """Run every cell of :func:`sweep_cells`; returns ``(per-trial DataFrame, per-cell DataFrame)``."""
+    import pandas as pd
+
+    cells = sweep_cells()
+    per_cell = [cell_trials(c, full=full) for c in cells]
+    flat = [t for trials in per_cell for t in trials]
+    runner = run_trials_cached if cached else run_trials
+    results = runner(flat, executor=executor)
+    rows, summary, start = [], [], 0
+    for cell, trials in zip(cells, per_cell):
+        mine = results[start:start + len(trials)]
+        start += len(trials)
+        for r in mine:
+            rows.append({"cell": cell.name, "group": cell.group, **dict(cell.keys), **r.row()})
+        if trials:
+            summary.append({"cell": cell.name, "group": cell.group, **dict(cell.keys), **success_rate(mine),
+                            **{o: sum(r.outcome == o for r in mine if r.valid) for o in OUTCOMES}})
+    return pd.DataFrame(rows), pd.DataFrame(summary)
+
+
+def main(argv=None) -> int:
+    """``python -m sims.insertion [--sweep] [--workers N]``: run the reduced (or full) sweep."""
+    parser = argparse.ArgumentParser(prog="python -m sims.insertion", description=__doc__.splitlines()[0])
+    parser.add_argument("--sweep", action="store_true", help="run the full sweep and write data/pham1979/insertion_sweep*.csv")
+    parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    args = parser.parse_args(argv)
+    from forceasm import ROOT
+
+    started = time.perf_counter()
+    with default_executor(args.workers) as pool:
+        trials, cells = sweep(full=args.sweep, executor=pool)
+    print(cells.to_string(index=False))
+    print(f"{len(trials)} trials, {time.perf_counter() - started:.0f} s wall")
+    if args.sweep:
+        out = ROOT / "data" / "pham1979"
+        header = "# made by: python -m sims.insertion --sweep (drake 1.51.1); one row per trial\n"
+        for name, frame in (("insertion_sweep_trials.csv", trials), ("insertion_sweep_cells.csv", cells)):
+            (out / name).write_text(header + frame.to_csv(index=False))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,559 @@
+"""The Unimate 5000 of Simunovic (1979, App. E) in Drake and Pinocchio, and the big-peg experiment.
+
+The arm is built in code from the product-of-exponentials model of
+:mod:`forceasm.unimate` (joints P-R-R-P-R-R-R, every link frame aligned with the
+shoulder frame at ``q = 0``); its forward kinematics and Jacobians agree with the
+SB07/DRWDE ports to round-off (``tests/test_sims_unimate.py``). Drake and Pinocchio
+work in SI units: metres here, millimetres in :mod:`forceasm.unimate`; joint
+vectors keep the listing's order, with the prismatic joints 1 and 4 in metres.
+
+The experiment re-simulation (:func:`run_experiment`) is documented there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from forceasm import data
+from forceasm import kinematics as kin
+from forceasm import unimate as um
+from forceasm.conventions import from_drake
+
+DATA_FILE = um.DATA_FILE
+MM = 1e-3
+#: link-frame origins relative to their parent at q = 0 (the URDF layout of the POE model), mm
+_JOINT_ORIGINS_MM = ((0, 0, 0), (0, 0, 0), (0, 0, 0), (0, 0, 0), (um.A3_MM, 0, 0), (0, 0, 0), None)
+_JOINT_AXES = ((0, 0, 1), (0, 0, 1), (0, -1, 0), (0, 0, 1), (0, 0, 1), (0, -1, 0), (0, 0, 1))
+JOINT_NAMES = ("lift", "waist", "shoulder", "boom", "boom_roll", "wrist_pitch", "wrist_roll")
+
+
+def _joint_origins_m(s6_mm: float) -> list[np.ndarray]:
+    origins = [np.array(o if o is not None else (0.0, -s6_mm, 0.0), dtype=float) * MM for o in _JOINT_ORIGINS_MM]
+    return origins
+
+
+def joints_to_si(q_mm_rad) -> np.ndarray:
+    """Joint vector of :mod:`forceasm.unimate` (mm for joints 1, 4) → SI (m)."""
+    q = np.array(q_mm_rad, dtype=float)
+    q[..., um.PRISMATIC] *= MM
+    return q
+
+
+def joints_from_si(q_si) -> np.ndarray:
+    """SI joint vector (m for joints 1, 4) → :mod:`forceasm.unimate` units (mm)."""
+    q = np.array(q_si, dtype=float)
+    q[..., um.PRISMATIC] /= MM
+    return q
+
+
+def _jacobian_scales_to_mm() -> tuple[np.ndarray, np.ndarray]:
+    """Column factors taking an SI Jacobian to mm units: linear rows per rad ×1000, angular rows per m ×1e-3."""
+    return np.where(um.PRISMATIC, 1.0, 1.0 / MM), np.where(um.PRISMATIC, MM, 1.0)
+
+
+# --------------------------------------------------------------------------- #
+# Pinocchio
+# --------------------------------------------------------------------------- #
+
+
+def pinocchio_model(*, s6_mm: float = um.S6_SB07_MM):
+    """The arm as a ``pinocchio.Model`` with an operational frame ``"peg"`` (the thesis' P).
+
+    Returns ``(model, peg_frame_id)``. Inertias are those of the Drake model
+    (``link_masses``, ``link_box_sizes``); kinematics only depend on the joints.
+    """
+    import pinocchio as pin
+
+    rec = data.load(DATA_FILE)
+    model = pin.Model()
+    parent = 0
+    for i, (origin, axis) in enumerate(zip(_joint_origins_m(s6_mm), _JOINT_AXES)):
+        axis = np.asarray(axis, dtype=float)
+        joint = pin.JointModelPrismaticUnaligned(axis) if um.PRISMATIC[i] else pin.JointModelRevoluteUnaligned(axis)
+        parent = model.addJoint(parent, joint, pin.SE3(np.eye(3), origin), JOINT_NAMES[i])
+        inertia = pin.Inertia.FromBox(rec["link_masses"][i], *rec["link_box_sizes"][i])
+        model.appendBodyToJoint(parent, inertia, pin.SE3.Identity())
+    tool = pin.SE3(um.R_7_P, np.array([0.0, 0.0, um.S7_MM * MM]))
+    peg = model.addFrame(pin.Frame("peg", parent, 0, tool, pin.FrameType.OP_FRAME))
+    return model, peg
+
+
+def pinocchio_kinematics(q_mm_rad, *, s6_mm: float = um.S6_SB07_MM):
+    """``(T_0_P, J)`` from Pinocchio for a batch of joint vectors (mm/rad in, mm out).
+
+    ``J`` is the peg-frame body Jacobian ``[v; ω]`` per unit joint rate (mm/s and
+    rad/s per mm/s or rad/s), as DRWDE's :func:`forceasm.unimate.drwde_joint`.
+    """
+    import pinocchio as pin
+
+    model, peg = pinocchio_model(s6_mm=s6_mm)
+    dat = model.createData()
+    q = np.atleast_2d(np.asarray(q_mm_rad, dtype=float))
+    T = np.empty((len(q), 4, 4))
+    J = np.empty((len(q), 6, 7))
+    linear_scale, angular_scale = _jacobian_scales_to_mm()
+    for n, qn in enumerate(joints_to_si(q)):
+        pin.framesForwardKinematics(model, dat, qn)
+        T[n] = dat.oMf[peg].homogeneous
+        Jn = pin.computeFrameJacobian(model, dat, qn, peg, pin.ReferenceFrame.LOCAL)
+        J[n, :3] = Jn[:3] * linear_scale
+        J[n, 3:] = Jn[3:] * angular_scale
+    T[:, :3, 3] /= MM
+    return T, J
+
+
+# --------------------------------------------------------------------------- #
+# Drake
+# --------------------------------------------------------------------------- #
+
+
+@dataclass
+class DrakeArm:
+    """Handles of the arm inside a ``MultibodyPlant``."""
+
+    bodies: list
+    joints: list
+    peg_frame: object  #: the thesis' peg frame P (origin at the hand point 7)
+
+
+def add_arm(plant, *, s6_mm: float = um.S6_SB07_MM, servos: bool = True, model_instance=None) -> DrakeArm:
+    """Add the arm to an unfinalised ``plant`` (SI units), welded to the world at the shoulder frame 0.
+
+    Joints follow :func:`forceasm.unimate.poe_screws`. With ``servos`` every joint
+    gets an actuator with implicit PD gains (``PdControllerGains``) sized from
+    ``servo_natural_frequency``, ``servo_damping_ratio`` and
+    ``servo_effective_inertia``: the stiff position/velocity servos of a hydraulic
+    arm, driven through the plant's desired-state input.
+    """
+    from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.multibody.tree import (FixedOffsetFrame, PdControllerGains, PrismaticJoint, RevoluteJoint,
+                                        SpatialInertia)
+
+    from pydrake.multibody.tree import default_model_instance
+
+    rec = data.load(DATA_FILE)
+    instance = default_model_instance() if model_instance is None else model_instance
+    parent = plant.world_body()
+    bodies, joints = [], []
+    for i, (origin, axis) in enumerate(zip(_joint_origins_m(s6_mm), _JOINT_AXES)):
+        sizes = rec["link_box_sizes"][i]
+        body = plant.AddRigidBody(f"link{i + 1}", instance,
+                                  SpatialInertia.SolidBoxWithMass(rec["link_masses"][i], *sizes))
+        frame_on_parent = plant.AddFrame(FixedOffsetFrame(f"joint{i + 1}_on_parent", parent.body_frame(),
+                                                          RigidTransform(origin), instance))
+        kind = PrismaticJoint if um.PRISMATIC[i] else RevoluteJoint
+        joint = plant.AddJoint(kind(JOINT_NAMES[i], frame_on_parent, body.body_frame(), np.asarray(axis, float)))
+        if servos:
+            actuator = plant.AddJointActuator(f"servo_{JOINT_NAMES[i]}", joint)
+            w, zeta = rec["servo_natural_frequency"], rec["servo_damping_ratio"]
+            m = rec["servo_effective_inertia"][i]
+            actuator.set_controller_gains(PdControllerGains(p=m * w * w, d=2 * zeta * m * w))
+        bodies.append(body)
+        joints.append(joint)
+        parent = body
+    peg = plant.AddFrame(FixedOffsetFrame("peg", bodies[-1].body_frame(),
+                                          RigidTransform(RotationMatrix(um.R_7_P), [0.0, 0.0, um.S7_MM * MM]), instance))
+    return DrakeArm(bodies, joints, peg)
+
+
+def drake_kinematics(q_mm_rad, *, s6_mm: float = um.S6_SB07_MM):
+    """``(T_0_P, J)`` from a Drake ``MultibodyPlant`` of the arm, in the units of :func:`pinocchio_kinematics`."""
+    from pydrake.multibody.plant import AddMultibodyPlant
+    from pydrake.multibody.tree import JacobianWrtVariable
+    from pydrake.systems.framework import DiagramBuilder
+
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlant(_experiment_plant_config(), builder)
+    arm = add_arm(plant, s6_mm=s6_mm, servos=False)
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    q = np.atleast_2d(np.asarray(q_mm_rad, dtype=float))
+    T = np.empty((len(q), 4, 4))
+    J = np.empty((len(q), 6, 7))
+    linear_scale, angular_scale = _jacobian_scales_to_mm()
+    for n, qn in enumerate(joints_to_si(q)):
+        plant.SetPositions(context, _positions_in_plant_order(arm, qn))
+        T[n] = plant.CalcRelativeTransform(context, plant.world_frame(), arm.peg_frame).GetAsMatrix4()
+        Jd = plant.CalcJacobianSpatialVelocity(context, JacobianWrtVariable.kQDot, arm.peg_frame, np.zeros(3),
+                                               plant.world_frame(), arm.peg_frame)
+        Jn = from_drake(Jd.T).T[:, _plant_columns(arm)]
+        J[n, :3] = Jn[:3] * linear_scale
+        J[n, 3:] = Jn[3:] * angular_scale
+    T[:, :3, 3] /= MM
+    return T, J
+
+
+def _experiment_plant_config():
+    """The plant configuration of every Unimate model: point contact, lagged SAP (see notes on Drake)."""
+    from sims.common import plant_config
+
+    return plant_config(time_step=float(data.value(DATA_FILE, "time_step")), contact_model="point",
+                        discrete_contact_approximation="lagged", sap_near_rigid_threshold=0.0)
+
+
+def _plant_columns(arm: DrakeArm) -> list[int]:
+    return [j.position_start() for j in arm.joints]
+
+
+def _positions_in_plant_order(arm: DrakeArm, q_si) -> np.ndarray:
+    out = np.empty(len(arm.joints))
+    out[_plant_columns(arm)] = q_si
+    return out
+
+
+# --------------------------------------------------------------------------- #
+# the big-peg experiment (App. E; Ch. II §4-5)
+# --------------------------------------------------------------------------- #
+
+
+class ExperimentError(RuntimeError):
+    """The simulated experiment left the two-point contact the data reduction assumes."""
+
+
+def _param(name: str):
+    return data.value(DATA_FILE, name)
+
+
+def hole_geometry() -> tuple[float, float]:
+    """Hole radius ``R`` (mm) and clearance ratio ``c = (R − r)/R`` of the big parts (App. E §2)."""
+    R = 0.5 * float(_param("hole_diameter"))
+    r = 0.5 * float(_param("peg_diameter"))
+    return R, (R - r) / R
+
+
+def contact_pose_in_hole(tilt, azimuth, *, pivot_mm: float | None = None) -> np.ndarray:
+    """``T_H_P``: the peg in two-point contact at the hole mouth (mm), the C-26 family extended to 3-D.
+
+    The peg turns about the chord through its two contact points, a line in the
+    mouth plane at distance ``q = √(c(2 − c) R² + ρ²)`` from the hole axis (``ρ`` the
+    pivot distance, C-26): its tip centre is ``P = ρ sinθ e1 + (q − ρ cosθ) u`` and
+    its axis ``e1ᴾ = cosθ e1 + sinθ u``, with ``u = cosψ e2 + sinψ e3`` the direction
+    of the offset at azimuth ψ. ``e3ᴾ = e1 × u`` is normal to the tilt plane. Such a
+    pose satisfies TPC6D's ``h = 0`` on its contact branch (test).
+    Vectorised over ``tilt``/``azimuth`` (rad).
+    """
+    R, c = hole_geometry()
+    rho = float(_param("pivot_distance")) if pivot_mm is None else float(pivot_mm)
+    tilt, azimuth = np.broadcast_arrays(np.asarray(tilt, float), np.asarray(azimuth, float))
+    q = np.sqrt(c * (2 - c) * R**2 + rho**2)
+    e1 = np.array([1.0, 0.0, 0.0])
+    u = np.stack([np.zeros_like(azimuth), np.cos(azimuth), np.sin(azimuth)], -1)
+    w = np.cross(e1, u)
+    st, ct = np.sin(tilt)[..., None], np.cos(tilt)[..., None]
+    axis = ct * e1 + st * u
+    T = np.zeros(tilt.shape + (4, 4))
+    T[..., :3, 0] = axis
+    T[..., :3, 1] = np.cross(w, axis)
+    T[..., :3, 2] = w
+    T[..., :3, 3] = rho * st * e1 + (q - rho * ct) * u
+    T[..., 3, 3] = 1.0
+    return T
+
+
+@dataclass
+class ExperimentLayout:
+    """Where things are, in shoulder coordinates (mm): the nominal and the true hole, the start."""
+
+    T_0_hole_nominal: np.ndarray   #: the robot's belief of the hole frame H (e1 down the hole axis)
+    T_0_hole_true: np.ndarray      #: the hole as built: nominal composed with ``true_bias``
+    q_start: np.ndarray            #: joints (mm/rad) at the first nominal contact pose, before the approach gap
+    T_0_peg_start: np.ndarray      #: the peg pose commanded at the start (backed off by ``approach_gap``)
+
+
+def experiment_layout() -> ExperimentLayout:
+    """Nominal hole under the peg of ``experiment_joints``, axis vertical; the true hole off by ``true_bias``."""
+    q_guess = np.asarray(_param("experiment_joints"), dtype=float)
+    tilt0, az0 = _param("tilt_range")[0], _param("azimuth_range")[0]
+    T_H_P0 = contact_pose_in_hole(tilt0, az0)
+    R_0_H = np.column_stack([[0, 0, -1.0], [1.0, 0, 0], [0, -1.0, 0]])  # e1 down (-z), e2 = x, e3 = -y
+    T_0_H = np.eye(4)
+    T_0_H[:3, :3] = R_0_H
+    T_0_H[:3, 3] = um.peg_pose(q_guess)[:3, 3] - R_0_H @ T_H_P0[:3, 3]
+    T_0_H_true = T_0_H @ kin.transform_from_x(np.asarray(_param("true_bias"), dtype=float))
+    back_off = np.eye(4)
+    back_off[0, 3] = -float(_param("approach_gap"))  # along e1 of P, out of the hole
+    T_start = T_0_H @ T_H_P0 @ back_off
+    q_start = inverse_kinematics(T_start, q_guess)
+    return ExperimentLayout(T_0_H, T_0_H_true, q_start, T_start)
+
+
+def _joint_scale() -> np.ndarray:
+    """Joint units for the weighted pseudo-inverse: 1 m for the prismatic joints, 1 rad otherwise (in mm/rad)."""
+    return np.where(um.PRISMATIC, 1000.0, 1.0)
+
+
+def _pose_error(T_current, T_target) -> np.ndarray:
+    """Body-frame error ``[p; φ]`` (mm, rad) of ``T_current⁻¹ T_target``."""
+    return kin.x_from_transform(np.linalg.inv(T_current) @ T_target)
+
+
+def _ik_step(q, T_target, q_posture, *, posture_gain: float = 0.1) -> np.ndarray:
+    """One weighted, damped least-squares step of ``q`` towards ``T_target`` (peg frame), posture in the null space."""
+    S = _joint_scale()
+    J = um.body_jacobian(q, frame="P") * S
+    err = _pose_error(um.peg_pose(q), T_target)
+    J_pinv = J.T @ np.linalg.inv(J @ J.T + 1e-10 * np.eye(6))
+    null = np.eye(7) - J_pinv @ J
+    return q + S * (J_pinv @ err - posture_gain * null @ ((q - q_posture) / S))
+
+
+def inverse_kinematics(T_target, q_guess, *, tol_mm: float = 1e-9, max_iter: int = 50) -> np.ndarray:
+    """Joints (mm/rad) putting the peg frame at ``T_target`` (mm), starting from ``q_guess``.
+
+    Newton steps with a weighted pseudo-inverse; the redundant seventh direction is
+    pulled towards ``q_guess``. ``ValueError`` if it does not converge or leaves the
+    encoder ranges.
+    """
+    q = np.asarray(q_guess, dtype=float).copy()
+    for _ in range(max_iter):
+        q = _ik_step(q, T_target, q_guess, posture_gain=0.0)
+        if np.abs(_pose_error(um.peg_pose(q), T_target)).max() < tol_mm * 1e-3 + tol_mm:
+            um.check_joints(q)
+            return q
+    raise ValueError(f"inverse_kinematics did not converge to {tol_mm} mm in {max_iter} steps")
+
+
+def _smooth_ramp(tau):
+    """0 → 1 with zero slope at both ends (½(1 − cos πτ)), clipped outside [0, 1]."""
+    tau = np.clip(tau, 0.0, 1.0)
+    return 0.5 * (1.0 - np.cos(np.pi * tau))
+
+
+def _quantise(value, step: float, full_scale: float) -> np.ndarray:
+    """A converter channel: rounded to ``step`` and clipped at ``±full_scale``."""
+    return np.clip(np.rint(np.asarray(value) / step) * step, -full_scale, full_scale)
+
+
+@dataclass
+class ExperimentRun:
+    """Everything logged by :func:`run_experiment`, one row per sample (``sample_period``)."""
+
+    time: np.ndarray          #: (M,) s
+    counts: np.ndarray        #: (M, 7) encoder readings IE(1)…IE(7)
+    force: np.ndarray         #: (M,) LISTING's F: the sensor's vertical channel, N (pushing down < 0)
+    wrench: np.ndarray        #: (M, 6) quantised sensor channels [f (N); τ (N m)] in sensor axes
+    T_0_peg: np.ndarray       #: (M, 4, 4) true peg pose, mm
+    T_0_hole: np.ndarray      #: (M, 4, 4) true hole pose (with the sensor's deflection), mm
+    max_depth: np.ndarray     #: (M,) deepest contact penetration, mm
+    contact_points: np.ndarray  #: (M,) number of separate contact points
+    contact_start: float      #: time of the first sample with F ≤ −50 N
+    sweep_start: float        #: when the commanded sweep began
+    layout: ExperimentLayout
+    wall_seconds: float
+
+    @property
+    def simulated_seconds(self) -> float:
+        return float(self.time[-1])
+
+
+def _count_contact_points(points_m: np.ndarray, separation_m: float = 0.02) -> int:
+    """Number of clusters among contact points further apart than ``separation_m`` (two-point contact → 2)."""
+    clusters: list[np.ndarray] = []
+    for p in points_m:
+        if all(np.linalg.norm(p - c) > separation_m for c in clusters):
+            clusters.append(p)
+    return len(clusters)
+
+
+def _rigid_transform_si(T_mm):
+    """Drake ``RigidTransform`` (m) of a 4×4 transform in mm."""
+    from pydrake.math import RigidTransform
+
+    T = np.array(T_mm, dtype=float)
+    T[:3, 3] *= MM
+    return RigidTransform(T)
+
+
+def _build_experiment(layout: ExperimentLayout):
+    """Diagram with the servoed arm holding the peg and the hole block on its sensor bushing."""
+    from pydrake.geometry import AddContactMaterial, Box, Cylinder, ProximityProperties
+    from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction
+    from pydrake.multibody.tree import FixedOffsetFrame, LinearBushingRollPitchYaw, SpatialInertia
+    from pydrake.systems.framework import DiagramBuilder
+
+    p = data.load(DATA_FILE)
+    R_mm, _ = hole_geometry()
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlant(_experiment_plant_config(), builder)
+    arm = add_arm(plant, model_instance=plant.AddModelInstance("unimate"))
+
+    def contact_properties():
+        props = ProximityProperties()
+        mu = float(p["friction_coefficient"])
+        # stiffnesses of the two geometries combine in series: 2k on each gives k
+        AddContactMaterial(dissipation=float(p["contact_dissipation"]),
+                           point_stiffness=2.0 * float(p["contact_stiffness"]),
+                           friction=CoulombFriction(mu, mu), properties=props)
+        return props
+
+    peg_len = float(p["peg_length"]) * MM
+    X_hand_peg = RigidTransform([0.0, 0.0, um.S7_MM * MM - peg_len / 2])  # tip face at the hand point 7
+    plant.RegisterCollisionGeometry(arm.bodies[-1], X_hand_peg, Cylinder(0.5 * p["peg_diameter"] * MM, peg_len),
+                                    "peg", contact_properties())
+
+    hole = plant.AddModelInstance("hole")
+    block = plant.AddRigidBody("hole_block", hole, SpatialInertia.SolidBoxWithMass(
+        float(p["hole_block_mass"]), 0.3, 0.3, 0.3))
+    n_pieces, t_wall, depth = int(p["hole_wall_pieces"]), float(p["hole_wall_thickness"]), float(p["hole_depth"])
+    width = 2 * (R_mm + t_wall) * np.tan(np.pi / n_pieces)
+    for k in range(n_pieces):
+        beta = 2 * np.pi * k / n_pieces
+        radial = np.array([0.0, np.cos(beta), np.sin(beta)])
+        tangent = np.array([0.0, -np.sin(beta), np.cos(beta)])
+        R_H_G = RotationMatrix(np.column_stack([[1.0, 0.0, 0.0], radial, tangent]))
+        centre = (depth / 2 * np.array([1.0, 0.0, 0.0]) + (R_mm + t_wall / 2) * radial) * MM
+        plant.RegisterCollisionGeometry(block, RigidTransform(R_H_G, centre), Box(depth * MM, t_wall * MM, width * MM),
+                                        f"wall{k}", contact_properties())
+
+    X_0_H = _rigid_transform_si(layout.T_0_hole_true)
+    pedestal = plant.AddFrame(FixedOffsetFrame("sensor_rest", plant.world_frame(), X_0_H))
+    k_b = np.asarray(p["bushing_stiffness"], dtype=float)
+    m = float(p["hole_block_mass"])
+    inertia = block.default_spatial_inertia().CalcRotationalInertia().CopyToFullMatrix3()
+    masses = np.concatenate([np.diag(inertia), np.full(3, m)])
+    d_b = 2 * float(p["bushing_damping_ratio"]) * np.sqrt(k_b * masses)
+    bushing = plant.AddForceElement(LinearBushingRollPitchYaw(
+        pedestal, block.body_frame(), k_b[:3], d_b[:3], k_b[3:], d_b[3:]))
+    plant.Finalize()
+    diagram = builder.Build()
+    return diagram, plant, arm, block, bushing
+
+
+def run_experiment(*, progress: bool = True, strict: bool = True) -> ExperimentRun:
+    """Re-simulate Simunovic's big-peg experiment (App. E; Ch. II §4) in Drake.
+
+    The servoed arm (:func:`add_arm`) holds the Ø188.2 mm peg, whose tip centre is
+    the hand point 7; the Ø190.5 mm hole (128 wall boxes) sits on a hole block
+    joined to the world by a stiff ``LinearBushingRollPitchYaw``, the six-axis
+    pedestal sensor (quantised to 0.11 N, clipped at ±222.4 N, Fig. E-1), at the
+    true pose (nominal composed with ``true_bias``). The controller knows only the
+    nominal hole. At ``control_period`` it commands the peg-frame twist
+    ``v = v_nom + D L`` (E-1 … E-3): ``v_nom`` turns the peg about its contact chord
+    and about the nominal hole axis (``tilt_range``, ``azimuth_range``), and the
+    diagonal force feedback ``D`` pushes along the peg axis to ``force_setpoint``
+    and yields to side forces across the tilt plane. Joint rates follow from a
+    weighted pseudo-inverse of the POE Jacobian and go to the joint servos.
+    Encoders (the true joints through :func:`forceasm.unimate.encoders_from_joints`)
+    and the sensor are logged every ``sample_period``.
+
+    Deterministic (no random inputs). Raises :class:`ExperimentError` with the time
+    and the value if, once the sweep has started, the sensed force rises above
+    −5 N (contact lost), the contact has fewer than two points, or a penetration
+    exceeds ``penetration_limit`` of the radial clearance. ``strict=False`` only
+    reports these (for diagnosing a configuration) and returns the log.
+    """
+    import sys
+    import time as wall
+
+    from pydrake.systems.analysis import Simulator
+
+    p = data.load(DATA_FILE)
+    layout = experiment_layout()
+    diagram, plant, arm, block, bushing = _build_experiment(layout)
+    simulator = Simulator(diagram)
+    root = simulator.get_mutable_context()
+    ctx = plant.GetMyMutableContextFromRoot(root)
+    instance = arm.bodies[0].model_instance()
+    plant.SetPositions(ctx, instance, joints_to_si(layout.q_start))
+    plant.SetFreeBodyPose(ctx, block, _rigid_transform_si(layout.T_0_hole_true))
+    desired = plant.get_desired_state_input_port(instance)
+    actuation = plant.get_actuation_input_port(instance)
+    actuation.FixValue(ctx, np.zeros(7))
+
+    R_mm, c = hole_geometry()
+    clearance_mm = R_mm * c
+    dt_c, dt_s = float(p["control_period"]), float(p["sample_period"])
+    k_axial, k_side = float(p["axial_force_gain"]), float(p["side_force_gain"])
+    f_set, v_cap = float(p["force_setpoint"]), float(p["approach_speed_limit"])
+    bit, full = float(p["force_bit_n"]), float(p["force_full_scale_n"])
+    arm_m = float(p["sensor_moment_arm"])
+    tilt0, tilt1 = p["tilt_range"]
+    az0, az1 = p["azimuth_range"]
+    settle, sweep = float(p["settle_time"]), float(p["sweep_time"])
+    g = np.array([0.0, 0.0, -9.81]) * float(p["hole_block_mass"])
+    R_S_H = layout.T_0_hole_nominal[:3, :3]  # sensor axes: the world's, at the block's nominal orientation
+
+    q_posture = layout.q_start.copy()
+    q_d = layout.q_start.copy()
+    correction = np.array([-float(p["approach_gap"]), 0.0, 0.0])  # force-loop offset in P coordinates, mm
+    log = {k: [] for k in ("time", "counts", "force", "wrench", "T_0_peg", "T_0_hole", "max_depth", "points")}
+    contact_start = sweep_start = None
+    t_end = np.inf
+    steps_per_sample = int(round(dt_s / dt_c))
+    start = wall.perf_counter()
+    next_report = 2.0
+    k = 0
+    while True:
+        t = k * dt_c
+        x = plant.GetPositions(ctx, instance)
+        q = joints_from_si(x)
+        F_C = bushing.CalcBushingSpatialForceOnFrameC(ctx)
+        X_0_C = plant.EvalBodyPoseInWorld(ctx, block)
+        R_0_C = X_0_C.rotation().matrix()
+        f_H = -F_C.translational() - R_0_C.T @ g    # the peg's push on the block, tared for its weight
+        tau_H = -F_C.rotational()
+        wrench = np.concatenate([_quantise(R_S_H @ f_H, bit, full), _quantise(R_S_H @ tau_H, bit * arm_m, full * arm_m)])
+        if k % steps_per_sample == 0:
+            contacts = plant.get_contact_results_output_port().Eval(ctx)
+            n = contacts.num_point_pair_contacts()
+            depths = [contacts.point_pair_contact_info(i).point_pair().depth for i in range(n)]
+            points = np.array([contacts.point_pair_contact_info(i).contact_point() for i in range(n)]).reshape(-1, 3)
+            T_hole = X_0_C.GetAsMatrix4()
+            T_hole[:3, 3] /= MM
+            log["time"].append(t)
+            log["counts"].append(um.encoders_from_joints(q))
+            log["force"].append(wrench[2])
+            log["wrench"].append(wrench)
+            log["T_0_peg"].append(um.peg_pose(q))
+            log["T_0_hole"].append(T_hole)
+            log["max_depth"].append(max(depths, default=0.0) / MM)
+            log["points"].append(_count_contact_points(points))
+            if contact_start is None and wrench[2] <= -50.0:
+                contact_start = t
+                sweep_start = t + settle
+                t_end = sweep_start + sweep
+            problem = None
+            if sweep_start is not None and t >= sweep_start:
+                if wrench[2] > -5.0:
+                    problem = f"contact lost at t = {t:.2f} s: sensed force {wrench[2]:.2f} N > -5 N"
+                elif log["points"][-1] < 2:
+                    problem = f"one-point contact at t = {t:.2f} s ({log['points'][-1]} contact point)"
+            if log["max_depth"][-1] > float(p["penetration_limit"]) * clearance_mm:
+                problem = (f"penetration {log['max_depth'][-1] * 1e3:.1f} µm at t = {t:.2f} s exceeds "
+                           f"{p['penetration_limit']:.0%} of the {clearance_mm:.3f} mm clearance")
+            if problem and strict:
+                raise ExperimentError(problem)
+            if problem and progress:
+                print(f"  unimate experiment: {problem}", file=sys.stderr, flush=True)
+            if progress and t >= next_report:
+                rate = t / (wall.perf_counter() - start)
+                print(f"  unimate experiment: {t:5.1f} s simulated ({rate:.2f} simulated s per wall s)",
+                      file=sys.stderr, flush=True)
+                next_report += 2.0
+            if t >= t_end:
+                break
+        # the force loop (E-3) in the peg frame, then the nominal motion (E-1)
+        R_0_P = um.peg_pose(q)[:3, :3]
+        f_peg = R_0_P.T @ (-(layout.T_0_hole_nominal[:3, :3] @ R_S_H.T @ wrench[:3]))
+        v_axial = np.clip(k_axial * (f_peg[0] + f_set), -v_cap, v_cap)
+        correction += np.array([v_axial, 0.0, k_side * f_peg[2]]) * dt_c / MM
+        s = 0.0 if sweep_start is None else _smooth_ramp((t - sweep_start) / sweep)
+        T_nom = layout.T_0_hole_nominal @ contact_pose_in_hole(tilt0 + (tilt1 - tilt0) * s, az0 + (az1 - az0) * s)
+        T_cmd = T_nom.copy()
+        T_cmd[:3, 3] += T_nom[:3, :3] @ correction
+        q_new = _ik_step(_ik_step(q_d, T_cmd, q_posture), T_cmd, q_posture)
+        desired.FixValue(ctx, np.concatenate([joints_to_si(q_new), joints_to_si((q_new - q_d) / dt_c)]))
+        q_d = q_new
+        k += 1
+        simulator.AdvanceTo(k * dt_c)
+        if contact_start is None and t > 5.0:
+            raise ExperimentError(f"no contact by t = {t:.1f} s (sensed force {wrench[2]:.2f} N)")
+    return ExperimentRun(
+        time=np.array(log["time"]), counts=np.array(log["counts"]), force=np.array(log["force"]),
+        wrench=np.array(log["wrench"]), T_0_peg=np.array(log["T_0_peg"]), T_0_hole=np.array(log["T_0_hole"]),
+        max_depth=np.array(log["max_depth"]), contact_points=np.array(log["points"]),
+        contact_start=float(contact_start), sweep_start=float(sweep_start), layout=layout,
+        wall_seconds=wall.perf_counter() - start)
