@@ -900,7 +900,7 @@ def smooth_estimator(
     )
 
 
-def constrained_bias_crb(x_true, b_true, R, model: ContactModel) -> np.ndarray:
+def constrained_bias_crb(x_true, b_true, R, model: ContactModel, *, prior_cov=None) -> np.ndarray:
     """Cramér–Rao bound on ``b`` for the estimators' own model: every pose free on the contact manifold.
 
     Eliminating each pose's ``k_x − k_h`` tangent coordinates leaves the information
@@ -908,6 +908,11 @@ def constrained_bias_crb(x_true, b_true, R, model: ContactModel) -> np.ndarray:
     model ``Σ ν νᵀ / r`` with ``ν`` the unit normals of C‑3. Returns the covariance bound.
     It is larger than App. C's bound, which also knows that the peg turns about a
     fixed pivot (one unknown per pose instead of two).
+
+    ``prior_cov`` adds a Gaussian prior (the Bayesian bound). It is needed in 3‑D:
+    a turn of the hole about its own axis leaves every contact unchanged, so the
+    data alone never determine that bias component (the information is singular;
+    ``ValueError`` then).
     """
     x_true = as_array(x_true, "x_true", (None, model.k_x))
     b_true = as_array(b_true, "b_true", (model.k_b,))
@@ -915,6 +920,11 @@ def constrained_bias_crb(x_true, b_true, R, model: ContactModel) -> np.ndarray:
     z_clean = model.measure(b_true, x_true)
     _, _, V, G = _smooth_terms(z_clean, b_true, model, Rn)
     info = np.einsum("nji,njk,nkl->il", G, np.linalg.inv(V), G)
+    if prior_cov is not None:
+        info = info + np.linalg.inv(as_array(prior_cov, "prior_cov", (model.k_b, model.k_b)))
+    eigenvalues = np.linalg.eigvalsh(info)
+    if eigenvalues[0] <= 1e-12 * eigenvalues[-1]:
+        raise ValueError("the bias is not observable from these poses (singular information); pass prior_cov")
     return np.linalg.inv(info)
 
 

@@ -178,7 +178,7 @@ def wrench_axis(force, moment, *, tol: float = 1e-12) -> WrenchAxis:
         raise ValueError("force and moment are both zero: the wrench has no axis")
     if nF <= tol * nM:
         return WrenchAxis(M / nM, None, math.inf)
-    return WrenchAxis(F / nF, np.cross(F, M) / nF**2, float(F @ M) / nF**2)
+    return WrenchAxis(F / nF, _cross(F, M) / nF**2, float(F @ M) / nF**2)
 
 
 def _geometric_items(w):
@@ -187,7 +187,7 @@ def _geometric_items(w):
     if not np.any(F):
         return M
     nF2 = F @ F
-    return np.concatenate([F / np.sqrt(nF2), np.cross(F, M) / nF2, [F @ M / nF2]])
+    return np.concatenate([F / np.sqrt(nF2), _cross(F, M) / nF2, [F @ M / nF2]])
 
 
 def geometric_information_count(force, moment, *, step: float = 1e-6) -> int:
@@ -443,6 +443,13 @@ def force_force(f1, m1, F1, M1, f2, m2, F2, M2, *, consistency_rtol: float | Non
     >>> np.allclose(R_est, R), np.allclose(t_est, t)
     (True, True)
     """
+    if method == "combined":
+        try:
+            stacked = np.array([f1, m1, F1, M1, f2, m2, F2, M2], dtype=float)
+        except (TypeError, ValueError):
+            stacked = None
+        if stacked is not None and stacked.shape == (8, 3) and np.isfinite(stacked).all():
+            return _force_force_one(stacked.tolist(), consistency_rtol)
     arrays = [as_array(v, n, (..., 3)) for v, n in ((f1, "f1"), (m1, "m1"), (F1, "F1"), (M1, "M1"),
                                                     (f2, "f2"), (m2, "m2"), (F2, "F2"), (M2, "M2"))]
     f1, m1, F1, M1, f2, m2, F2, M2 = np.broadcast_arrays(*arrays)
@@ -457,6 +464,125 @@ def force_force(f1, m1, F1, M1, f2, m2, F2, M2, *, consistency_rtol: float | Non
                              f"residual {np.max(residual):.3g} > consistency_rtol = {consistency_rtol:g} "
                              "(noisy data: use force_force_lstsq)")
     return R, t
+
+
+def _force_force_one(readings, consistency_rtol):
+    """:func:`force_force` for one pose in plain floats — the batched path's formulas, step for step.
+
+    A numpy call costs about a microsecond whatever its size, so one pose is ~20× faster
+    this way; ``tests/test_bilateral.py`` checks both paths agree on thousands of poses.
+    """
+    f1, m1, F1, M1, f2, m2, F2, M2 = readings
+
+    def cross(a, b):
+        return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+    def dot(a, b):
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+    def norm(a):
+        return math.sqrt(dot(a, a))
+
+    def add(a, b):
+        return [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+
+    def sub(a, b):
+        return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+
+    def combine(p, a, q, b, r, c, scale):  # (p a + q b + r c) / scale
+        return [(p * a[k] + q * b[k] + r * c[k]) / scale for k in range(3)]
+
+    def matvec(R, v):
+        return [dot(R[0], v), dot(R[1], v), dot(R[2], v)]
+
+    for a, b, names in ((f1, F1, "f1 and F1"), (f2, F2, "f2 and F2")):
+        n_a, n_b = norm(a), norm(b)
+        if n_a == 0 or n_b == 0:
+            raise ValueError(f"{names} must be non-zero: a zero force carries no direction")
+        if norm(cross(a, b)) <= DEGENERACY_TOL * n_a * n_b:
+            raise ValueError(f"{names} are parallel: the second measurement adds no information; the pose "
+                             "needs two linearly independent forces (§3.3.2.1)")
+    x1, y1, x2, y2 = sub(f1, f2), add(f1, f2), sub(F1, F2), add(F1, F2)
+    scale = max(norm(f1), norm(F1))
+    c, yy = cross(x1, x2), cross(y1, y2)
+    n_c, n_yy = norm(c), norm(yy)
+    if n_c <= 1e-12 * scale**2:  # §4.1.1.1: δ = π
+        n_x1, n_x2 = norm(x1), norm(x2)
+        if max(n_x1, n_x2) <= 1e-12 * scale:
+            axis = cross(f2, F2)
+        else:
+            axis = x1 if n_x1 >= n_x2 else x2
+        a = [v / norm(axis) for v in axis]
+        R = [[2 * a[i] * a[j] - (i == j) for j in range(3)] for i in range(3)]
+    else:  # §4.1.1.2
+        if n_yy >= n_c:
+            w = [v / dot(y1, x2) for v in yy]  # Eq. 4.27
+        else:
+            w = combine(dot(y2, c), x1, -dot(y1, c), x2, dot(y1, x2), c, dot(c, c))
+        rho = [2 * v for v in w]  # Rodrigues parameters, R as in rodrigues_to_matrix
+        q = 0.25 * dot(rho, rho)
+        lam, mu, nu = rho
+        k, h = 1 / (1 + q), 0.5 / (1 + q)
+        R = [[(1 - q) * k + h * lam * lam, h * lam * mu - k * nu, h * lam * nu + k * mu],
+             [h * mu * lam + k * nu, (1 - q) * k + h * mu * mu, h * mu * nu - k * lam],
+             [h * nu * lam - k * mu, h * nu * mu + k * lam, (1 - q) * k + h * nu * nu]]
+    g1, G1 = add(m1, matvec(R, m2)), add(M1, matvec(R, M2))
+    cp = cross(f1, F1)
+    t = combine(dot(G1, cp), f1, -dot(g1, cp), F1, dot(g1, F1), cp, dot(cp, cp))  # §4.1.2
+    if consistency_rtol is not None:
+        fs = max(norm(f1), norm(F1))
+        ms = max(norm(m1), norm(M1), fs * max(norm(t), 1.0))  # as _consistency_residual
+        r_force = max(norm(add(f1, matvec(R, f2))), norm(add(F1, matvec(R, F2)))) / fs
+        r_moment = max(norm(sub(g1, cross(t, f1))), norm(sub(G1, cross(t, F1)))) / ms
+        residual = max(r_force, r_moment)
+        if residual > consistency_rtol:
+            raise ValueError(f"the readings are not one contact seen by both arrays: Eqs. 4.1-4.4 leave a relative "
+                             f"residual {residual:.3g} > consistency_rtol = {consistency_rtol:g} "
+                             "(noisy data: use force_force_lstsq)")
+    return np.array(R), np.array(t)
+
+
+def force_force_numerical(f1, F1, f2, F2, R0, *, solver: str = "brown"):
+    """The rotation by the thesis' numerical route (§3.3.2.1): nine equations in the nine entries of ``R``.
+
+    Eqs. 3.1–3.6 (orthogonality of ``[n_i n_j n_k]``), two components of Eqs. 3.7–3.9
+    (``f1 = −R f2``, x and y) and one of Eqs. 3.13–3.15 (``F1 = −R F2``, x), solved by
+    Brown's method (:func:`forceasm.solvers.brown`) or ``scipy.optimize.root``
+    (``solver="scipy"``) from the guess ``R0``. The system is square but its roots
+    include wrong ones (e.g. ``R`` with the remaining components of Eqs. 3.9 and
+    3.14–3.15 unmet), so the result is checked against all of Eqs. 3.7–3.15 and
+    rejected with ``ValueError`` if it misses them; the closed form of §4.1,
+    :func:`rotation_from_force_pairs`, needs no guess. Returns ``R``.
+    """
+    from forceasm.solvers import brown
+
+    f1, F1, f2, F2 = (as_array(v, n, (3,)) for v, n in ((f1, "f1"), (F1, "F1"), (f2, "f2"), (F2, "F2")))
+    R0 = as_array(R0, "R0", (3, 3))
+    _check_force_inputs(f1, F1)
+    scale = max(np.linalg.norm(f1), np.linalg.norm(F1))
+
+    def equations(x):
+        n_i, n_j, n_k = x[0:3], x[3:6], x[6:9]
+        R = np.column_stack([n_i, n_j, n_k])
+        force, Force = (f1 + R @ f2) / scale, (F1 + R @ F2) / scale
+        return np.concatenate([[n_i @ n_i - 1, n_j @ n_j - 1, n_i @ n_j], n_k - _cross(n_i, n_j),
+                               force[:2], Force[:1]])
+
+    x0 = R0.T.reshape(-1)  # columns n_i, n_j, n_k
+    if solver == "brown":
+        x = brown(equations, x0, residual_tol=1e-13, relative_step_tol=1e-15).x
+    elif solver == "scipy":
+        from scipy.optimize import root
+
+        x = root(equations, x0, method="hybr", tol=1e-14).x
+    else:
+        raise ValueError(f"solver must be 'brown' or 'scipy', got {solver!r}")
+    R = x.reshape(3, 3).T
+    missed = max(np.abs(equations(x)).max(), np.abs(f1 + R @ f2).max() / scale, np.abs(F1 + R @ F2).max() / scale)
+    if missed > 1e-9:
+        raise ValueError(f"the numerical solution from R0 misses Eqs. 3.1-3.15 by {missed:.3g}: start nearer, "
+                         "or use rotation_from_force_pairs (closed form)")
+    return R
 
 
 def hand_motion_compensated(R_D, t_D, F1, M1):
@@ -654,8 +780,8 @@ def touch_force_collective(points_hand, forces_table, moments_table, *, x0, solv
     elif solver == "scipy":
         from scipy.optimize import root
 
-        sol = root(fun, s0, method="hybr", tol=1e-14)
-        if not sol.success:
+        sol = root(fun, s0, method="hybr", tol=1e-13)
+        if np.abs(fun(sol.x)).max() > 1e-12:  # judge by the residual: 'xtol too small' can follow a root
             raise ValueError(f"scipy.optimize.root found no contact points: {sol.message}")
         s = sol.x
     else:
@@ -741,7 +867,7 @@ def _scale(sets):
 
 def _plane_normal_from_three(pts, plane, scale):
     """``±(a − a′) × (a − a″)`` normalised, with the sign rule ``n̂·a < 0`` (§3.3.2.4(ii))."""
-    n = np.cross(pts[0] - pts[1], pts[0] - pts[2])
+    n = _cross(pts[0] - pts[1], pts[0] - pts[2])
     if np.linalg.norm(n) <= DEGENERACY_TOL * scale**2:
         raise ValueError(f"the three contacts on plane P_{plane} are collinear (or coincide): they do not fix "
                          "its normal")
@@ -771,7 +897,7 @@ def _check_orthogonal(normals, names):
 
 def _pose_from_normals(n_i, n_j, sets):
     _check_orthogonal([n_i, n_j], "ij")
-    R = nearest_rotation(np.column_stack([n_i, n_j, np.cross(n_i, n_j)]))
+    R = nearest_rotation(np.column_stack([n_i, n_j, _cross(n_i, n_j)]))
     if not np.all(sets[2] @ R[:, 2] < 0):
         raise ValueError("the contact on plane P_k violates the sign rule for n_k = n_i × n_j: the planes "
                          "i, j, k are not a right-handed triad seen from the hand (mislabelled contacts?)")
@@ -788,16 +914,6 @@ class TouchTouchSolution:
     t: np.ndarray
     sign_rule: bool
     inside_corner: bool
-
-
-def _inside_corner(R, t, sets, scale):
-    """Each contact lies on its own face of the corner: table coordinates ≥ 0 off its plane."""
-    for a, pts in enumerate(sets):
-        p2 = (pts - t) @ R
-        others = [b for b in range(3) if b != a]
-        if np.any(p2[:, others] < -DEGENERACY_TOL * scale):
-            return False
-    return True
 
 
 def synthetic_corner_contacts(R, t, counts, rng, face_extent=(10.0, 100.0)):
@@ -846,13 +962,13 @@ def touch_touch_solutions(contacts: Mapping) -> list[TouchTouchSolution]:
         if np.linalg.norm(d[a]) <= DEGENERACY_TOL * scale:
             raise ValueError(f"the two contacts on plane P_{PLANES[a]} coincide")
     for a, b in ((0, 1), (0, 2), (1, 2)):
-        if np.linalg.norm(np.cross(d[a], d[b])) <= DEGENERACY_TOL * np.linalg.norm(d[a]) * np.linalg.norm(d[b]):
+        if np.linalg.norm(_cross(d[a], d[b])) <= DEGENERACY_TOL * np.linalg.norm(d[a]) * np.linalg.norm(d[b]):
             raise ValueError(f"the difference vectors on planes P_{PLANES[a]} and P_{PLANES[b]} are parallel: "
                              "strategy 1 needs no two parallel (§3.3.2.4(i))")
     d_i, d_j, d_k = (v / np.linalg.norm(v) for v in d)
-    u = np.cross(d_i, np.eye(3)[np.argmin(np.abs(d_i))])
+    u = _cross(d_i, np.eye(3)[np.argmin(np.abs(d_i))])
     u /= np.linalg.norm(u)
-    v = np.cross(d_i, u)
+    v = _cross(d_i, u)
     a1, b1, a2, b2 = u @ d_j, v @ d_j, u @ d_k, v @ d_k
     A, B = 0.5 * (a1 * a2 - b1 * b2), 0.5 * (a1 * b2 + a2 * b1)
     C = d_j @ d_k - 0.5 * (a1 * a2 + b1 * b2)
@@ -860,27 +976,33 @@ def touch_touch_solutions(contacts: Mapping) -> list[TouchTouchSolution]:
     if r <= DEGENERACY_TOL or abs(C) > r * (1 + 1e-12):
         return []
     phase, spread = math.atan2(B, A), math.acos(max(-1.0, min(1.0, C / r)))
-    solutions = []
+    rotations = []
     for two_theta in (phase + spread, phase - spread):
         for theta in (two_theta / 2, two_theta / 2 + math.pi):
             n_i = math.cos(theta) * u + math.sin(theta) * v
-            m_j, m_k = np.cross(n_i, d_j), np.cross(n_i, d_k)
+            m_j, m_k = _cross(n_i, d_j), _cross(n_i, d_k)
             for sign in (1.0, -1.0):
                 if np.linalg.norm(m_j) > DEGENERACY_TOL:
                     n_j = sign * m_j / np.linalg.norm(m_j)
-                    n_k = np.cross(n_i, n_j)
+                    n_k = _cross(n_i, n_j)
                 elif np.linalg.norm(m_k) > DEGENERACY_TOL:  # n_i ∥ d_j (possible when d_i ⟂ d_j): Eq. 3.92
                     n_k = sign * m_k / np.linalg.norm(m_k)  # holds for any n_j, so fix n_k ⟂ d_k first
-                    n_j = np.cross(n_k, n_i)
+                    n_j = _cross(n_k, n_i)
                 else:
                     raise ValueError("a candidate normal n_i is parallel to both d_j and d_k: strategy 1 is "
                                      "degenerate for these contacts")
-                R = np.column_stack([n_i, n_j, n_k])
-                c = np.array([np.mean(sets[a] @ R[:, a]) for a in range(3)])
-                t = R @ c
-                sign_ok = all(np.all(sets[a] @ R[:, a] < 0) for a in range(3))
-                solutions.append(TouchTouchSolution(R, t, sign_ok, _inside_corner(R, t, sets, scale)))
-    return solutions
+                rotations.append(np.column_stack([n_i, n_j, n_k]))
+    Rs = np.array(rotations)
+    # all eight at once: c_a = n_a·(contacts on P_a) (equal for both), t = R c, the sign rule, the faces
+    sides = [sets[a] @ Rs[:, :, a].T for a in range(3)]  # (contacts on P_a, 8)
+    ts = np.einsum("sij,sj->si", Rs, np.stack([side.mean(0) for side in sides], -1))
+    sign_ok = np.all([np.all(side < 0, axis=0) for side in sides], axis=0)
+    corner_ok = np.ones(len(Rs), dtype=bool)
+    for a, pts in enumerate(sets):
+        p2 = np.einsum("snk,ska->sna", pts[None] - ts[:, None, :], Rs)  # table coordinates (8, n, 3)
+        others = [b for b in range(3) if b != a]
+        corner_ok &= np.all(p2[:, :, others] >= -DEGENERACY_TOL * scale, axis=(1, 2))
+    return [TouchTouchSolution(R, t, bool(ok), bool(face)) for R, t, ok, face in zip(Rs, ts, sign_ok, corner_ok)]
 
 
 def touch_touch(contacts: Mapping, strategy: int, *, inside_corner: bool = False):
@@ -929,7 +1051,7 @@ def touch_touch(contacts: Mapping, strategy: int, *, inside_corner: bool = False
         return candidates[0].R, candidates[0].t
     n_i = _plane_normal_from_three(sets[0], "i", scale)
     if strategy == 2:
-        m = np.cross(n_i, sets[1][0] - sets[1][1])
+        m = _cross(n_i, sets[1][0] - sets[1][1])
         if np.linalg.norm(m) <= DEGENERACY_TOL * np.linalg.norm(sets[1][0] - sets[1][1]) or not np.any(m):
             raise ValueError("j1 - j1' is parallel to the normal of plane P_i (or the two contacts on P_j "
                              "coincide): strategy 2 cannot fix n_j; use strategy 3 (§3.3.2.4(iii))")
@@ -1049,7 +1171,7 @@ def pair_freedom_twists(pair: KinematicPair) -> np.ndarray:
         a = a / np.linalg.norm(a)
 
     def rotation(w):
-        return np.concatenate([np.cross(p, w), w])  # v = p × ω: rotation about the line through p
+        return np.concatenate([_cross(p, w), w])  # v = p × ω: rotation about the line through p
 
     def translation(d):
         return np.concatenate([d, np.zeros(3)])

@@ -324,13 +324,17 @@ def contact_subsets(m: int) -> tuple[tuple[int, ...], ...]:
 
 
 @lru_cache(maxsize=None)
-def _subset_masks(m: int) -> tuple[tuple[tuple[int, ...], ...], np.ndarray, tuple[np.ndarray, ...]]:
-    """The power set as (subsets, inclusion masks (2^m, m), per-subset index arrays)."""
+def _subset_masks(m: int) -> tuple[tuple[tuple[int, ...], ...], np.ndarray, list, list]:
+    """The power set as (subsets, inclusion masks (2^m, m), and the slices of each subset's
+    contacting and non-contacting entries in the row-major compactions ``x[mask]``, ``x[~mask]``)."""
     subsets = contact_subsets(m)
     mask = np.zeros((len(subsets), m), dtype=bool)
     for s, C in enumerate(subsets):
         mask[s, list(C)] = True
-    return subsets, mask, tuple(np.array(C, dtype=int) for C in subsets)
+    ends_in = np.cumsum([len(C) for C in subsets]).tolist()
+    ends_out = np.cumsum([m - len(C) for C in subsets]).tolist()
+    return (subsets, mask, [slice(e - len(C), e) for e, C in zip(ends_in, subsets)],
+            [slice(e - (m - len(C)), e) for e, C in zip(ends_out, subsets)])
 
 
 def _controller(W, v0, A) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -403,7 +407,7 @@ def check_force_assembly(W, v0, A, tol: float = 0.0) -> ForceAssemblyCheck:
     non-contacting fixel, ``w_jᵀv < 0`` (Eq. 18; Eq. 20 with the sign of its second
     term corrected to minus, erratum E2). A singular ``W_CᵀAW_C`` fails (margin −inf).
     Works for any ``m`` (all ``2^m`` subsets; 64 for a spatial 6-fixel fixture),
-    vectorised per subset size.
+    solved as one batch of identity-padded systems.
 
     >>> s = np.sqrt(2.0)
     >>> W = np.array([[s / 2, 1, 0], [-s / 2, 0, 1], [-2 * s, -1, 2]])
@@ -415,7 +419,7 @@ def check_force_assembly(W, v0, A, tol: float = 0.0) -> ForceAssemblyCheck:
     m = W.shape[1]
     nu = -W.T @ v0                      # approach rates, Eq. (59)
     M = W.T @ A @ W                     # the design matrix α*, Eq. (57)
-    subsets, mask, index = _subset_masks(m)
+    subsets, mask, slices_in, slices_out = _subset_masks(m)
     # All 2^m systems at once: M restricted to C, padded with the identity outside C,
     # so that φ is exactly zero on the non-contacting fixels.
     block = mask[:, :, None] & mask[:, None, :]
@@ -431,8 +435,9 @@ def check_force_assembly(W, v0, A, tol: float = 0.0) -> ForceAssemblyCheck:
     margins = np.minimum(np.min(np.where(mask, phi, np.inf), axis=1), np.min(np.where(mask, np.inf, -rates), axis=1))
     margins = np.where(np.isnan(margins), -np.inf, margins)
     worst = int(np.argmin(margins))
-    forces = {C: phi[s, idx] for s, (C, idx) in enumerate(zip(subsets, index))}
-    contrary = {C: rates[s, ~mask[s]] for s, C in enumerate(subsets)}
+    phi_in, rates_out = phi[mask], rates[~mask]
+    forces = {C: phi_in[sl] for C, sl in zip(subsets, slices_in)}
+    contrary = {C: rates_out[sl] for C, sl in zip(subsets, slices_out)}
     twists = dict(zip(subsets, velocities))
     return ForceAssemblyCheck(ok=bool(margins[worst] > tol), worst_margin=float(margins[worst]),
                               worst_subset=subsets[worst], forces=forces, contrary=contrary, velocities=twists)

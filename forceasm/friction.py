@@ -21,9 +21,10 @@ What is here
   (spatial, r = 4; see its docstring for the construction), :func:`edge_stack`;
 - conditions: :func:`condition_matrix_friction` (``G_μᵀ``, Eq. 2 / A.53, the paper's
   row order), :func:`subspace_conditions` (``{i}L``, Eqs. 11–12),
-  :func:`characteristic_determinants` (Eq. 4), :func:`max_characteristic_friction`
-  (μ*, exactly, from the roots of the Eq. 4 polynomials), :func:`check_sufficient_friction`
-  (Eqs. 1–4), :func:`check_force_assembly_friction` (Appendix A, Eqs. A.1–A.2);
+  :func:`characteristic_determinants` and :func:`characteristic_polynomials` (Eq. 4),
+  :func:`max_characteristic_friction` (μ*, exactly, from the roots of the Eq. 4
+  polynomials), :func:`check_sufficient_friction` (Eqs. 1–4),
+  :func:`check_force_assembly_friction` (Appendix A, Eqs. A.1–A.2);
 - basis: :func:`cone_edges` (extreme rays of ``{y : L y ≤ 0}``),
   :func:`paper_edge_search` (the 4-step algorithm of §3.2.2, Tables 1–2),
   :func:`subspace_edges`, :func:`accommodation_basis_friction` (Eq. 15 lifting,
@@ -31,9 +32,12 @@ What is here
   (Z, Eq. 7);
 - design (§3.3–3.4): :func:`power_matrix` (Eq. 24), :func:`symmetric_part` (Eq. 20),
   :func:`dominance_margins`, :func:`max_dominance_design` (the LP of step 3),
-  :func:`most_dominant_design` (the "simpler approach" of step 3);
-- extension (not in the paper): :func:`simulate_quasistatic` — linearised,
-  event-driven quasi-static insertion with Coulomb friction.
+  :func:`most_dominant_design` (the "simpler approach" of step 3), and, as an
+  extension, :func:`max_min_eigenvalue_design` (exact PD feasibility);
+- planar representation (§4.1, Figs. 1–3): :func:`cross_section` (a sub-cone cut by
+  ``a₃ = ±1``, in rotation-centre coordinates), :func:`cross_section_area`;
+- extension (not in the paper): :func:`contact_motion` and :func:`simulate_quasistatic` —
+  linearised, event-driven quasi-static insertion with Coulomb friction.
 
 Why the decomposition is exact: with ``y_i = Aᵀw_i`` (row ``i`` of ``WᵀA``) every
 condition ``±w_iᵀ A w_j^± ≤ 0`` of Eq. 2 reads ``±(w_j^±)ᵀ y_i ≤ 0``, so the ``rN²``
@@ -131,6 +135,12 @@ def _require_tangents(W: np.ndarray, W_tangent) -> np.ndarray:
         t, j = map(int, np.argwhere(bad)[0])
         raise ValueError(f"W_tangent[{t}] column {j}: the tangent force must be orthogonal to the normal force "
                          f"of fixel {j} (dot product {dots[t, j]:.3g})")
+    ratio = np.linalg.norm(T[:, :k], axis=1) / np.linalg.norm(normals, axis=0)
+    unscaled = (ratio > 0) & (np.abs(ratio - 1.0) > 1e-9)
+    if np.any(unscaled):
+        t, j = map(int, np.argwhere(unscaled)[0])
+        raise ValueError(f"W_tangent[{t}] column {j}: the tangent force must have the magnitude of the normal "
+                         f"force (unit wrenches, so that w ± μŵ is the friction-cone edge); ratio {ratio[t, j]:.6g}")
     if T.shape[0] == 2:
         cross = np.einsum("aj,aj->j", T[0, :k], T[1, :k])
         if np.any(np.abs(cross) > 1e-9 * np.maximum(np.linalg.norm(T[0, :k], axis=0) * np.linalg.norm(T[1, :k], axis=0), 1.0)):
@@ -138,13 +148,21 @@ def _require_tangents(W: np.ndarray, W_tangent) -> np.ndarray:
     return T
 
 
-def _require_mu(mu) -> float:
+def _tangents_and_mu(W: np.ndarray, W_tangent, mu) -> tuple[np.ndarray, float]:
+    T = _require_tangents(W, W_tangent)
+    return T, _require_mu(mu, T)
+
+
+def _require_mu(mu, T: np.ndarray | None = None) -> float:
+    """A finite μ ≥ 0; with tangents ``T``, μ > 0 also needs every tangent to be non-zero."""
     try:
         value = float(mu)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"mu must be a real number, got {mu!r}") from exc
     if not math.isfinite(value) or value < 0:
         raise ValueError(f"mu must be a finite non-negative friction coefficient, got {mu!r}")
+    if value > 0 and T is not None and not np.all(np.any(T != 0, axis=1)):
+        raise ValueError(f"mu = {value:g} > 0 needs a tangent at every fixel; W_tangent has a zero column")
     return value
 
 
@@ -168,7 +186,7 @@ def friction_edges(W, W_tangent, mu) -> tuple[np.ndarray, np.ndarray]:
     T = _require_tangents(W, W_tangent)
     if T.shape[0] != 1:
         raise ValueError("friction_edges is the planar (r = 2) form; use pyramid_edges for two tangents per fixel")
-    mu = _require_mu(mu)
+    mu = _require_mu(mu, T)
     return W - mu * T[0], W + mu * T[0]
 
 
@@ -208,7 +226,7 @@ def edge_stack(W, W_tangent, mu) -> np.ndarray:
     """
     W = _require_fixture(W)
     T = _require_tangents(W, W_tangent)
-    mu = _require_mu(mu)
+    mu = _require_mu(mu, T)
     return W[None] + mu * _edge_directions(T)
 
 
@@ -314,10 +332,31 @@ def characteristic_determinants(W, W_tangent, mu) -> tuple[np.ndarray, np.ndarra
     """
     W = _require_fixture(W)
     T = _require_tangents(W, W_tangent)
-    mu = _require_mu(mu)
+    mu = _require_mu(mu, T)
     D = _edge_directions(T)
     tilde = W[None] + mu * _choice_matrices(D)
     return _edge_choices(D.shape[0], W.shape[0]), np.linalg.det(W.T) * np.linalg.det(tilde)
+
+
+def characteristic_polynomials(W, W_tangent) -> tuple[np.ndarray, np.ndarray]:
+    """The Eq. (4) left sides as polynomials in μ: ``(choices, coefficients)``, constant term first.
+
+    ``det(Wᵀ) det(W + μD̃) = det(W)² Π_k (1 + μλ_k)`` with λ the eigenvalues of ``W⁻¹D̃``;
+    ``coefficients[c]`` has N + 1 entries for edge choice ``choices[c]``.
+
+    >>> choices, coef = characteristic_polynomials(np.eye(2), [[0, 1], [1, 0]])   # Example 1: 1 − s₁s₂μ²
+    >>> coef.round(12) + 0.0
+    array([[ 1.,  0., -1.],
+           [ 1.,  0.,  1.],
+           [ 1.,  0.,  1.],
+           [ 1.,  0., -1.]])
+    """
+    W = _require_fixture(W)
+    T = _require_tangents(W, W_tangent)
+    D = _edge_directions(T)
+    lam = np.linalg.eigvals(np.linalg.solve(W[None], _choice_matrices(D)))
+    coefficients = np.array([np.poly(-row).real for row in lam]) * np.linalg.det(W) ** 2
+    return _edge_choices(D.shape[0], W.shape[0]), coefficients
 
 
 def max_characteristic_friction(W, W_tangent) -> float:
@@ -533,7 +572,7 @@ def subspace_edges(W, W_tangent, mu) -> list[np.ndarray]:
     sub-cones have no edges (an empty array).
     """
     W = _require_fixture(W)
-    return _subspace_edge_lists(W, _require_tangents(W, W_tangent), _require_mu(mu))
+    return _subspace_edge_lists(W, *_tangents_and_mu(W, W_tangent, mu))
 
 
 def lift_edge(b_v, b_a) -> np.ndarray:
@@ -554,7 +593,7 @@ def accommodation_basis_friction(W, W_tangent, mu) -> list[np.ndarray]:
     """
     W = _require_fixture(W)
     T = _require_tangents(W, W_tangent)
-    mu = _require_mu(mu)
+    mu = _require_mu(mu, T)
     mu_star = _mu_star(W, T)
     if mu >= mu_star:
         raise FrictionTooHighError(mu, mu_star)
@@ -702,6 +741,45 @@ def most_dominant_design(W, basis) -> DominanceDesign:
     return DominanceDesign(alpha=alpha, margin=float(np.min(dominance_margins(symmetric_part(P)))), A=A, P=P)
 
 
+def max_min_eigenvalue_design(W, basis, tol: float = 1e-7, max_iter: int = 2000) -> DominanceDesign:
+    """Extension (not in the paper): maximise ``λ_min(sym(Σ α_k P_k))`` over ``α ≥ 0``, ``Σα = 1``.
+
+    Unlike dominance, this decides exactly whether the basis has a PD combination (Eq. 3):
+    one exists iff the optimum is > 0. ``λ_min`` is concave in α (a minimum of the linear
+    forms ``xᵀS(α)x``), so Kelley's cutting planes converge: each LP maximises ``t`` under
+    ``t ≤ x_jᵀS(α)x_j`` for the eigenvectors ``x_j`` collected so far, until its bound is
+    within ``tol`` of the best ``λ_min`` found. ``margin`` is that ``λ_min``.
+    """
+    W = _require_fixture(W)
+    stack = _basis_stack(W, basis)
+    S = symmetric_part(power_matrix(W, stack))
+    n_basis = len(stack)
+    c = np.zeros(n_basis + 1)
+    c[-1] = -1.0
+    A_eq = np.concatenate([np.ones((1, n_basis)), np.zeros((1, 1))], axis=1)
+    bounds = [(0, None)] * n_basis + [(None, None)]
+    alpha = np.full(n_basis, 1.0 / n_basis)
+    best_alpha, best = alpha, -np.inf
+    cuts: list[np.ndarray] = []
+    for _ in range(max_iter):
+        values, vectors = np.linalg.eigh(np.einsum("k,kab->ab", alpha, S))
+        if values[0] > best:
+            best, best_alpha = float(values[0]), alpha
+        for x in vectors.T:          # every eigenvector: a tighter model than the smallest alone
+            cuts.append(np.concatenate([-np.einsum("a,kab,b->k", x, S, x), [1.0]]))
+        res = linprog(c, A_ub=np.array(cuts), b_ub=np.zeros(len(cuts)), A_eq=A_eq, b_eq=[1.0],
+                      bounds=bounds, method="highs")
+        if res.status != 0:
+            raise RuntimeError(f"cutting-plane LP failed: {res.message}")
+        alpha = np.clip(res.x[:n_basis], 0.0, None)
+        if -res.fun - best <= tol:
+            break
+    else:
+        raise RuntimeError(f"max-min-eigenvalue design did not converge in {max_iter} iterations")
+    A = np.einsum("k,kab->ab", best_alpha, stack)
+    return DominanceDesign(alpha=best_alpha, margin=best, A=A, P=power_matrix(W, A))
+
+
 # --------------------------------------------------------------------------- #
 # checks: the sufficient conditions (Eqs. 1–4) and the necessary-and-sufficient ones (App. A)
 # --------------------------------------------------------------------------- #
@@ -735,7 +813,7 @@ def check_sufficient_friction(W, W_tangent, v0, A, mu, tol: float = 0.0) -> Suff
     v0 = as_array(v0, "v0", (n,))
     A = as_array(A, "A", (n, n))
     T = _require_tangents(W, W_tangent)
-    mu = _require_mu(mu)
+    mu = _require_mu(mu, T)
     nominal = W.T @ v0
     linear = condition_matrix_friction(W, W_tangent, mu) @ fixtures.string_out(A)
     diagonal_rows = np.zeros((linear.size // (n * n), n, n), bool)
@@ -879,7 +957,7 @@ def contact_motion(W, W_tangent, v0, A, mu, contacts, tol: float = 1e-9) -> Cont
     if T.shape[0] != 1:
         raise ValueError("contact_motion needs one tangent per fixel (planar or 2-DOF fixtures)")
     That = T[0]
-    mu = _require_mu(mu)
+    mu = _require_mu(mu, T)
     v0 = as_array(v0, "v0", (n,))
     A = as_array(A, "A", (n, n))
     C = tuple(sorted(int(i) for i in contacts))

@@ -247,7 +247,7 @@ def compose_x_jacobians(x12, x23):
     """
     x12 = as_array(x12, "x12", (..., 6))
     x23 = as_array(x23, "x23", (..., 6))
-    x12, x23 = np.broadcast_arrays(x12, x23)
+    x12, x23 = (np.array(a) for a in np.broadcast_arrays(x12, x23))  # writable copies
     x13 = compose_x(x12, x23)
     R12 = rotvec_to_matrix(x12[..., 3:])
     R23 = rotvec_to_matrix(x23[..., 3:])

@@ -38,6 +38,15 @@ Interface for other simulators: :func:`simulate_insertion` takes initial poses
 contact (``contact_times``, NaN if never), the contact order, the final forces and
 the final pose; ``record=True`` adds per-step histories.
 
+Matching a dynamic model (e.g. a Drake ``PlanarJoint`` whose coordinates are this
+``q``): the world-origin twist is ``t = (ẋ + θ̇ y, ẏ − θ̇ x, θ̇)``; the damper of
+Eq. (13) is the wrench ``F = A⁻¹(v0 − t)`` at the world origin (``A⁻¹ = W Wᵀ`` for the
+§VII design), i.e. the generalized force ``Jᵀ F`` with ``J = [[1, 0, y], [0, 1, −x],
+[0, 0, 1]]``; fixels are frictionless (μ = 0) and the body mass should be small
+against the damping (time constant ≈ m·λ_max(A) ≈ 31 m). With the same initial pose
+the contact order, the contact times (within the dynamic lag) and the final forces
+``[1, 1, 1]`` should agree with this model.
+
     >>> from forceasm import quasistatic
     >>> fixture = quasistatic.example_fixture()
     >>> result = quasistatic.simulate_insertion(fixture, [[0.03, 0.01, 0.0]], dt=1e-3)   # a detaching shift
@@ -48,7 +57,6 @@ the final pose; ``record=True`` adds per-step histories.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 
@@ -140,15 +148,16 @@ def gaps(fixture: PlanarFixture, poses) -> np.ndarray:
     q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
     R = _rotations(q[:, 2])
     a = fixture.fixel_points                       # contact points at q*, body frame
-    face_pts = np.einsum("nij,mj->nmi", R, a) + q[:, None, :2]
-    normals = np.einsum("nij,mj->nmi", R, fixture.face_normals)
-    return np.einsum("nmi,nmi->nm", face_pts - fixture.fixel_points[None], normals)
+    Rt = np.swapaxes(R, 1, 2)                      # row vectors: p @ Rᵀ = (R p)ᵀ
+    face_pts = a @ Rt + q[:, None, :2]
+    normals = fixture.face_normals @ Rt
+    return np.sum((face_pts - fixture.fixel_points[None]) * normals, axis=-1)
 
 
 def wrench_matrices(fixture: PlanarFixture, poses) -> np.ndarray:
     """``W(q)`` (n, 3, m) at poses ``(n, 3)``: columns ``[R n_i; p_i × R n_i]``."""
     q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
-    normals = np.einsum("nij,mj->nmi", _rotations(q[:, 2]), fixture.face_normals)
+    normals = fixture.face_normals @ np.swapaxes(_rotations(q[:, 2]), 1, 2)
     p = fixture.fixel_points[None]
     torque = p[..., 0] * normals[..., 1] - p[..., 1] * normals[..., 0]
     return np.concatenate([normals, torque[..., None]], axis=-1).transpose(0, 2, 1)
@@ -157,10 +166,10 @@ def wrench_matrices(fixture: PlanarFixture, poses) -> np.ndarray:
 def _face_parameters(fixture: PlanarFixture, q: np.ndarray) -> np.ndarray:
     """Position (0..1) of each fixel's projection along its face segment, body frame; (n, m)."""
     R = _rotations(q[:, 2])
-    local = np.einsum("nji,nmj->nmi", R, fixture.fixel_points[None] - q[:, None, :2])
+    local = (fixture.fixel_points[None] - q[:, None, :2]) @ R       # Rᵀ(p − d), as rows
     a, b = fixture.face_segments[:, 0], fixture.face_segments[:, 1]
     edge = b - a
-    return np.einsum("nmi,mi->nm", local - a[None], edge) / np.einsum("mi,mi->m", edge, edge)[None]
+    return np.sum((local - a[None]) * edge, axis=-1) / np.sum(edge * edge, axis=-1)[None]
 
 
 def screw_step(poses: np.ndarray, twists: np.ndarray, dt: float) -> np.ndarray:
@@ -175,41 +184,38 @@ def screw_step(poses: np.ndarray, twists: np.ndarray, dt: float) -> np.ndarray:
     s2 = dt * (angle / 2) * np.sinc(angle / (2 * np.pi)) ** 2     # (1 − cos ωdt)/ω
     Jv = np.stack([-v[:, 1], v[:, 0]], -1)
     R = _rotations(angle)
-    d = np.einsum("nij,nj->ni", R, poses[:, :2]) + s1[:, None] * v + s2[:, None] * Jv
+    d = (R @ poses[:, :2, None])[..., 0] + s1[:, None] * v + s2[:, None] * Jv
     return np.concatenate([d, (poses[:, 2] + angle)[:, None]], axis=1)
-
-
-@lru_cache(maxsize=None)
-def _subset_masks(m: int) -> np.ndarray:
-    """Inclusion masks (2^m, m) of every contact set, smallest sets first."""
-    subsets = fixtures.contact_subsets(m)
-    mask = np.zeros((len(subsets), m), dtype=bool)
-    for s, C in enumerate(subsets):
-        mask[s, list(C)] = True
-    return mask
 
 
 def solve_lcp(M: np.ndarray, q: np.ndarray, tol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
     """Solve ``0 ≤ z ⊥ M z + q ≥ 0`` for a batch ``M (n, m, m)``, ``q (n, m)`` by enumerating complementary sets.
 
-    Every contact set ``C`` is tried at once: ``M_CC z_C = −q_C`` (padded with the
-    identity outside ``C``), kept if ``z_C ≥ 0`` and ``(Mz + q)_C̄ ≥ 0``. Returns
+    Sets ``C`` are tried from small to large, each for the problems still unsolved:
+    ``M_CC z_C = −q_C``, kept if ``z_C ≥ 0`` and ``(Mz + q)_C̄ ≥ 0``. Returns
     ``(z, solved)``; the solution is unique for a P-matrix ``M`` (the designed
-    ``dt·α*`` near q*); otherwise the one with the fewest contacts is returned.
+    ``dt·α*`` near q*), otherwise the one with the fewest contacts is returned.
     """
     n, m = q.shape
-    mask = _subset_masks(m)                                       # (S, m)
-    block = mask[:, :, None] & mask[:, None, :]
-    padded = np.where(block[None], M[:, None], np.eye(m))         # (n, S, m, m)
-    hadamard = np.prod(np.linalg.norm(padded, axis=3), axis=2)
-    regular = np.abs(np.linalg.det(padded)) > 1e-14 * hadamard
-    padded[~regular] = np.eye(m)                                  # singular sets cannot be the solution
-    z = np.linalg.solve(padded, np.where(mask[None], -q[:, None], 0.0)[..., None])[..., 0]
-    w = np.einsum("nij,nsj->nsi", M, z) + q[:, None]
-    valid = regular & np.all(~mask | (z >= -tol), axis=2) & np.all(mask | (w >= -tol), axis=2)
-    first = np.argmax(valid, axis=1)
-    solved = valid[np.arange(n), first]
-    return np.where(solved[:, None], np.maximum(z[np.arange(n), first], 0.0), 0.0), solved
+    z = np.zeros((n, m))
+    solved = np.all(q >= -tol, axis=1)            # C = ∅
+    for subset in fixtures.contact_subsets(m)[1:]:
+        todo = np.flatnonzero(~solved)
+        if todo.size == 0:
+            break
+        C = np.array(subset)
+        rest = np.array([j for j in range(m) if j not in subset], dtype=int)
+        Mt, qt = M[todo], q[todo]
+        Mcc = Mt[:, C[:, None], C[None, :]]
+        regular = np.abs(np.linalg.det(Mcc)) > 1e-14 * np.prod(np.linalg.norm(Mcc, axis=2), axis=1)
+        Mcc[~regular] = np.eye(len(C))            # singular sets cannot be the solution; skip them
+        zc = np.linalg.solve(Mcc, -qt[:, C, None])[..., 0]
+        w_rest = qt[:, rest] + (Mt[:, rest[:, None], C[None, :]] @ zc[..., None])[..., 0]
+        ok = regular & np.all(zc >= -tol, axis=1) & np.all(w_rest >= -tol, axis=1)
+        idx = todo[ok]
+        z[idx[:, None], C[None, :]] = np.maximum(zc[ok], 0.0)
+        solved[idx] = True
+    return z, solved
 
 
 # --------------------------------------------------------------------------- #
@@ -284,11 +290,11 @@ def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, 
         qi = q[idx]
         W = wrench_matrices(fixture, qi)                       # (k, 3, m)
         g = gaps(fixture, qi)
-        AW = np.einsum("ij,kjm->kim", fixture.A, W)
-        M = dt * np.einsum("kin,kim->knm", W, AW)
-        b = g + dt * np.einsum("kin,i->kn", W, fixture.v0)
+        AW = fixture.A @ W
+        M = dt * (np.swapaxes(W, 1, 2) @ AW)
+        b = g + dt * (fixture.v0 @ W)
         phi, solved = solve_lcp(M, b)
-        twist = fixture.v0 + np.einsum("kim,km->ki", AW, phi)
+        twist = fixture.v0 + (AW @ phi[..., None])[..., 0]
         q_new = screw_step(qi, twist, dt)
         time = (step + 1) * dt
 

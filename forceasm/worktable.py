@@ -383,16 +383,23 @@ class _Funct:
         self.cg, self.sg = np.cos(g.pair_direction).tolist(), np.sin(g.pair_direction).tolist()
         self.sides2 = (g.platform_sides**2).tolist()
         self.scale = pairs.normal_scale
+        self._last = [(None, None, None)] * 3  # Brown perturbs one pair at a time: reuse the others
 
     def point(self, x, k):
         """D_k in base coordinates (listing 0774–0783)."""
-        cf, sf = math.cos(x[k]), math.sin(x[k])
-        cs, ss = math.cos(x[k + 3]), math.sin(x[k + 3])
+        phi, psi = x[k], x[k + 3]
+        last_phi, last_psi, last_point = self._last[k]
+        if phi == last_phi and psi == last_psi:
+            return last_point
+        cf, sf = math.cos(phi), math.sin(phi)
+        cs, ss = math.cos(psi), math.sin(psi)
         dx = self.foot[k] - self.u[k] * cs
         reach = self.height[k] + self.u[k] * ss
         dy = reach * cf
         cg, sg = self.cg[k], self.sg[k]
-        return (cg * dx - sg * dy + self.px[k], sg * dx + cg * dy + self.py[k], reach * sf)
+        point = (cg * dx - sg * dy + self.px[k], sg * dx + cg * dy + self.py[k], reach * sf)
+        self._last[k] = (phi, psi, point)
+        return point
 
     def normal(self, d1, d2, d3):
         """``D1D2 × D1D3 / MOD`` (listing 0806–0808)."""
@@ -471,8 +478,9 @@ def forward_kinematics(legs, method: str = "brown", *, x0=None, geometry: TableG
     g = geometry or dtabl()
     legs = check_legs(as_array(legs, "legs", (6,)), geometry=g)
     start = np.full(6, data.value(DATA_FILE, "fk_initial_guess")) if x0 is None else as_array(x0, "x0", (6,))
+    funct = _Funct(legs, g)
     if method == "brown":
-        result = brown(None, start, component=_Funct(legs, g))
+        result = brown(None, start, component=funct)
         angles, iterations, how = result.x, result.iterations, result.converged_by
     elif method == "scipy":
         sol = optimize.root(lambda x: fk_residuals(x, legs, geometry=g), start, method="hybr", options={"xtol": 1e-13})
@@ -483,17 +491,15 @@ def forward_kinematics(legs, method: str = "brown", *, x0=None, geometry: TableG
         angles, iterations, how = sol.x, int(sol.nfev), "scipy"
     else:
         raise ValueError(f"method must be 'brown' or 'scipy', got {method!r}")
-    if not is_feasible(angles, legs, geometry=g):
-        raise ConvergenceError("the root found is not the assembled table (a jack pair, link CD or the platform "
-                               "is folded over, or the platform is turned by 90° or more); start nearer the "
-                               "assembled table", iterations=iterations,
-                               residual=float(np.max(np.abs(fk_residuals(angles, legs, geometry=g)))), x=angles,
-                               reason="infeasible_root")
-    funct = _Funct(legs, g)
     x = [float(v) for v in angles]
     D = np.array([funct.point(x, k) for k in range(3)])
     R_cord4, T = _cord4_frame(D, np.array(funct.normal(*D)), g)
     residual = max(abs(funct(x, i)) for i in range(6))
+    if not _feasible(np.asarray(angles), R_cord4):
+        raise ConvergenceError("the root found is not the assembled table (a jack pair, link CD or the platform "
+                               "is folded over, or the platform is turned by 90° or more); start nearer the "
+                               "assembled table", iterations=iterations, residual=residual, x=angles,
+                               reason="infeasible_root")
     info = ForwardKinematicsInfo(angles=np.asarray(angles, dtype=float), rodrigues=rodrigues_cord4(R_cord4),
                                  iterations=iterations, residual=residual, method=method, converged_by=how)
     return _nearest_rotation(R_cord4), T, info
@@ -596,6 +602,11 @@ def is_feasible(angles, legs, *, geometry: TableGeometry | None = None) -> np.nd
     g = geometry or dtabl()
     x = as_array(angles, "angles", (..., 6))
     R, _ = platform_pose(x, legs, geometry=g)
+    return _feasible(x, R)
+
+
+def _feasible(x: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """:func:`is_feasible` from the angles and CORD4's platform frame."""
     sin_phi, sin_psi = np.sin(x[..., :3]), np.sin(x[..., 3:])
     cos_delta = (np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0
     return (np.all(sin_phi > 0, -1) & np.all(sin_phi * sin_psi > 0, -1) & (R[..., 2, 2] > 0) & (cos_delta > 0))

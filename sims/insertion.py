@@ -82,6 +82,7 @@ class SimSettings:
     penetration_fraction: float
     peg_density_kg_per_m3: float
     platform_mass_kg: float
+    platform_radius_m: float
     flange_mass_kg: float
     flange_pd_gains: tuple[float, float]
     trace_period_s: float
@@ -89,7 +90,7 @@ class SimSettings:
     def __post_init__(self):
         for name in ("time_step_s", "contact_stiffness_N_per_m", "approach_speed_m_per_s",
                      "chamfer_width_m", "wall_thickness_m", "force_limit_N", "penetration_fraction",
-                     "peg_density_kg_per_m3", "platform_mass_kg", "flange_mass_kg", "trace_period_s",
+                     "peg_density_kg_per_m3", "platform_mass_kg", "platform_radius_m", "flange_mass_kg", "trace_period_s",
                      "force_filter_time_s",
                      "target_depth_fraction", "min_target_depth_m", "stiction_tolerance_m_per_s"):
             positive(getattr(self, name), name)
@@ -159,6 +160,7 @@ class TrialResult:
     max_penetration_bore_m: float
     max_penetration_chamfer_m: float
     final_tilt_rad: float
+    simulated_s: float
     wall_seconds: float
     trace: dict = field(default_factory=dict, repr=False)
 
@@ -174,7 +176,7 @@ class TrialResult:
         row.update({k: getattr(self, k) for k in (
             "outcome", "valid", "depth_m", "target_depth_m", "peak_force_N", "peak_impact_force_N", "insertion_time_s",
             "max_penetration_m", "max_penetration_bore_m", "max_penetration_chamfer_m",
-            "final_tilt_rad", "wall_seconds")})
+            "final_tilt_rad", "simulated_s", "wall_seconds")})
         return row
 
 
@@ -192,6 +194,7 @@ def settings_from_data() -> SimSettings:
         target_depth_fraction=d["target_depth_fraction"], min_target_depth_m=d["min_target_depth"],
         overtravel_m=d["overtravel"], penetration_fraction=d["penetration_fraction"],
         peg_density_kg_per_m3=d["peg_density"], platform_mass_kg=d["platform_mass"],
+        platform_radius_m=d["platform_radius"],
         flange_mass_kg=d["flange_mass"], flange_pd_gains=tuple(d["flange_pd_gains"]),
         trace_period_s=d["trace_period"])
 
@@ -332,7 +335,7 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
     peg = plant.AddRigidBody("peg", SpatialInertia.SolidCylinderWithMass(peg_mass, radius, length, [0, 0, 1]))
     plant.RegisterCollisionGeometry(peg, RigidTransform(), Cylinder(radius, length), "peg", props)
     platform = plant.AddRigidBody("platform", SpatialInertia.SolidCylinderWithMass(
-        settings.platform_mass_kg, 0.01, 0.005, [0, 0, 1]))
+        settings.platform_mass_kg, settings.platform_radius_m, 0.005, [0, 0, 1]))
     flange = plant.AddRigidBody("flange", SpatialInertia.SolidBoxWithMass(settings.flange_mass_kg, 0.05, 0.05, 0.05))
     # Peg frame at the cylinder centre; its tip is L below O along the peg axis.
     X_PlatformPeg = RigidTransform([0.0, 0.0, -(trial.compliance_offset_m - 0.5 * length)])
@@ -481,7 +484,8 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
         peak_impact_force_N=float(state["impact"]),
         insertion_time_s=float(insertion_time), max_penetration_m=float(pen_counted),
         max_penetration_bore_m=float(state["pen_bore"]), max_penetration_chamfer_m=float(state["pen_chamfer"]),
-        final_tilt_rad=state["tilt"], wall_seconds=time.perf_counter() - started,
+        final_tilt_rad=state["tilt"], simulated_s=float(simulator.get_context().get_time()),
+        wall_seconds=time.perf_counter() - started,
         trace={k: np.asarray(v) for k, v in trace.items()} if keep_trace else {})
 
 

@@ -290,10 +290,16 @@ def _pose_error(T_current, T_target) -> np.ndarray:
 
 
 def _ik_step(q, T_target, q_posture, *, posture_gain: float = 0.1) -> np.ndarray:
-    """One weighted, damped least-squares step of ``q`` towards ``T_target`` (peg frame), posture in the null space."""
+    """One weighted, damped least-squares step of ``q`` towards ``T_target`` (peg frame), posture in the null space.
+
+    Uses the thesis' own real-time routines, SB07 and DRWDE (as the force loop of E-1 did).
+    """
     S = _joint_scale()
-    J = um.body_jacobian(q, frame="P") * S
-    err = _pose_error(um.peg_pose(q), T_target)
+    J = um.drwde_joint(q, s6_mm=um.S6_SB07_MM) * S
+    B = um.sb07(q)
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = B[:, 1:] @ um.R_7_P, B[:, 0]
+    err = _pose_error(T, T_target)
     J_pinv = J.T @ np.linalg.inv(J @ J.T + 1e-10 * np.eye(6))
     null = np.eye(7) - J_pinv @ J
     return q + S * (J_pinv @ err - posture_gain * null @ ((q - q_posture) / S))
@@ -342,6 +348,7 @@ class ExperimentRun:
     sweep_start: float        #: when the commanded sweep began
     layout: ExperimentLayout
     wall_seconds: float
+    cpu_seconds: float        #: process CPU time (the machine may be shared)
 
     @property
     def simulated_seconds(self) -> float:
@@ -355,6 +362,28 @@ def _count_contact_points(points_m: np.ndarray, separation_m: float = 0.02) -> i
         if all(np.linalg.norm(p - c) > separation_m for c in clusters):
             clusters.append(p)
     return len(clusters)
+
+
+def wall_piece_angles() -> np.ndarray:
+    """Azimuths (rad, about e1 of H from e2) of the bore's wall pieces: the two arcs the contact points sweep.
+
+    A contact point of :func:`contact_pose_in_hole` lies at azimuth ``ψ ± γ``, with
+    ``γ = atan2(√(R² − q²), q)`` the half-angle of the chord; each arc is widened by
+    ``hole_wall_sector_margin``.
+    """
+    R, c = hole_geometry()
+    rho = float(_param("pivot_distance"))
+    q = np.sqrt(c * (2 - c) * R**2 + rho**2)
+    gamma = np.arctan2(np.sqrt(R**2 - q**2), q)
+    margin = float(_param("hole_wall_sector_margin"))
+    az0, az1 = sorted(_param("azimuth_range"))
+    pitch = 2 * np.pi / int(_param("hole_wall_pieces"))
+    arcs = []
+    for sign in (-1.0, 1.0):
+        lo, hi = sorted((az0 + sign * gamma, az1 + sign * gamma))
+        k0, k1 = int(np.floor((lo - margin) / pitch)), int(np.ceil((hi + margin) / pitch))
+        arcs.append(np.arange(k0, k1 + 1) * pitch)
+    return np.concatenate(arcs)
 
 
 def _rigid_transform_si(T_mm):
@@ -397,14 +426,15 @@ def _build_experiment(layout: ExperimentLayout):
     hole = plant.AddModelInstance("hole")
     block = plant.AddRigidBody("hole_block", hole, SpatialInertia.SolidBoxWithMass(
         float(p["hole_block_mass"]), 0.3, 0.3, 0.3))
-    n_pieces, t_wall, depth = int(p["hole_wall_pieces"]), float(p["hole_wall_thickness"]), float(p["hole_depth"])
-    width = 2 * (R_mm + t_wall) * np.tan(np.pi / n_pieces)
-    for k in range(n_pieces):
-        beta = 2 * np.pi * k / n_pieces
+    t_wall, depth = float(p["hole_wall_thickness"]), float(p["hole_depth"])
+    half_angle = np.pi / int(p["hole_wall_pieces"])
+    apothem = R_mm * 2 * np.cos(half_angle) / (1 + np.cos(half_angle))  # faces and corners straddle R
+    width = 2 * (apothem + t_wall) * np.tan(half_angle)
+    for k, beta in enumerate(wall_piece_angles()):
         radial = np.array([0.0, np.cos(beta), np.sin(beta)])
         tangent = np.array([0.0, -np.sin(beta), np.cos(beta)])
         R_H_G = RotationMatrix(np.column_stack([[1.0, 0.0, 0.0], radial, tangent]))
-        centre = (depth / 2 * np.array([1.0, 0.0, 0.0]) + (R_mm + t_wall / 2) * radial) * MM
+        centre = (depth / 2 * np.array([1.0, 0.0, 0.0]) + (apothem + t_wall / 2) * radial) * MM
         plant.RegisterCollisionGeometry(block, RigidTransform(R_H_G, centre), Box(depth * MM, t_wall * MM, width * MM),
                                         f"wall{k}", contact_properties())
 
@@ -458,7 +488,9 @@ def run_experiment(*, progress: bool = True, strict: bool = True) -> ExperimentR
     ctx = plant.GetMyMutableContextFromRoot(root)
     instance = arm.bodies[0].model_instance()
     plant.SetPositions(ctx, instance, joints_to_si(layout.q_start))
-    plant.SetFreeBodyPose(ctx, block, _rigid_transform_si(layout.T_0_hole_true))
+    T_block = layout.T_0_hole_true.copy()  # start at the static sag under the block's weight
+    T_block[2, 3] -= 9.81 * float(p["hole_block_mass"]) / float(p["bushing_stiffness"][5]) / MM
+    plant.SetFreeBodyPose(ctx, block, _rigid_transform_si(T_block))
     desired = plant.get_desired_state_input_port(instance)
     actuation = plant.get_actuation_input_port(instance)
     actuation.FixValue(ctx, np.zeros(7))
@@ -467,7 +499,7 @@ def run_experiment(*, progress: bool = True, strict: bool = True) -> ExperimentR
     clearance_mm = R_mm * c
     dt_c, dt_s = float(p["control_period"]), float(p["sample_period"])
     k_axial, k_side = float(p["axial_force_gain"]), float(p["side_force_gain"])
-    f_set, v_cap = float(p["force_setpoint"]), float(p["approach_speed_limit"])
+    f_set, v_approach = float(p["force_setpoint"]), float(p["approach_speed"])
     bit, full = float(p["force_bit_n"]), float(p["force_full_scale_n"])
     arm_m = float(p["sensor_moment_arm"])
     tilt0, tilt1 = p["tilt_range"]
@@ -481,9 +513,10 @@ def run_experiment(*, progress: bool = True, strict: bool = True) -> ExperimentR
     correction = np.array([-float(p["approach_gap"]), 0.0, 0.0])  # force-loop offset in P coordinates, mm
     log = {k: [] for k in ("time", "counts", "force", "wrench", "T_0_peg", "T_0_hole", "max_depth", "points")}
     contact_start = sweep_start = None
+    touching = False
     t_end = np.inf
     steps_per_sample = int(round(dt_s / dt_c))
-    start = wall.perf_counter()
+    start, start_cpu = wall.perf_counter(), wall.process_time()
     next_report = 2.0
     k = 0
     while True:
@@ -536,15 +569,16 @@ def run_experiment(*, progress: bool = True, strict: bool = True) -> ExperimentR
             if t >= t_end:
                 break
         # the force loop (E-3) in the peg frame, then the nominal motion (E-1)
-        R_0_P = um.peg_pose(q)[:3, :3]
+        R_0_P = um.sb07(q)[:, 1:] @ um.R_7_P
         f_peg = R_0_P.T @ (-(layout.T_0_hole_nominal[:3, :3] @ R_S_H.T @ wrench[:3]))
-        v_axial = np.clip(k_axial * (f_peg[0] + f_set), -v_cap, v_cap)
+        touching = touching or wrench[2] <= -5.0
+        v_axial = k_axial * (f_peg[0] + f_set) if touching else v_approach
         correction += np.array([v_axial, 0.0, k_side * f_peg[2]]) * dt_c / MM
         s = 0.0 if sweep_start is None else _smooth_ramp((t - sweep_start) / sweep)
         T_nom = layout.T_0_hole_nominal @ contact_pose_in_hole(tilt0 + (tilt1 - tilt0) * s, az0 + (az1 - az0) * s)
         T_cmd = T_nom.copy()
         T_cmd[:3, 3] += T_nom[:3, :3] @ correction
-        q_new = _ik_step(_ik_step(q_d, T_cmd, q_posture), T_cmd, q_posture)
+        q_new = _ik_step(q_d, T_cmd, q_posture)
         desired.FixValue(ctx, np.concatenate([joints_to_si(q_new), joints_to_si((q_new - q_d) / dt_c)]))
         q_d = q_new
         k += 1
@@ -556,4 +590,93 @@ def run_experiment(*, progress: bool = True, strict: bool = True) -> ExperimentR
         wrench=np.array(log["wrench"]), T_0_peg=np.array(log["T_0_peg"]), T_0_hole=np.array(log["T_0_hole"]),
         max_depth=np.array(log["max_depth"]), contact_points=np.array(log["points"]),
         contact_start=float(contact_start), sweep_start=float(sweep_start), layout=layout,
-        wall_seconds=wall.perf_counter() - start)
+        wall_seconds=wall.perf_counter() - start, cpu_seconds=wall.process_time() - start_cpu)
+
+
+@dataclass
+class ExperimentData:
+    """What program LISTING hands to the estimators, plus the simulation's ground truth (mm, rad)."""
+
+    sample: np.ndarray        #: (N,) indices of the kept samples into the run's log
+    time: np.ndarray          #: (N,) s
+    counts: np.ndarray        #: (N, 7) encoder readings
+    force: np.ndarray         #: (N,) sensed F, N
+    z: np.ndarray             #: (N, 6) z^RP(n): R relative to P, thesis pose vectors (A-6)
+    R: np.ndarray             #: (N, 6, 6) covariance of z^RP(n) (E-12, 1 count² per encoder as LISTING)
+    T_0_R: np.ndarray         #: reference frame R: the measured peg pose at the 20th kept point
+    x_hp_true: np.ndarray     #: (N, 6) true x^HP(n) (H relative to P; the estimators' state)
+    bias_true: np.ndarray     #: (6,) true x^RH (R relative to the hole as built)
+    bias_nominal: np.ndarray  #: (6,) x^RH of the nominal hole: the robot's belief
+    radius: float             #: hole radius R, mm
+    c: float                  #: clearance ratio (R − r)/R
+
+
+def reduce_experiment(run: ExperimentRun, *, encoder_variance: float = 1.0) -> ExperimentData:
+    """Program LISTING's data reduction (App. E §4) on a simulated run.
+
+    Contact detection (:func:`forceasm.unimate.contact_samples`: from the first
+    sample with F ≤ −50 N keep those with F ≤ −5 N, at most 150), the reference
+    frame R at the 20th kept point (``B0R = DB07(IE(20))``), then ``z^RP(n)`` and
+    ``R(n)`` (E-4 … E-12) for every kept point. The ground truth comes from the
+    simulated poses.
+    """
+    kept = um.contact_samples(run.force)
+    if kept.size < 20:
+        raise ExperimentError(f"only {kept.size} samples pass LISTING's contact detection; it needs 20")
+    counts = run.counts[kept]
+    T_0_R = um.peg_pose(um.joints_from_encoders(counts[19]))
+    T_R_0 = np.linalg.inv(T_0_R)
+    R_mm, c = hole_geometry()
+    x_hp_true = kin.x_from_transform(np.linalg.inv(run.T_0_peg[kept]) @ run.T_0_hole[kept])
+    return ExperimentData(
+        sample=kept, time=run.time[kept], counts=counts, force=run.force[kept],
+        z=um.measurement(counts, T_R_0),
+        R=um.measurement_covariance(counts, T_R_0, encoder_variance=encoder_variance),
+        T_0_R=T_0_R, x_hp_true=x_hp_true,
+        bias_true=kin.x_from_transform(np.linalg.inv(run.layout.T_0_hole_true) @ T_0_R),
+        bias_nominal=kin.x_from_transform(np.linalg.inv(run.layout.T_0_hole_nominal) @ T_0_R),
+        radius=R_mm, c=c)
+
+
+def write_experiment_data(run: ExperimentRun, reduced: ExperimentData, folder) -> list:
+    """Write the reduced data to ``folder``: ``unimate_experiment.npz`` (everything) and
+    ``unimate_listing.txt`` in LISTING's output layout (a header ``R c``, then per point
+    z^RP on two lines of 3E24.14 and R(n) on six lines of 6E13.5). Returns the paths."""
+    from pathlib import Path
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    npz = folder / "unimate_experiment.npz"
+    np.savez(npz, time=run.time, counts=run.counts, force=run.force, wrench=run.wrench, T_0_peg=run.T_0_peg,
+             T_0_hole=run.T_0_hole, max_depth=run.max_depth, contact_points=run.contact_points,
+             kept=reduced.sample, z=reduced.z, R=reduced.R, T_0_R=reduced.T_0_R, x_hp_true=reduced.x_hp_true,
+             bias_true=reduced.bias_true, bias_nominal=reduced.bias_nominal)
+    lines = [f"{reduced.radius:.4f} {reduced.c:.6f}", ""]
+    for z, R in zip(reduced.z, reduced.R):
+        lines += ["".join(f"{v:24.14E}" for v in z[:3]), "".join(f"{v:24.14E}" for v in z[3:])]
+        lines += ["".join(f"{v:13.5E}" for v in row) for row in R]
+    listing = folder / "unimate_listing.txt"
+    listing.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return [npz, listing]
+
+
+def main(argv=None) -> int:
+    """``python -m sims.unimate``: run the experiment, reduce it and write build/data/simunovic1979/."""
+    import argparse
+
+    from forceasm import BUILD
+
+    parser = argparse.ArgumentParser(prog="python -m sims.unimate", description=main.__doc__)
+    parser.add_argument("--out", default=str(BUILD / "data" / "simunovic1979"))
+    args = parser.parse_args(argv)
+    run = run_experiment()
+    reduced = reduce_experiment(run)
+    for path in write_experiment_data(run, reduced, args.out):
+        print(f"wrote {path}")
+    print(f"{run.simulated_seconds:.1f} simulated s in {run.wall_seconds:.1f} wall s ({run.cpu_seconds:.1f} CPU s): "
+          f"{run.simulated_seconds / run.wall_seconds:.2f} simulated s per wall s; {reduced.z.shape[0]} points kept")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -317,19 +317,28 @@ def test_three_dimensional_model_jacobians():
     assert np.allclose(dx_db, central_jacobian(lambda v: model.state_from_measurement(z, v), b), atol=1e-6)
 
 
-def test_three_dimensional_recursive_and_smooth_recover_the_bias():
+def test_three_dimensional_estimators_recover_the_bias():
     radius, model = 95.25, B.TwoPointContactModel(95.25, C)
-    rng = np.random.default_rng(4)
     poses = np.stack([contact_pose_3d(0.02 + 0.03 * t, 0.1 + 0.2 * t, C, radius, 0.8 * t) for t in np.linspace(0, 1, 60)])
     assert np.all(B.tpc6d(poses, radius, C, full_output=True)[2] == B.TPC6D_CONTACT)
     b_true = np.array([1.0, -2.0, 1.5, 0.01, -0.02, 0.015])
     sd = np.r_[np.full(3, 0.02), np.full(3, 2e-4)]
-    z = model.measure(b_true, poses) + rng.normal(size=poses.shape) * sd
     R = np.diag(sd**2)
-    rec = B.recursive_estimator(z, R, model, b0=b_true + np.r_[0.5, -0.5, 0.5, 0.005, 0.005, -0.005],
-                                b0_cov=np.diag(np.r_[np.full(3, 4.0), np.full(3, 1e-3)]))
+    prior = np.diag(np.r_[np.full(3, 4.0), np.full(3, 1e-3)])
+    with pytest.raises(ValueError, match="not observable"):
+        B.constrained_bias_crb(poses, b_true, R, model)      # turning the hole about its axis is invisible
+    bound = np.sqrt(np.diag(B.constrained_bias_crb(poses, b_true, R, model, prior_cov=prior)))
+    z = model.measure(b_true, poses) + np.random.default_rng(4).normal(size=poses.shape) * sd
+    rec = B.recursive_estimator(z, R, model, b0=b_true, b0_cov=prior)
     assert rec.dependent.shape == (60, 2)
-    assert np.all(np.abs(rec.estimate - b_true) < 5 * np.sqrt(np.diag(rec.cov)))
+    assert np.all(np.abs(rec.estimate - b_true) < 5 * bound)
     assert 1.0 < rec.nis[10:].mean() < 3.0                                       # E[nis] = k_h = 2
-    smooth = B.smooth_estimator(z, R, model, b0=rec.estimate, cost="ml")
-    assert np.all(np.abs(smooth.estimate - b_true) < 5 * np.sqrt(np.diag(smooth.cov)))
+    start = b_true + np.r_[0.5, -0.5, 0.5, 0.005, 0.005, -0.005]
+    smooth = B.smooth_estimator(z, R, model, b0=start, cost="ml")
+    # without a prior the smooth fit may settle anywhere along the invisible turn about the hole axis:
+    # T(b̂) T(b)⁻¹ must be such a turn (no translation, rotation vector along e_1^H)
+    difference = K.transform_from_x(smooth.estimate) @ np.linalg.inv(K.transform_from_x(b_true))
+    turn = K.x_from_transform(difference)
+    assert np.linalg.norm(turn[:3]) < 5 * bound[:3].max() and np.linalg.norm(turn[4:]) < 5 * bound[4:].max(), turn
+    assert abs(turn[3]) > np.linalg.norm(turn[4:])
+    assert 1.0 < smooth.normalised_residual.mean() < 3.0

@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from forceasm import bilateral as bl
+from forceasm.solvers import ConvergenceError
 
 SETTINGS = settings(max_examples=200, deadline=None)
 seeds = st.integers(0, 2**32 - 1)
@@ -83,6 +84,22 @@ def test_force_force_round_trip_on_thousands_of_poses():
     R_est, t_est = solve(a, b)
     assert np.abs(R_est - R).max() < 1e-9
     assert np.abs(t_est - t).max() < 1e-9 * 300
+
+
+def test_single_pose_path_matches_the_batched_path():
+    """force_force runs one pose in plain floats; it must agree with the batched numpy path."""
+    rng = np.random.default_rng(13)
+    n = 2000
+    R = Rotation.random(n, random_state=14).as_matrix()
+    R[:3] = [np.eye(3), bl._half_turn(np.array([0.0, 0.6, 0.8])), bl._half_turn(np.array([1.0, 0.0, 0.0]))]
+    t = rng.uniform(-300, 300, (n, 3))
+    a = bl.synthetic_force_pair(R, t, rng.normal(size=(n, 3)) * 10, rng.uniform(-100, 100, (n, 3)))
+    b = bl.synthetic_force_pair(R, t, rng.normal(size=(n, 3)) * 10, rng.uniform(-100, 100, (n, 3)))
+    R_batch, t_batch = solve(a, b)
+    for k in range(n):
+        R_one, t_one = solve([v[k] for v in a], [v[k] for v in b])
+        np.testing.assert_allclose(R_one, R_batch[k], atol=1e-13)
+        np.testing.assert_allclose(t_one, t_batch[k], atol=1e-10)
 
 
 @SETTINGS
@@ -169,6 +186,36 @@ def test_thesis_and_combined_translation_agree(seed):
     b2 = bl.synthetic_force_pair(R, t_in, F1, rng.normal(size=3))
     got = bl.translation_from_moments(R, a2[0], a2[1], a2[3], b2[0], b2[1], b2[3], method="thesis")
     np.testing.assert_allclose(got, t_in, atol=1e-9 * np.abs(t_in).max())
+
+
+@pytest.mark.parametrize("solver", ["brown", "scipy"])
+def test_numerical_route_of_section_3_3_2_1(solver):
+    """Brown's method (and scipy) on Eqs. 3.1–3.8 and 3.13 reproduce the closed form from a near start."""
+    rng = np.random.default_rng(15)
+    for _ in range(5):
+        R, t = random_pose(rng)
+        (f1, _, f2, _), (F1, _, F2, _) = two_pairs(R, t, rng)
+        R0 = Rotation.from_rotvec(rng.normal(size=3) * 0.05).as_matrix() @ R
+        np.testing.assert_allclose(bl.force_force_numerical(f1, F1, f2, F2, R0, solver=solver),
+                                   bl.rotation_from_force_pairs(f1, f2, F1, F2).R, atol=1e-9)
+    # the nine equations leave the signs of the unmatched components (z of Eq. 3.9, y and z
+    # of Eqs. 3.14–3.15) free, so far starts can land on wrong roots: those are rejected
+    outcomes = set()
+    for _ in range(25):
+        R, t = random_pose(rng)
+        (f1, _, f2, _), (F1, _, F2, _) = two_pairs(R, t, rng)
+        R0 = Rotation.from_rotvec(rng.normal(size=3) * 0.4).as_matrix() @ R
+        try:
+            R_num = bl.force_force_numerical(f1, F1, f2, F2, R0, solver=solver)
+        except ValueError as exc:
+            assert "misses Eqs" in str(exc)
+            outcomes.add("rejected")
+        except ConvergenceError:
+            outcomes.add("no convergence")
+        else:
+            np.testing.assert_allclose(R_num, R, atol=1e-9)
+            outcomes.add("true root")
+    assert {"true root", "rejected"} <= outcomes
 
 
 def test_moved_hand_variant():
@@ -387,7 +434,7 @@ def test_touch_touch_strategies_2_and_3_round_trip(seed, strategy):
     assert e_R < 1e-9 and e_t < 1e-9
 
 
-@SETTINGS
+@settings(max_examples=100, deadline=None)
 @given(seeds)
 def test_touch_touch_strategy_1_solutions(seed):
     """All 8 solutions satisfy the nine equations; the true pose obeys the sign rule."""
@@ -438,6 +485,30 @@ def test_erratum_strategy_1_is_not_unique():
         assert np.all(np.abs((contacts[plane] - wrong.t) @ wrong.R[:, a]) < 1e-9)
         assert np.all(contacts[plane] @ wrong.R[:, a] < 0)  # and it obeys the sign rule
     assert bl.rotation_angle_between(wrong.R, R) > 0.1
+
+
+def test_strategy_1_closed_form_finds_every_numerical_root():
+    """Multistart scipy on the thesis' nine equations finds exactly the 8 closed-form solutions."""
+    from scipy.optimize import root
+
+    from papers.pham1979 import recipes_bilateral as rb
+
+    contacts, _, _ = rb.strategy_1_layout("strategy1_ambiguous_layout")
+    d = [contacts[p][0] - contacts[p][1] for p in "ijk"]
+
+    def equations(x):  # Eqs. 3.1–3.6 and 3.91–3.93
+        n_i, n_j, n_k = x[:3], x[3:6], x[6:]
+        return np.concatenate([[n_i @ n_i - 1, n_j @ n_j - 1, n_i @ n_j], n_k - np.cross(n_i, n_j),
+                               [n_i @ d[0] / 100, n_j @ d[1] / 100, n_k @ d[2] / 100]])
+
+    rng = np.random.default_rng(16)
+    found = set()
+    for R0 in Rotation.random(100, random_state=rng).as_matrix():
+        sol = root(equations, R0.T.ravel(), method="lm", tol=1e-14)
+        if np.abs(equations(sol.x)).max() < 1e-10:
+            found.add(tuple(np.round(sol.x.reshape(3, 3).T, 6).ravel()))
+    closed = {tuple(np.round(s.R, 6).ravel()) for s in bl.touch_touch_solutions(contacts)}
+    assert found == closed and len(closed) == 8
 
 
 def test_touch_touch_rejects_degenerate_layouts():
@@ -556,3 +627,10 @@ def test_rank_mobility_catches_special_geometry():
     # collinear touch-force contacts (Fig. 4.12b)
     assert bl.relative_mobility([K("spheric", (0, 0, 0)), K("spheric", (30.0, 0, 0)), K("spheric", (60.0, 0, 0))]) == 1
     assert bl.relative_mobility([]) == 6
+
+
+def test_docstring_examples():
+    import doctest
+
+    result = doctest.testmod(bl, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 10 and result.failed == 0

@@ -488,3 +488,13 @@ def test_erratum_BA_column_7_truncated():
     assert np.isclose(column[3], 3 * S2) and np.isclose(column[5], 3 * S2)
     assert round(float(column[3]), 3) == 4.243
     assert abs(column[3] - 4.242) > 5e-4                       # outside the printed precision
+
+
+def test_docstring_examples():
+    import doctest
+
+    from forceasm import fixtures, quasistatic
+
+    for module in (fixtures, quasistatic):
+        result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert result.attempted > 0 and result.failed == 0, module.__name__

@@ -30,6 +30,14 @@ def planar_fixture(seed: int):
     return W, fixtures.wrench_matrix(points, normals @ ROT90.T)
 
 
+def random_case(seed: int, fraction: float):
+    """``(W, Ŵ, μ)``: a random planar fixture (hypothesis skips ill-conditioned draws) and μ = fraction·min(μ*, 1)."""
+    fixture = planar_fixture(seed)
+    assume(fixture is not None)
+    W, W_hat = fixture
+    return W, W_hat, fraction * min(fr.max_characteristic_friction(W, W_hat), 1.0)
+
+
 # --------------------------------------------------------------------------- #
 # errata named by the ledger
 # --------------------------------------------------------------------------- #
@@ -97,6 +105,14 @@ def test_non_deterministic():
 def test_tangent_not_orthogonal():
     with pytest.raises(ValueError, match="orthogonal"):
         fr.friction_edges(np.eye(2), [[1.0, 1.0], [1.0, 0.0]], 0.1)
+
+
+def test_tangent_magnitude_and_missing_tangent():
+    with pytest.raises(ValueError, match="magnitude"):
+        fr.friction_edges(np.eye(2), [[0, 2.0], [1.0, 0]], 0.1)
+    with pytest.raises(ValueError, match="zero column"):
+        fr.accommodation_basis_friction(np.eye(2), [[0, 0.0], [0, 0.0]], 0.1)
+    assert len(fr.accommodation_basis_friction(np.eye(2), np.zeros((2, 2)), 0.0)) == 4
 
 
 def test_bad_shapes():
@@ -179,6 +195,10 @@ def test_mu_star_against_polynomial_fit():
             roots += [z.real for z in r if abs(z.imag) < 1e-7 and z.real > 1e-9]
         expected = min(roots) if roots else math.inf
         assert fr.max_characteristic_friction(W, W_hat) == pytest.approx(expected, rel=1e-7)
+        _, coef = fr.characteristic_polynomials(W, W_hat)
+        for mu in (0.3, 1.7):
+            np.testing.assert_allclose(np.polynomial.polynomial.polyval(mu, coef.T),
+                                       fr.characteristic_determinants(W, W_hat, mu)[1], rtol=1e-9, atol=1e-12)
 
 
 def test_example1_design_fails_just_past_mu_star():
@@ -218,10 +238,7 @@ def same_directions(a: np.ndarray, b: np.ndarray, tol: float = 1e-7) -> bool:
 @PROPERTY
 @given(seed=st.integers(0, 10_000), fraction=st.floats(0.001, 0.999))
 def test_cone_edges_match_qhull(seed, fraction):
-    fixture = planar_fixture(seed)
-    assume(fixture is not None)
-    W, W_hat = fixture
-    mu = fraction * min(fr.max_characteristic_friction(W, W_hat), 1.0)
+    W, W_hat, mu = random_case(seed, fraction)
     for i in range(3):
         L = fr.subspace_conditions(W, W_hat, mu, i)
         assert same_directions(fr.cone_edges(L), qhull_edges(L))
@@ -248,10 +265,7 @@ def test_zero_friction_equals_1992_basis(seed):
 @given(seed=st.integers(0, 10_000), fraction=st.one_of(st.just(1e-12), st.floats(0.0, 0.999)))
 def test_basis_meets_linear_conditions_and_below(seed, fraction):
     """Every basis matrix meets Eq. (2) at μ and at every μ' ≤ μ (the cones shrink with μ)."""
-    fixture = planar_fixture(seed)
-    assume(fixture is not None)
-    W, W_hat = fixture
-    mu = fraction * min(fr.max_characteristic_friction(W, W_hat), 1.0)
+    W, W_hat, mu = random_case(seed, fraction)
     basis = fr.accommodation_basis_friction(W, W_hat, mu)
     BA = np.column_stack([A.ravel() for A in basis])
     scale = np.abs(BA).max()
@@ -268,10 +282,7 @@ def test_basis_meets_linear_conditions_and_below(seed, fraction):
 @given(seed=st.integers(0, 10_000), fraction=st.floats(0.0, 1.0), weights_seed=st.integers(0, 1000))
 def test_pd_combinations_pass_necessary_and_sufficient(seed, fraction, weights_seed):
     """A nonnegative basis combination with PD symmetric part, and v0 in V0, passes App. A at μ."""
-    fixture = planar_fixture(seed)
-    assume(fixture is not None)
-    W, W_hat = fixture
-    mu = fraction * min(fr.max_characteristic_friction(W, W_hat), 1.0) / 2
+    W, W_hat, mu = random_case(seed, fraction / 2)
     basis = np.array(fr.accommodation_basis_friction(W, W_hat, mu))
     design = fr.max_dominance_design(W, basis)
     assume(design.strictly_dominant)
@@ -465,3 +476,26 @@ def test_reconstructed_geometry_is_unique():
                    for e, P in zip(edges, printed)):
                 matches.append((order, signs))
     assert matches == [((0, 1, 2), (1.0, 1.0, 1.0))]
+
+
+@PROPERTY
+@given(seed=st.integers(0, 10_000), fraction=st.floats(0.0, 0.95))
+def test_exact_pd_design_dominates_the_dominance_lp(seed, fraction):
+    """Gershgorin: λ_min ≥ the smallest dominance margin, so the exact design is never worse than the LP."""
+    W, W_hat, mu = random_case(seed, fraction)
+    basis = fr.accommodation_basis_friction(W, W_hat, mu)
+    exact, lp = fr.max_min_eigenvalue_design(W, basis), fr.max_dominance_design(W, basis)
+    assert exact.margin >= lp.margin - 1e-6
+    assert exact.margin == pytest.approx(np.linalg.eigvalsh(fr.symmetric_part(exact.P))[0], abs=1e-12)
+    if exact.margin > 1e-6:
+        v0 = fixtures.nominal_velocity_basis(W) @ np.ones(3)
+        assert fr.check_force_assembly_friction(W, W_hat, v0, exact.A, mu).ok
+
+
+def test_library_basis_is_the_papers_example1_basis():
+    """accommodation_basis_friction gives A1…A4 of §3.2.3 up to positive scale (its order: A2, A1, A4, A3)."""
+    W, W_hat, mu = recipes.example1()
+    ours = [A / np.abs(A).max() for A in fr.accommodation_basis_friction(W, W_hat, mu)]
+    paper = [A / np.abs(A).max() for A in recipes.ex1_basis_matrices()]
+    for A, k in zip(ours, (1, 0, 3, 2)):
+        np.testing.assert_allclose(A, paper[k], atol=1e-12)

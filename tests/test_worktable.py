@@ -145,7 +145,7 @@ def test_fk_inverts_ik_on_thousands_of_poses():
         worst_R = max(worst_R, np.abs(R_fk - Rk).max())
         iterations.add(info.iterations)
     assert worst_T <= 1e-9 and worst_R <= 1e-11
-    assert iterations <= {4, 5, 6, 7}
+    assert iterations == {5, 6}
 
 
 def test_fk_brown_and_scipy_agree():
@@ -341,6 +341,8 @@ def test_tilt_limits():
     lo_many, hi_many = wt.tilt_limit([250.0, 300.0], [1.0, 0.0, 0.0])
     assert np.isnan(lo_many[0]) and np.isnan(hi_many[0])
     assert lo_many[1] == pytest.approx(lo) and hi_many[1] == pytest.approx(hi)
+    lo_y, hi_y = wt.tilt_limit(300.0, [0.0, 1.0, 0.0])
+    assert lo_y == pytest.approx(-hi_y, abs=1e-7)  # the table is its own mirror image in x = 0
     with pytest.raises(ValueError, match="axis"):
         wt.tilt_limit(300.0, [0.0, 0.0, 0.0])
 

@@ -16,7 +16,7 @@ import pandas as pd
 from forceasm import pegs
 from forceasm.registry import figure
 from papers.pham1979.recipes_insertion import reduced_sweep, trace_pair
-from sims import insertion as ins
+from sims.wrist import stiffness_matrix_si
 
 DATA = ["pham1979/insertion.toml"]
 _REDUCED_NOTE = ("Reduced sweep of `make reproduce` (one trial per filled cell; blank = not run); "
@@ -100,24 +100,61 @@ def ins_stiffness():
 
 @figure("ins-4", title="Force and lateral-displacement traces: an insertion and a wedge (Drake, Plate 6.1 peg)",
         caption="50.00 mm peg into the 50.02 mm hole through the chosen wrist, 1 mm lateral error, μ = 0.1. "
-                "Blue: no tilt, inserted. Red: 1.5° tilt towards the error, wedged in two-point contact "
-                "below 1 mm depth. Top: axial contact force (5 ms low-pass, as the stuck test uses) against "
-                "flange travel; bottom: lateral offset of the tip centre from the hole axis.", data=DATA)
+                "Blue: no tilt, inserted. Red: 1.5° tilt towards the error, stuck in two-point contact "
+                "below 1 mm depth. Solid: Drake (axial force low-passed over 5 ms, as the stuck test uses); "
+                "dashed: the planar quasi-static model of forceasm.pegs.insertion_force_profile for the same "
+                "stiffnesses and errors (it takes tilts that lean the tip towards its offset only, so the "
+                "wedged case has none). "
+                "Top: axial contact force; bottom: offset of the tip centre from the hole axis; both against "
+                "the depth of the tip centre below the bore's top edge (negative: on the chamfer).", data=DATA)
 def ins_traces():
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 5.0), sharex=True)
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
     tables = {}
     for result, colour in zip(trace_pair(), ("tab:blue", "tab:red")):
-        t = result.trace
-        label = f"tilt {math.degrees(result.trial.tilt_rad):.1f}°: {result.outcome}"
-        travel_mm = 1e3 * t["flange_travel_m"]
-        top.plot(travel_mm, _low_pass(t["axial_force_N"]), color=colour, label=label)
-        bottom.plot(travel_mm, 1e3 * t["tip_lateral_m"], color=colour, label=label)
+        t, trial = result.trace, result.trial
+        label = f"tilt {math.degrees(trial.tilt_rad):.1f}°: {result.outcome}"
+        depth_mm = 1e3 * t["depth_m"]
+        top.plot(depth_mm, _low_pass(t["axial_force_N"]), color=colour, label=f"Drake, {label}")
+        bottom.plot(depth_mm, 1e3 * t["tip_lateral_m"], color=colour)
         tables[result.outcome] = pd.DataFrame({k: v for k, v in t.items()})
+        model = quasi_static_profile(result)
+        if model is None:
+            continue
+        top.plot(1e3 * model["depth_m"], model["axial_force_N"], "--", color=colour, label="quasi-static model")
+        bottom.plot(1e3 * model["depth_m"], 1e3 * np.abs(model["tip_lateral_m"]), "--", color=colour)
+        tables[f"{result.outcome}_quasi_static"] = model
     top.set_ylabel("axial contact force (N)")
     bottom.set_ylabel("tip offset from axis (mm)")
-    bottom.set_xlabel("flange travel (mm)")
-    top.legend(fontsize=8)
+    bottom.set_xlabel("tip depth below the bore's top edge (mm)")
+    bottom.set_yscale("symlog", linthresh=0.01)
+    top.legend(fontsize=7)
     return fig, tables
+
+
+def quasi_static_profile(result) -> pd.DataFrame | None:
+    """``forceasm.pegs.insertion_force_profile`` for the trial of ``result`` (its wrist about O, its errors).
+
+    The planar model takes the compliance centre's offset ``ε ≥ 0`` and a tilt ``θ0 ≥ 0``
+    that leans the tip towards the same wall. The trial's tilt is projected on its
+    lateral error's direction; ``None`` when the pair is not of that form (a tip
+    trailing its offset, as in the wedged trace).
+    """
+    trial = result.trial
+    offset = float(np.hypot(*trial.lateral_error_m))
+    towards = math.atan2(trial.lateral_error_m[1], trial.lateral_error_m[0])
+    # The tilt's top leans towards tilt_azimuth, so the tip leans the opposite way.
+    tilt = -trial.tilt_rad * math.cos(trial.tilt_azimuth_rad - towards)
+    centre_offset = offset - trial.compliance_offset_m * tilt
+    if tilt < 0 or centre_offset < 0 or (tilt == 0 and centre_offset == 0):
+        return None
+    stiffness = np.diag(stiffness_matrix_si(trial.wrist))
+    depths = np.linspace(1e-5, result.target_depth_m, 200)
+    profile = pegs.insertion_force_profile(
+        depths, hole_radius=trial.hole_radius_m, peg_radius=0.5 * trial.peg_diameter_m, mu=trial.friction,
+        lateral_stiffness=stiffness[0], angular_stiffness=stiffness[3], centre_distance=trial.compliance_offset_m,
+        lateral_error=centre_offset, angular_error=tilt)
+    return pd.DataFrame({"depth_m": depths, "axial_force_N": profile.axial_force,
+                         "tip_lateral_m": profile.lateral, "contact": profile.contact})
 
 
 def _low_pass(force: np.ndarray, samples: int = 5) -> np.ndarray:
@@ -145,5 +182,3 @@ def ins_compliant_vs_rigid():
     ax.set_xlabel("success rate")
     return fig, {"cells": shown}
 
-
-__all__ = ["ins_clearance_tilt", "ins_ld_mu", "ins_stiffness", "ins_traces", "ins_compliant_vs_rigid", "ins"]

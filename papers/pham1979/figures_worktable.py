@@ -171,7 +171,7 @@ def path_synthesis():
 def workspace_xy():
     heights = data.value(worktable.DATA_FILE, "workspace_slice_heights")
     step = data.value(worktable.DATA_FILE, "workspace_grid_step")
-    grid = np.arange(-120.0, 120.0 + step, step)
+    grid = np.arange(-70.0, 70.0 + step, step)
     X, Y = np.meshgrid(grid, grid)
     fig, axes = plt.subplots(1, len(heights), figsize=(10.0, 2.9), sharey=True)
     rows = []
@@ -188,14 +188,22 @@ def workspace_xy():
         rows.append({"z_mm": z, "reachable_area_mm2": legs_ok.sum() * area,
                      "register_limited_area_mm2": steps_ok.sum() * area})
     axes[0].set_ylabel("y (mm)")
+    from matplotlib.patches import Patch
+
+    fig.legend(handles=[Patch(color="#A6CEE3", label="jacks within 300–350 mm"),
+                        Patch(color="#1F78B4", label="… and NSTEP within 0–3000"),
+                        plt.Line2D([], [], color="black", lw=0.7, ls="--", label="INTRA input box")],
+               loc="lower center", ncol=3, bbox_to_anchor=(0.5, -0.08))
     return fig, {"areas": pd.DataFrame(rows)}
 
 
 @figure("workspace-tilt", title="Tilt limits of the level platform against height (extension)",
         caption="Labelled extension. Largest rotation (degrees) about the base x axis and about the y axis, each "
                 "way, with the centroid on the z axis, before a jack leaves 300–350 mm; the curves close at the "
-                "ends of the pure-z range [276.85, 333.80] mm. The rotation about y is not symmetric because the "
-                "three jack pairs are not.",
+                "ends of the pure-z range [276.85, 333.80] mm. The limits about y are symmetric because the table "
+                "is its own mirror image in the plane x = 0 (which swaps each A_k, B_k pair and turns a rotation "
+                "about y into its opposite); the limits about x are not: tilting one way is limited at low z, the "
+                "other way at high z.",
         data=DATA)
 def workspace_tilt():
     lo_z, hi_z = worktable.pure_z_range()

@@ -161,10 +161,3 @@ def linearisation_error() -> float:
     d = np.hstack([rng.uniform(-0.03, 0.03, (200, 3)), rng.uniform(-3e-4, 3e-4, (200, 3))])
     exact = wrist.ram_lengths(b, h, d) - wrist.free_length(b, h)
     return float(np.abs(exact - d @ wrist.compatibility_matrix(b, h).T).max())
-
-
-def chamfer_length_ratio() -> float:
-    """§6.4: effective L/D of a peg whose 45° frictionless chamfer reaction passes through O (peg-mechanics module)."""
-    from forceasm.pegs import effective_length_ratio
-
-    return float(effective_length_ratio(math.radians(data.value(WRIST, "chamfer_angle")), 0.0))

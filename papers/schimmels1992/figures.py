@@ -20,7 +20,9 @@ from forceasm.registry import figure
 from papers.schimmels1992 import recipes
 
 FIXTURE = recipes.FIXTURE
-FIGURES = recipes.FIGURES
+FIG1 = "schimmels1992/fig1.toml"
+FIG2, FIG3 = recipes.FIG2, recipes.FIG3
+REGIONS = "schimmels1992/regions.toml"
 CW_COLOR, CCW_COLOR = "#0072B2", "#E69F00"
 LINE_COLOR = "0.35"
 
@@ -31,8 +33,8 @@ LINE_COLOR = "0.35"
 
 
 def _grid():
-    (x0, x1), (y0, y1) = data.value(FIGURES, "plot_window")
-    n = int(data.value(FIGURES, "grid_points"))
+    (x0, x1), (y0, y1) = data.value(REGIONS, "plot_window")
+    n = int(data.value(REGIONS, "grid_points"))
     xs, ys = np.linspace(x0, x1, n), np.linspace(y0, y1, n)
     return xs, ys, np.stack(np.meshgrid(xs, ys), axis=-1)
 
@@ -144,7 +146,7 @@ def _example():
 def _axes(title=None, window=True):
     fig, ax = plt.subplots(figsize=(5.2, 5.0))
     if window:
-        (x0, x1), (y0, y1) = data.value(FIGURES, "plot_window")
+        (x0, x1), (y0, y1) = data.value(REGIONS, "plot_window")
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
@@ -157,7 +159,7 @@ def _axes(title=None, window=True):
 
 def _coarse_table(W, kind: str) -> pd.DataFrame:
     """Classification of rotation centres on a coarse grid (the data behind a region plot)."""
-    (x0, x1), (y0, y1) = data.value(FIGURES, "plot_window")
+    (x0, x1), (y0, y1) = data.value(REGIONS, "plot_window")
     xs, ys = np.linspace(x0, x1, 29), np.linspace(y0, y1, 29)
     C = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
     p = _ccw_powers(W, C)
@@ -184,9 +186,9 @@ def _vertices_table(W) -> pd.DataFrame:
         caption="Left: a block resting on a fixel at x = a (a = 1, chosen), whose unit wrench is w = [0, 1, a]. "
                 "Right: the twists (v_y, ω) with wᵀt = v_y + aω ≥ 0 (shaded) do not conflict with the contact; "
                 "v_x is free. Computed from planar_wrench.",
-        data=[FIGURES])
+        data=[FIG1])
 def fig01():
-    a = float(data.value(FIGURES, "fig1_contact_x"))
+    a = float(data.value(FIG1, "fig1_contact_x"))
     w = fixtures.planar_wrench([a, 0.0], [0.0, 1.0])
     fig, (left, right) = plt.subplots(1, 2, figsize=(8.0, 3.6))
     _draw_workpiece(left, [[0, 0], [2 * a, 0], [2 * a, 1.2 * a], [0, 1.2 * a]], [[a, 0.0]], [[0.0, 1.0]], size=0.25 * a)
@@ -215,10 +217,10 @@ def fig01():
 # --------------------------------------------------------------------------- #
 
 
-def _fixture_figure(block_key, points_key, wrenches_key, title):
-    block = np.array(data.value(FIGURES, block_key))
-    points = np.array(data.value(FIGURES, points_key))
-    Wrows = np.array(data.value(FIGURES, wrenches_key), dtype=float)
+def _fixture_figure(relpath, prefix, title):
+    block = np.array(data.value(relpath, f"{prefix}_block"))
+    points = np.array(data.value(relpath, f"{prefix}_points"))
+    Wrows = np.array(data.value(relpath, f"{prefix}_wrenches"), dtype=float)
     W = Wrows.T
     fig, ax = plt.subplots(figsize=(4.8, 4.4))
     lo, hi = block.min(axis=0) - 0.8, block.max(axis=0) + 0.4
@@ -228,7 +230,7 @@ def _fixture_figure(block_key, points_key, wrenches_key, title):
     _draw_workpiece(ax, block, points, Wrows[:, :2], size=0.15)
     _draw_lines(ax, W)
     s = fixtures.singular_values(W)
-    ax.set_title(f"{title}\nrank W = {fixtures.wrench_rank(W, rtol=1e-6)}, singular values "
+    ax.set_title(f"{title}\nrank W = {fixtures.wrench_rank(W)}, singular values "
                  + ", ".join(f"{v:.4f}" for v in s))
     ax.set_xlabel("x (length unit)")
     ax.set_ylabel("y (length unit)")
@@ -241,9 +243,9 @@ def _fixture_figure(block_key, points_key, wrenches_key, title):
         caption="The wrenches of the Fig. 2 caption, w1 = [1, 0, −0.5], w2 = [0, 1, 0.5], w3 = [0, 1, 1], "
                 "are independent (rank 3): every unconstrained motion breaks at least one contact. "
                 "Contact points (on the lines of action) and the block are our choice.",
-        data=[FIGURES])
+        data=[FIG2])
 def fig02():
-    fig, ax, W, table = _fixture_figure("fig2_block", "fig2_points", "fig2_wrenches", "deterministic")
+    fig, ax, W, table = _fixture_figure(FIG2, "fig2", "deterministic")
     return fig, {"fixels": table}
 
 
@@ -251,12 +253,12 @@ def fig02():
         caption="The wrenches of the Fig. 3 caption are dependent (rank 2): the rotation about (1, 1), where all "
                 "three lines of action meet (computed as the null twist of Wᵀ), keeps every contact. "
                 "Contact points and the chamfered block are our choice.",
-        data=[FIGURES])
+        data=[FIG3])
 def fig03():
-    fig, ax, W, table = _fixture_figure("fig3_block", "fig3_points", "fig3_wrenches", "non-deterministic")
+    fig, ax, W, table = _fixture_figure(FIG3, "fig3", "non-deterministic")
     center, _ = rotation_center(fixtures.free_twist(W))
     _rotation_mark(ax, center, "CCW", "#009E73", label=f"free rotation about ({center[0]:.3f}, {center[1]:.3f})")
-    _rotation_mark(ax, center + [0.0, 0.0], "CW", "#009E73", radius=0.32)
+    _rotation_mark(ax, center, "CW", "#009E73", radius=0.32)          # either sense keeps every contact
     ax.legend(loc="lower right")
     table["free_center_x"], table["free_center_y"] = center[0], center[1]
     return fig, {"fixels": table}
@@ -301,7 +303,7 @@ def _region_figure(kind: str, hatch_sense: str, title: str, workpiece: bool, ver
                 "of the plain region, is repelling or reciprocal to every fixel (Wᵀt ≥ 0, Eq. 5). Drawn for the "
                 "§VII fixture (our choice; the paper's Fig. 4 fixture is not given). The compass shows the "
                 "detaching translations (centres at infinity).",
-        data=[FIGURES, FIXTURE])
+        data=[FIXTURE, REGIONS])
 def fig04():
     return _region_figure("D", "CW", "detaching motions D", workpiece=False, vertices=True)
 
@@ -310,7 +312,7 @@ def fig04():
         caption="Counterclockwise rotation about a point of the hatched region, or clockwise rotation about a point "
                 "of the plain region, is contrary to all three fixels (Wᵀt < 0, Eq. 12 with C = ∅). Drawn for the "
                 "§VII fixture; the set equals V_o (Fig. 8) and −int D.",
-        data=[FIGURES, FIXTURE])
+        data=[FIXTURE, REGIONS])
 def fig05():
     return _region_figure("E", "CCW", "error-reducing motions, no contact", workpiece=False, vertices=False)
 
@@ -319,7 +321,7 @@ def fig05():
         caption="The workpiece and fixels of §VII (outline and contact points chosen to reproduce the printed W), "
                 "with D: clockwise rotation about the hatched region, counterclockwise about the plain region. "
                 "Vertices: the extreme rays of D, CW about (2, 1) and (3, 1), CCW about (2, 2).",
-        data=[FIXTURE, FIGURES])
+        data=[FIXTURE, REGIONS])
 def fig07():
     return _region_figure("D", "CW", "§VII fixture: D", workpiece=True, vertices=True)
 
@@ -328,7 +330,7 @@ def fig07():
         caption="Clockwise rotation about the hatched region or counterclockwise rotation about the plain region "
                 "satisfies Wᵀv0 < 0 (Eq. 46); boundaries are excluded. The vertices are the rotation centres of the "
                 "basis vectors b_v1 (2, 1) CCW, b_v2 (2, 2) CW and b_v3 (3, 1) CCW (Eq. 52).",
-        data=[FIGURES, FIXTURE])
+        data=[FIXTURE, REGIONS])
 def fig08():
     return _region_figure("E", "CW", "nominal velocities V_o", workpiece=False, vertices=True)
 
@@ -343,7 +345,7 @@ def fig08():
                 "those also contrary to fixels 2 and 3 (Eqs. 11–12 with C = {1}): counterclockwise about the ray "
                 "from (3, 1) (hatched in the paper), clockwise about the ray from (2, 2). The compass shows the "
                 "one such translation. Drawn for the §VII fixture.",
-        data=[FIGURES, FIXTURE])
+        data=[FIXTURE, REGIONS])
 def fig06():
     _, W = _example()
     p1, f1 = _line_of_action(W[:, 0])
@@ -380,7 +382,7 @@ def fig06():
         caption="v0 = b_v1 + b_v2 + b_v3 = [0.414, −3.828, 1.414] is a counterclockwise rotation about "
                 "P = (2 + √2/2, 1 − √2/2) = (2.707, 0.293), computed with the rotation centre of footnote 8; it "
                 "approaches every fixel at the same rate (Wᵀv0 = [−1, −1, −1]). Shaded: V_o.",
-        data=[FIXTURE, FIGURES])
+        data=[FIXTURE, REGIONS])
 def fig09():
     geometry, W = _example()
     v0, _ = recipes.example_design()
@@ -426,7 +428,7 @@ def fig10():
     rows = "\n".join("  ".join(f"{v:5.2f}" for v in row) for row in A_prime)
     ax.text(0.98, 0.98, "A′ (Eq. 62) =\n" + rows, transform=ax.transAxes, ha="right", va="top", fontsize=7,
             family="monospace", bbox=dict(facecolor="white", edgecolor="0.6"), zorder=9)
-    ax.legend(loc="upper left")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12))
     table = pd.DataFrame(A_prime, columns=["c1", "c2", "c3"])
     table.insert(0, "row", [1, 2, 3])
     return fig, {"normal_form": table,
@@ -440,13 +442,15 @@ def fig10():
 SIMULATION = "schimmels1992/simulation.toml"
 
 
-@figure("ext_insertion", title="EXTENSION — quasi-static insertion of the §VII design from random misalignments",
+@figure("sim_insertion", title="EXTENSION — quasi-static insertion of the §VII design from random misalignments",
         caption="Not in the paper. Frictionless unilateral contacts, LCP time stepping of v = v0 + A f (Eq. 13). "
-                "(a) One insertion: each gap closes at rate 1 and every contacting fixel carries force 1 (Eq. 61). "
-                "(b) Contact time of each fixel against its initial gap over the Monte Carlo trials (the linear "
-                "prediction is the diagonal). (c) Success rate against misalignment size.",
+                "(a) One insertion from first-order gaps (0.03, 0.01, 0.02): the gaps close at about unit rate, and "
+                "the contact forces, near 1 while the pose is off q* (W changes with finite rotation), settle at "
+                "exactly 1 once all three fixels touch (Eq. 61). (b) Contact time of each fixel against its initial "
+                "gap over the Monte Carlo trials, log scales (the first-order prediction is the diagonal). "
+                "(c) Success rate against misalignment size.",
         data=[SIMULATION, FIXTURE])
-def ext_insertion():
+def sim_insertion():
     sim = data.load(SIMULATION)
     fixture = quasistatic.example_fixture()
     dt, max_time = sim["time_step"], sim["max_time"]
@@ -479,10 +483,16 @@ def ext_insertion():
                                       "initial_gap": res.initial_gaps.ravel(), "contact_time": res.contact_times.ravel()}))
     summary = pd.DataFrame(rows)
     contact = pd.concat(contacts, ignore_index=True)
-    for j, (magnitude, group) in enumerate(contact.groupby("magnitude")):
+    groups = list(contact.groupby("magnitude"))
+    for j, (magnitude, group) in reversed(list(enumerate(groups))):     # largest first, so small ones stay visible
         axes[1].plot(group["initial_gap"], group["contact_time"], ".", ms=1.5, color=f"C{j}", label=f"‖d‖ = {magnitude:g}")
-    top = float(contact["initial_gap"].max())
-    axes[1].plot([0, top], [0, top], "k-", lw=0.7, label="t = g(0)")
+    top = 1.5 * float(contact["initial_gap"].max())
+    axes[1].plot([dt / 2, top], [dt / 2, top], "k-", lw=0.7, label="t = g(0)")
+    axes[1].axhline(dt, color="0.5", lw=0.7, ls=":", label="time step (resolution)")
+    axes[1].set_xscale("log")
+    axes[1].set_yscale("log")
+    axes[1].set_xlim(dt / 2, top)
+    axes[1].set_ylim(dt / 2, top)
     axes[1].set_xlabel("initial gap g_i(0)")
     axes[1].set_ylabel("contact time (s)")
     axes[1].set_title("(b) contact time vs gap")

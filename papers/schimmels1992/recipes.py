@@ -17,7 +17,8 @@ from forceasm import data, fixtures
 from forceasm.conventions import rotation_center
 
 FIXTURE = "schimmels1992/fixture.toml"
-FIGURES = "schimmels1992/figures.toml"
+FIG2 = "schimmels1992/fig2.toml"
+FIG3 = "schimmels1992/fig3.toml"
 COUNTER = "schimmels1992/counterexamples.toml"
 
 
@@ -205,30 +206,30 @@ def isotropic_damper_margin() -> float:
 # --------------------------------------------------------------------------- #
 
 
-def _caption_W(name: str) -> np.ndarray:
-    return np.array(data.value(FIGURES, name), dtype=float).T
+def _caption_W(relpath: str, name: str) -> np.ndarray:
+    return np.array(data.value(relpath, name), dtype=float).T
 
 
 def fig2_rank() -> int:
-    return fixtures.wrench_rank(_caption_W("fig2_wrenches"))
+    return fixtures.wrench_rank(_caption_W(FIG2, "fig2_wrenches"))
 
 
 def fig2_determinant() -> float:
-    return float(np.linalg.det(_caption_W("fig2_wrenches")))
+    return float(np.linalg.det(_caption_W(FIG2, "fig2_wrenches")))
 
 
 def fig2_wrenches_from_geometry() -> np.ndarray:
     """Wrenches (rows) of the chosen Fig. 2 contacts; must equal the caption's."""
-    points = data.value(FIGURES, "fig2_points")
+    points = data.value(FIG2, "fig2_points")
     return fixtures.planar_wrench(points, [[1, 0], [0, 1], [0, 1]])
 
 
 def fig3_rank() -> int:
-    return fixtures.wrench_rank(_caption_W("fig3_wrenches"), rtol=1e-6)
+    return fixtures.wrench_rank(_caption_W(FIG3, "fig3_wrenches"))
 
 
 def fig3_free_rotation_center() -> np.ndarray:
-    center, _ = rotation_center(fixtures.free_twist(_caption_W("fig3_wrenches")))
+    center, _ = rotation_center(fixtures.free_twist(_caption_W(FIG3, "fig3_wrenches")))
     return center
 
 
@@ -291,7 +292,6 @@ def eq45_determinant() -> float:
 def eq45_as_printed(W, A) -> float:
     """(45) as printed: det(WᵀAW) with the (3,3) entry w₂ᵀAw₃ instead of w₃ᵀAw₃."""
     M = np.asarray(W).T @ A @ np.asarray(W)
-    M = M.copy()
     M[2, 2] = M[1, 2]
     return float(np.linalg.det(M))
 

@@ -121,7 +121,9 @@ def fig3():
                 "3 edges until it collapses at μ* = (√19 − 2)/5 (Eq. 4); above μ* no basis exists. Bottom: the "
                 "largest smallest-row dominance margin of sym(P) (Eq. 24) over the basis, from the LP of §3.3 "
                 "(Σα = 1, basis scaled to min {i}L b = −1). It reaches zero at μ_dom = 0.4281 < μ*: the paper's "
-                "dominance recipe cannot design a law in μ_dom ≤ μ < μ*.",
+                "dominance recipe cannot design a law in μ_dom ≤ μ < μ*. Green (extension): the largest smallest "
+                "eigenvalue of sym(P), which stays positive up to μ*: a PD combination exists there (result 2 "
+                "of §4).",
         data=EX2_FILES + ["schimmels1994/design.toml"])
 def fig_mu_sweep():
     W, W_hat, _ = recipes.example2()
@@ -129,21 +131,32 @@ def fig_mu_sweep():
     mus = np.linspace(start, stop, int(points))
     mu_star, mu_dom = recipes.ex2_mu_star(), recipes.ex2_mu_dom()
     rows = []
-    for mu in mus:
-        counts = [len(e) for e in fr.subspace_edges(W, W_hat, mu)]
+    for k, mu in enumerate(mus):
+        n_edges = [len(e) for e in fr.subspace_edges(W, W_hat, mu)]
         margin = recipes.dominance_margin_at(mu) if mu < mu_star else np.nan
-        rows.append({"mu": mu, "edges_1": counts[0], "edges_2": counts[1], "edges_3": counts[2], "dominance_margin": margin})
-    frame = pd.DataFrame(rows)
+        # the exact PD test is slower: every 4th point suffices for its smooth curve
+        eig = recipes.max_min_eigenvalue_at(mu).margin if mu < mu_star and k % 4 == 0 else np.nan
+        rows.append({"mu": mu, "edges_1": n_edges[0], "edges_2": n_edges[1], "edges_3": n_edges[2],
+                     "dominance_margin": margin, "max_min_eigenvalue": eig})
+    near = mu_star * (1 - 1e-3)
+    rows.append({"mu": near, "edges_1": np.nan, "edges_2": np.nan, "edges_3": np.nan,
+                 "dominance_margin": recipes.dominance_margin_at(near),
+                 "max_min_eigenvalue": recipes.max_min_eigenvalue_at(near).margin})
+    frame = pd.DataFrame(rows).sort_values("mu", ignore_index=True)
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.0, 5.6), sharex=True)
+    counts = frame.dropna(subset=["edges_1"])
     for k, (style, colour) in enumerate(zip(("-", "--", ":"), FIXEL_COLOURS)):
-        top.step(frame.mu, frame[f"edges_{k + 1}"] + 0.04 * (k - 1), style, where="mid", color=colour,
+        top.step(counts.mu, counts[f"edges_{k + 1}"] + 0.04 * (k - 1), style, where="mid", color=colour,
                  label=f"cone of $^{{{k + 1}}}a$")
     top.set_ylabel("edges of the sub-cone")
     top.set_ylim(-0.3, 6.3)
     top.legend(loc="lower left")
-    bottom.plot(frame.mu, frame.dominance_margin, color="k", label="best dominance margin (LP)")
+    bottom.plot(frame.mu, frame.dominance_margin, color="k", label="best dominance margin of sym(P) (LP, §3.3)")
+    eig = frame.dropna(subset=["max_min_eigenvalue"])
+    bottom.plot(eig.mu, eig.max_min_eigenvalue, "o-", color="#009E73", ms=3,
+                label="best λ_min of sym(P) (exact PD test, ours)")
     bottom.axhline(0.0, color="0.5", lw=0.8)
-    bottom.set_ylabel("dominance margin of sym(P)")
+    bottom.set_ylabel("margin (Σα = 1)")
     bottom.set_xlabel("friction coefficient μ")
     for ax in (top, bottom):
         ax.axvline(mu_dom, color="#D55E00", ls="--", lw=1)
@@ -153,7 +166,7 @@ def fig_mu_sweep():
     bottom.text(mu_star, bottom.get_ylim()[1], f" μ* = {mu_star:.4f}", color="#0072B2", ha="left", va="top", rotation=90)
     top.text(0.25, 5.5, "paper's μ = 0.25", color="0.4", ha="center", fontsize=8, backgroundcolor="white")
     bottom.legend(loc="lower left")
-    fig.suptitle("Example 2 (§4.1 fixture): basis and dominance design against μ")
+    fig.suptitle("Example 2 (§4.1 fixture): sub-cone edges and design margins against μ")
     return fig, {"sweep": frame}
 
 

@@ -461,6 +461,12 @@ def ex2_mu_star():
     return fr.max_characteristic_friction(W, W_hat)
 
 
+def ex2_characteristic_polynomials():
+    """Coefficients (1, μ, μ², μ³) of the eight Eq. (4) polynomials, edge choices (−,−,−), (−,−,+), …, (+,+,+)."""
+    W, W_hat, _ = example2()
+    return fr.characteristic_polynomials(W, W_hat)[1]
+
+
 def ex2_limiting_edges():
     """Edge signs (−1/+1 per fixel) whose Eq. (4) determinant vanishes first, at μ*."""
     W, W_hat, _ = example2()
@@ -519,6 +525,17 @@ def ex2_basis_max_condition():
     W, W_hat, mu = example2()
     BA = np.column_stack([fixtures.string_out(A) for A in ex2_basis()])
     return float(np.max(fr.condition_matrix_friction(W, W_hat, mu) @ BA))
+
+
+def ex2_full_problem_edges():
+    """Cross-check of the decomposition: [edges of the undecomposed cone G_μᵀ a ≤ 0 (all Y = 43758 row sets),
+    how many of them are lifted basis vectors]."""
+    W, W_hat, mu = example2()
+    rays = fr.cone_edges(fr.condition_matrix_friction(W, W_hat, mu))
+    basis = np.array([fixtures.string_out(A) for A in ex2_basis()])
+    basis /= np.linalg.norm(basis, axis=1, keepdims=True)
+    matched = sum(np.min(np.linalg.norm(basis - y, axis=1)) < 1e-9 for y in rays)
+    return [len(rays), int(matched)]
 
 
 def ex2_basis_ranks():
@@ -592,6 +609,19 @@ def ex2_mu_dom():
     """μ_dom: the largest μ at which the dominance LP finds a strictly dominant design (brentq on its margin)."""
     mu_star = ex2_mu_star()
     return brentq(dominance_margin_at, data.value(DESIGN, "design_friction"), mu_star * (1 - 1e-6), xtol=1e-10)
+
+
+def max_min_eigenvalue_at(mu: float) -> fr.DominanceDesign:
+    W, W_hat, _ = example2()
+    return fr.max_min_eigenvalue_design(W, fr.accommodation_basis_friction(W, W_hat, mu))
+
+
+def ex2_pd_design_beyond_mu_dom():
+    """Result 2 (§4) past μ_dom: at μ = 0.47 (μ_dom < 0.47 < μ*) a PD basis combination exists and passes App. A."""
+    W, W_hat, _ = example2()
+    mu = 0.47
+    design = max_min_eigenvalue_at(mu)
+    return bool(design.margin > 0 and fr.check_force_assembly_friction(W, W_hat, example2_v0(), design.A, mu).ok)
 
 
 def ex2_frictionless_equals_1992():

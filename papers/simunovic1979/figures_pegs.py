@@ -58,11 +58,15 @@ def fig_b7():
             y_lim = 1.25 * (2 * lam + 1)
             xs, ys = np.linspace(-x_lim, x_lim, n), np.linspace(-y_lim, y_lim, n)
             one_point = np.array([pegs.one_point_equilibrium_lp(1.0, x, mu) for x in xs])
-            verdict = np.zeros((n, n), dtype=int)
+            # Tilt −1 is the mirror image (f2, m3) → (−f2, −m3) of tilt +1 (tests check both by LP);
+            # the grid is symmetric, so its map is the tilt +1 map turned by 180°.
+            held_plus = np.array([[pegs.equilibrium_lp(1.0, x, y * r, r, depth, mu, tilt_sign=1) for x in xs]
+                                  for y in ys])
+            held_two_point = held_plus | held_plus[::-1, ::-1]
+            verdict = np.where(held_two_point, 2, np.where(one_point[None, :], 1, 0))
             for a, y in enumerate(ys):
                 for b, x in enumerate(xs):
-                    two_point = any(pegs.equilibrium_lp(1.0, x, y * r, r, depth, mu, tilt_sign=v) for v in (1, -1))
-                    verdict[a, b] = 2 if two_point else (1 if one_point[b] else 0)
+                    two_point = bool(held_two_point[a, b])
                     rows.append({"lam": lam, "mu": mu, "f2_over_f1": x, "m3_over_f1r": y,
                                  "lp_two_point_held": two_point, "lp_one_point_held": bool(one_point[b]),
                                  "corrected_sliding": bool(pegs.in_sliding_region(x, y, lam, mu)),
@@ -97,7 +101,7 @@ def fig_b7():
 def fig_b5():
     r = _p("unit_radius")
     fig, (left, right) = plt.subplots(1, 2, figsize=(9.5, 4.0), constrained_layout=True)
-    mus, ratios = np.linspace(0.05, 0.6, 12), np.linspace(0.05, 0.8, 12)
+    mus, ratios = np.linspace(0.05, 0.6, 12), np.linspace(0.03, 0.8, 12)  # no grid point on λ = 1
     rows = []
     for mu in mus:
         for ratio in ratios:
@@ -186,8 +190,11 @@ def fig_b27():
                  "stiffness K_y and angular stiffness K_θ, whose centre lies L behind the tip, starting with a "
                  "lateral and an angular error (forceasm.pegs.insertion_force_profile). Markers: two-point "
                  "depths at which the LP confirms the state is marginal (held with 0.1 % less push, sliding "
-                 "with 0.1 % more). With the centre at the tip the peg reaches two-point contact soonest and "
-                 "its force falls as 1/l; further back, the peg tilts under the wall force and needs less."),
+                 "with 0.1 % more). With the centre at the tip only the angular spring undoes the angular "
+                 "error, against the two-point couple, so f1 falls as 1/l; with the centre behind the tip the "
+                 "wall force also turns the peg and two-point contact comes later, but the push then acts off "
+                 "the contact line and jams the peg where l² < 4μL(R − r) (the push passes outside point I of "
+                 "B-9), which a centre at the tip rules out."),
         data=[DATA])
 def fig_insertion():
     params = dict(_p("insertion_example"))

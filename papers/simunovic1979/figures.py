@@ -1,0 +1,276 @@
+"""Figures of Simunovic (1979) Ch. II and App. C (bias estimation from contact), regenerated.
+
+The thesis's plots are lost in the scan and it gives no simulation parameters; every
+figure here is computed from :mod:`forceasm.bias` with the parameters of
+``data/simunovic1979/bias_2d_simulation.toml`` and ``crb_study.toml``. Lengths are in
+units of the hole radius R.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from forceasm import bias as B
+from forceasm import data
+from forceasm.registry import figure
+from papers.simunovic1979 import recipes as rc
+
+SIM, CRB = rc.SIM, rc.CRB
+COMPONENTS = ("b1 (axial)", "b2 (lateral)", "b6 (angle)")
+ESTIMATORS = {"recursive": ("recursive (EKF)", "#0072B2", "o"),
+              "smooth-ml": ("smooth, ML cost", "#009E73", "s"),
+              "smooth-thesis": ("smooth, cost as coded (LKFCT)", "#D55E00", "^")}
+
+
+def _p(name):
+    return data.value(SIM, name)
+
+
+@figure("II-1", title="Fig. II-1 — geometric contact condition, 2-D peg and hole",
+        caption=("Lateral offset x2 of the peg tip that keeps a peg tilted by θ = x6 in two-point contact with "
+                 "the hole mouth, against the axial position x1 (C-3 solved for x2; the Fig. II-1 and C-1 forms "
+                 "give the same curves). Black: the simulated poses of Fig. II-5 — the peg turning about a fixed "
+                 "mouth point (C-26) — which cross the curves at their own tilt. Lengths in hole radii."),
+        data=[SIM])
+def fig_ii1():
+    c = _p("clearance_ratio")
+    x1 = np.linspace(0.0, 0.7, 200)
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    rows = []
+    for theta in (0.1, 0.2, 0.4, 0.7):
+        x2 = B.lateral_offset_on_contact(x1, theta, c)
+        ax.plot(x1, x2, label=f"θ = {theta:g} rad")
+        rows += [{"theta_rad": theta, "x1": a, "x2": b} for a, b in zip(x1, x2)]
+    poses = rc.true_poses()
+    ax.plot(poses[:, 0], poses[:, 1], "k.", ms=3, label="C-26 poses (Fig. II-5)")
+    ax.set(xlabel="x1 (axial) / R", ylabel="x2 (lateral) / R", ylim=(0, 0.6))
+    ax.legend()
+    return fig, {"contact_curves": pd.DataFrame(rows),
+                 "simulated_poses": pd.DataFrame(poses, columns=["x1", "x2", "x6"])}
+
+
+@figure("II-2", title="Fig. II-2 — theoretical performance of the position estimation",
+        caption=("Normalised error ε/√r of the position bias (square root of the largest eigenvalue of the bound, "
+                 "C-50) against the number of measurements N, for four total rotations Δφ (pivot at ρ = 0.5 R). "
+                 "Lines: closed form √(12(ρ²+1)/N)/Δφ·(1 − ρ²Δφ²/120); markers: the exact Cramér–Rao bound "
+                 "from the Fisher information (C-28…C-33). ε ∝ 1/√N and ∝ 1/Δφ, as Ch. II §3 states; the closed "
+                 "form is within 0.5 % once N ≥ 20."),
+        data=[CRB])
+def fig_ii2():
+    rho = data.value(CRB, "fig_rho")
+    n_lo, n_hi = data.value(CRB, "fig_n_points")
+    n_line = np.geomspace(n_lo, n_hi, 60)
+    n_mark = np.unique(np.geomspace(n_lo, n_hi, 9).round().astype(int))
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    rows = []
+    for dphi in data.value(CRB, "fig_sweeps"):
+        closed = [B.crb_2d_closed_form(n, rho, dphi, 1.0)["position"][1] for n in n_line]
+        line, = ax.loglog(n_line, closed, label=f"Δφ = {dphi:g} rad")
+        exact = [B.crb_2d_detail(int(n), rho, dphi, 1.0).position_principal[-1] for n in n_mark]
+        ax.loglog(n_mark, exact, "o", color=line.get_color(), mfc="none")
+        rows += [{"dphi_rad": dphi, "N": int(n), "exact": e,
+                  "closed_form": B.crb_2d_closed_form(int(n), rho, dphi, 1.0)["position"][1]} for n, e in zip(n_mark, exact)]
+    ax.plot([], [], "ko", mfc="none", label="exact bound")
+    ax.set(xlabel="number of measurements N", ylabel="ε / √r")
+    ax.legend()
+    return fig, {"bound": pd.DataFrame(rows)}
+
+
+@figure("II-5", title="Fig. II-5 — generation of the simulated measurement data (2-D simulation)",
+        caption=("The pipeline of Ch. II §4 for one run: actual poses x(n) on the contact model (C-26, peg turning "
+                 "about a mouth point), plus the constant bias b gives y(n) (perfect sensors), plus white Gaussian "
+                 "noise v(n) gives the measurements z(n); shown at the middle noise level of Fig. II-10."),
+        data=[SIM])
+def fig_ii5():
+    noise = _p("noise_levels")[1]
+    x, y, z = rc.simulated_measurements(noise)
+    n = np.arange(1, x.shape[0] + 1)
+    fig, axes = plt.subplots(3, 1, figsize=(6.0, 6.0), sharex=True)
+    for k, (ax, name) in enumerate(zip(axes, ("x1 / R", "x2 / R", "x6 / rad"))):
+        ax.plot(n, x[:, k], "k-", label="x(n), actual")
+        ax.plot(n, y[:, k], "-", color="#0072B2", label="y(n) = x(n) + b")
+        ax.plot(n, z[:, k], ".", color="#D55E00", ms=3, label=f"z(n) = y(n) + v(n), √r = {noise:g}")
+        ax.set_ylabel(name)
+    axes[0].legend(loc="upper left")
+    axes[-1].set_xlabel("measurement n")
+    frame = pd.DataFrame(np.column_stack([n, x, y, z]),
+                         columns=["n", "x1", "x2", "x6", "y1", "y2", "y6", "z1", "z2", "z6"])
+    return fig, {"simulated_data": frame}
+
+
+@lru_cache(maxsize=None)
+def _history(noise: float):
+    return rc.run_recursive(noise)
+
+
+@figure("II-9", title="Fig. II-9 — actual, measured and estimated lateral position x2",
+        caption=("Recursive estimator on one simulated run (middle noise level): the measured lateral position "
+                 "z2(n) (which carries the bias b2), the actual x2(n) and the estimate x̂2(n|n) on the contact "
+                 "model. The estimate joins the actual position within a few points and then tracks it."),
+        data=[SIM])
+def fig_ii9():
+    noise = _p("noise_levels")[1]
+    x, _, z = rc.simulated_measurements(noise)
+    est = _history(noise)
+    n = np.arange(1, x.shape[0] + 1)
+    fig, ax = plt.subplots(figsize=(6.0, 3.8))
+    ax.plot(n, z[:, 1], ".", color="#D55E00", ms=3, label="measured z2(n)")
+    ax.plot(n, x[:, 1], "k-", label="actual x2(n)")
+    ax.plot(n, est.state[:, 1], "-", color="#0072B2", label="estimated x̂2(n|n)")
+    ax.set(xlabel="measurement n", ylabel="x2 / R")
+    ax.legend()
+    return fig, {"lateral_position": pd.DataFrame({"n": n, "measured": z[:, 1], "actual": x[:, 1],
+                                                   "estimated": est.state[:, 1]})}
+
+
+@figure("II-10", title="Fig. II-10 — actual and estimated bias, two-component; degradation with noise",
+        caption=("(a) Recursive estimate b̂2(n) for three noise levels (one run each; band: ±1 σ reported by the "
+                 "filter) converging on the actual b2 (black). (b) RMS final error of b2 over the Monte Carlo runs, "
+                 "divided by the Cramér–Rao bound of the estimators' model, against the noise √r/R: near 1 for "
+                 "small noise, then the estimators degrade — the recursive one is held near its prior, the smooth "
+                 "one wanders — and by √r/R ≈ 0.1 (dotted, the threshold of Ch. II §5) runs fail outright "
+                 "(crosses: fraction of runs that diverged)."),
+        data=[SIM])
+def fig_ii10():
+    b2 = _p("bias")[1]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.0))
+    rows = []
+    for noise, color in zip(_p("noise_levels"), ("#0072B2", "#009E73", "#CC79A7")):
+        est = _history(noise)
+        n = np.arange(1, est.bias.shape[0] + 1)
+        sd = np.sqrt(est.bias_cov[:, 1, 1])
+        ax.plot(n, est.bias[:, 1], color=color, label=f"√r = {noise:g}")
+        ax.fill_between(n, est.bias[:, 1] - sd, est.bias[:, 1] + sd, color=color, alpha=0.15, lw=0)
+        rows += [{"sqrt_r": noise, "n": int(k), "b2_hat": v, "sigma": s} for k, v, s in zip(n, est.bias[:, 1], sd)]
+    ax.axhline(b2, color="k", label="actual b2")
+    ax.set(xlabel="measurement n", ylabel="b2 / R", ylim=(b2 - 0.08, b2 + 0.08), title="(a)")
+    ax.legend()
+    sweep = _noise_sweep()
+    for est_name in ("recursive", "smooth-ml"):
+        label, color, marker = ESTIMATORS[est_name]
+        part = sweep[sweep.estimator == est_name]
+        bx.loglog(part.sqrt_r, part.ratio_b2, marker + "-", color=color, label=label)
+        failed = part[part.failure_fraction > 0]
+        bx.plot(failed.sqrt_r, failed.failure_fraction * 10 + 1e-9, "x", color=color, ms=7)
+    bx.axhline(1.0, color="k", lw=0.8)
+    bx.axvline(0.1, color="k", ls=":", lw=1.0)
+    bx.set(xlabel="√r / R", ylabel="RMS(b̂2 − b2) / bound   (×: 10 × fraction failed)", title="(b)")
+    bx.legend(loc="lower left")
+    return fig, {"recursive_b2": pd.DataFrame(rows), "noise_sweep": sweep}
+
+
+@lru_cache(maxsize=None)
+def _noise_sweep() -> pd.DataFrame:
+    rows = []
+    runs = _p("monte_carlo_runs")
+    for noise in _p("degradation_levels"):
+        bound = rc.surface_bound(noise)
+        for est in ("recursive", "smooth-ml"):
+            mc = rc.monte_carlo(noise, est)
+            ratio = mc["rms"] / bound
+            rows.append({"sqrt_r": noise, "estimator": est, "ratio_b1": ratio[0], "ratio_b2": ratio[1],
+                         "ratio_b6": ratio[2], "failure_fraction": mc["failures"] / runs,
+                         "bound_b1": bound[0], "bound_b2": bound[1], "bound_b6": bound[2]})
+    return pd.DataFrame(rows)
+
+
+@figure("II-11", title="Fig. II-11 — time history of the measurement residues",
+        caption=("(a) Innovation of the lateral component, z2(n) − ẑ2(n|n−1), of the recursive estimator on one "
+                 "run (middle noise level), in units of √r. (b) Its sample autocorrelation with the ±2/√N band of "
+                 "a white sequence: after the first points the residues are white, as a good model requires "
+                 "(Ch. II §5)."),
+        data=[SIM])
+def fig_ii11():
+    noise = _p("noise_levels")[1]
+    est = _history(noise)
+    nu = est.innovation[:, 1] / noise
+    n = np.arange(1, nu.size + 1)
+    tail = nu[10:] - nu[10:].mean()
+    lags = np.arange(0, 21)
+    acf = np.array([np.sum(tail[: tail.size - k] * tail[k:]) for k in lags]) / np.sum(tail**2)
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 3.6))
+    ax.plot(n, nu, "-", color="#0072B2", lw=0.9)
+    ax.set(xlabel="measurement n", ylabel="innovation ν2 / √r", title="(a)")
+    bx.bar(lags, acf, width=0.6, color="#0072B2")
+    band = 2 / np.sqrt(tail.size)
+    bx.axhspan(-band, band, color="k", alpha=0.1, lw=0)
+    bx.set(xlabel="lag (points 11…N)", ylabel="autocorrelation", title="(b)")
+    return fig, {"innovation": pd.DataFrame({"n": n, "nu2_over_sqrt_r": nu}),
+                 "autocorrelation": pd.DataFrame({"lag": lags, "acf": acf})}
+
+
+@figure("II-12", title="Fig. II-12 — time history of the filtered (normalised) log-likelihood",
+        caption=("Cumulative mean of the normalised innovation νᵀWν of the recursive estimator (W: the innovation "
+                 "covariance inverse with the free pose directions projected out; the thesis' own definition is "
+                 "lost) for the three noise levels, one run each. It converges to the number of constraint "
+                 "dimensions, k_h = 1, as Ch. II §5 requires."),
+        data=[SIM])
+def fig_ii12():
+    fig, ax = plt.subplots(figsize=(6.0, 3.8))
+    rows = []
+    for noise, color in zip(_p("noise_levels"), ("#0072B2", "#009E73", "#CC79A7")):
+        est = _history(noise)
+        n = np.arange(1, est.nis.size + 1)
+        filtered = est.filtered_nis()
+        ax.plot(n, filtered, color=color, label=f"√r = {noise:g}")
+        rows += [{"sqrt_r": noise, "n": int(k), "filtered_nis": v} for k, v in zip(n, filtered)]
+    ax.axhline(1.0, color="k", lw=0.8, label="k_h = 1")
+    ax.set(xlabel="measurement n", ylabel="filtered normalised log-likelihood", ylim=(0, 3))
+    ax.legend()
+    return fig, {"filtered_nis": pd.DataFrame(rows)}
+
+
+@figure("bias-efficiency", title="Efficiency of the bias estimators against the Cramér–Rao bound (new)",
+        caption=("Monte Carlo RMS error of the final bias estimate divided by the Cramér–Rao bound of the "
+                 "estimators' own model (each pose free on the contact surface C-3), per component, (a) against "
+                 "the noise √r/R at N = 100 and (b) against N at the smallest noise level of Fig. II-10. 1 = "
+                 "efficient. The smooth estimator with the maximum-likelihood cost is efficient at small noise; "
+                 "the recursive EKF loses a factor ~2 because it cannot re-linearise points it has absorbed; the "
+                 "smooth cost as coded in the thesis (L″ multiplies h² by its variance) is biased. Grey (a): "
+                 "the App. C bound divided by this bound — App. C also knows the pivot, so its bound is lower "
+                 "and cannot be reached by these estimators (not strict for their model)."),
+        data=[SIM])
+def fig_efficiency():
+    sweep = _noise_sweep()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.2))
+    levels = _p("noise_levels")
+    extra = []
+    for noise in levels:
+        bound = rc.surface_bound(noise)
+        mc = rc.monte_carlo(noise, "smooth-thesis")
+        r = mc["rms"] / bound
+        extra.append({"sqrt_r": noise, "estimator": "smooth-thesis", "ratio_b1": r[0], "ratio_b2": r[1],
+                      "ratio_b6": r[2], "failure_fraction": mc["failures"] / _p("monte_carlo_runs")})
+    table = pd.concat([sweep, pd.DataFrame(extra)], ignore_index=True)
+    for est, (label, color, marker) in ESTIMATORS.items():
+        part = table[table.estimator == est].sort_values("sqrt_r")
+        for k, ls in zip(range(3), ("-", "--", ":")):
+            ax.loglog(part.sqrt_r, part[f"ratio_b{(1, 2, 6)[k]}"], marker=marker, ls=ls, color=color, ms=4,
+                      label=label if k == 0 else None)
+    c_ratio = [rc.appendix_c_bound(s)[1] / rc.surface_bound(s)[1] for s in _p("degradation_levels")]
+    ax.loglog(_p("degradation_levels"), c_ratio, color="0.6", lw=2, label="App. C bound / this bound (b2)")
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set(xlabel="√r / R", ylabel="RMS error / bound", title="(a) N = 100;  — b1, -- b2, ··· b6")
+    ax.legend(loc="upper left")
+    n_rows = []
+    noise = levels[0]
+    for n in (25, 50, 100, 200):
+        bound = rc.surface_bound(noise, n)
+        for est in ("recursive", "smooth-ml"):
+            ratio = rc.monte_carlo(noise, est, n)["rms"] / bound
+            n_rows.append({"N": n, "estimator": est, "ratio_b1": ratio[0], "ratio_b2": ratio[1], "ratio_b6": ratio[2]})
+    by_n = pd.DataFrame(n_rows)
+    for est in ("recursive", "smooth-ml"):
+        label, color, marker = ESTIMATORS[est]
+        part = by_n[by_n.estimator == est]
+        for k, ls in zip((1, 2, 6), ("-", "--", ":")):
+            bx.semilogx(part.N, part[f"ratio_b{k}"], marker=marker, ls=ls, color=color, ms=4,
+                        label=label if k == 1 else None)
+    bx.axhline(1.0, color="k", lw=0.8)
+    bx.set(xlabel="number of measurements N", ylabel="RMS error / bound", title=f"(b) √r/R = {noise:g}")
+    bx.legend()
+    return fig, {"by_noise": table, "by_points": by_n}

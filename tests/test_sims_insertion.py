@@ -1,0 +1,145 @@
+"""Drake insertion through Pham's compliant wrist (§6.4): stiffness match, hole geometry,
+golden outcomes, the penetration check and the executor interface."""
+
+import math
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from sims import insertion as ins
+from sims.wrist import WristDesign, measured_stiffness_matrix, stiffness_matrix_si
+
+SETTINGS = ins.settings_from_data()
+WRIST = ins.wrist_from_data()
+
+
+def small_trial(**changes) -> ins.Trial:
+    """A 12 mm peg in a 12.02 mm hole, 1 mm lateral error, no tilt: the cheapest full insertion."""
+    base = dict(peg_diameter_m=0.012, peg_length_m=0.025, diametral_clearance_m=20e-6, lateral_error_m=(1e-3, 0.0),
+                tilt_rad=0.0, tilt_azimuth_rad=0.0, friction=0.1, compliance_offset_m=0.006, wrist=WRIST)
+    return ins.Trial(**(base | changes))
+
+
+@pytest.mark.parametrize("design", [WRIST, WristDesign(0.030, 0.020, 2000.0, 0.0)])
+def test_drake_wrist_stiffness_matches_eq63(design):
+    K_drake = measured_stiffness_matrix(design)
+    K_eq63 = stiffness_matrix_si(design)
+    scale = np.sqrt(np.outer(np.diag(K_eq63), np.diag(K_eq63)))  # compares mixed-unit blocks fairly
+    assert np.max(np.abs(K_drake - K_eq63) / scale) < 1e-6
+
+
+def test_wrist_for_stiffness_inverts_eq63():
+    design = ins.wrist_for_stiffness(7500.0, 16.0, 0.04, 4e-3)
+    S = np.diag(stiffness_matrix_si(design))
+    np.testing.assert_allclose(S[[0, 1, 3, 4]], [7500.0, 7500.0, 16.0, 16.0], rtol=1e-12)
+    assert design.ram_damping_N_s_per_m == pytest.approx(4e-3 * design.ram_stiffness_N_per_m)
+
+
+def _inside_any_box(points, pieces, margin=0.0):
+    inside = np.zeros(len(points), dtype=bool)
+    for _, size, R, p in pieces:
+        local = (points - p) @ R  # coordinates in the box frame
+        inside |= np.all(np.abs(local) <= 0.5 * size - margin, axis=1)
+    return inside
+
+
+def test_hole_pieces_leave_bore_and_chamfer_free_and_close_the_wall():
+    R_h, w = 0.01001, 0.0025
+    pieces = ins.hole_pieces(R_h, w, 16, 0.005, 0.02)
+    rng = np.random.default_rng(0)
+    n = 20000
+    phi = rng.uniform(0, 2 * np.pi, n)
+    z = rng.uniform(-0.019, 2 * w, n)
+    free_radius = R_h + np.clip(z, 0, None)  # bore below z = 0, 45° cone above
+    r = free_radius * np.sqrt(rng.uniform(0, 1, n)) * (1 - 1e-9)
+    free = np.column_stack([r * np.cos(phi), r * np.sin(phi), z])
+    assert not _inside_any_box(free, pieces).any()
+    # Just behind the bore faces (1.02 R_h covers the 16-gon's corners) the wall is solid.
+    wall_r = R_h / math.cos(math.pi / 16) + 1e-5
+    wall = np.column_stack([wall_r * np.cos(phi), wall_r * np.sin(phi), rng.uniform(-0.019, -1e-5, n)])
+    assert _inside_any_box(wall, pieces).all()
+
+
+def test_golden_insertion_small_peg():
+    result = ins.run_trial(small_trial(), SETTINGS)
+    assert result.outcome == "inserted"
+    assert result.valid
+    assert result.depth_m >= result.target_depth_m == pytest.approx(3e-3)
+    assert result.max_penetration_m <= 0.1 * 10e-6
+    # Sliding in one-point contact: friction of the wrist's lateral preload, a few newtons.
+    assert 0.0 < result.peak_force_N < 20.0
+    assert 0.0 < result.insertion_time_s < 1.0
+
+
+def test_golden_rigid_wrist_jams_on_chamfer_and_penetration_check_flags_runs():
+    trial = small_trial(wrist=None)
+    result = ins.run_trial(trial, SETTINGS)
+    assert result.outcome == "jammed"
+    assert result.depth_m < 0  # stuck on the chamfer, above the bore
+    assert result.peak_force_N >= SETTINGS.force_limit_N
+    assert result.valid
+    strict = ins.run_trial(trial, replace(SETTINGS, penetration_fraction=1e-6))
+    assert strict.max_penetration_m > 1e-6 * 10e-6
+    assert not strict.valid
+
+
+def test_missed_chamfer():
+    result = ins.run_trial(small_trial(lateral_error_m=(3.5e-3, 0.0)), SETTINGS)
+    assert result.outcome == "missed"
+
+
+def test_executor_interface_matches_serial_run():
+    trials = [small_trial(wrist=None), small_trial(lateral_error_m=(0.0, -3.5e-3))]
+    serial = [ins.run_trial(t, SETTINGS) for t in trials]
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        pooled = ins.run_trials(trials, SETTINGS, executor=pool)
+    assert [r.outcome for r in pooled] == [r.outcome for r in serial] == ["jammed", "missed"]
+    assert [r.peak_force_N for r in pooled] == [r.peak_force_N for r in serial]  # deterministic
+
+
+def test_sample_trials_is_deterministic_and_respects_ranges():
+    space = ins.TrialSpace(peg_diameter_m=(0.012, 0.05), peg_length_m=(0.025, 0.1),
+                           diametral_clearance_m=(12e-6, 24e-6), lateral_error_m=(1e-3, 2e-3),
+                           tilt_deg=(1.5, 2.5), friction=(0.05, 0.2))
+    a = ins.sample_trials(space, 50, seed=3, wrist=WRIST)
+    assert a == ins.sample_trials(space, 50, seed=3, wrist=WRIST)
+    lateral = np.hypot(*np.array([t.lateral_error_m for t in a]).T)
+    assert np.all((lateral >= 1e-3) & (lateral <= 2e-3))
+    assert all(1.5 <= math.degrees(t.tilt_rad) <= 2.5 for t in a)
+    per_axis = ins.sample_trials(replace(space, lateral_mode="per_axis"), 50, seed=3, wrist=WRIST)
+    assert np.all(np.abs(np.array([t.lateral_error_m for t in per_axis])) <= 2e-3)
+
+
+def test_success_rate_counts_valid_runs_with_wilson_interval():
+    def fake(outcome, valid):
+        return ins.TrialResult(small_trial(), outcome, valid, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
+
+    runs = [fake("inserted", True)] * 8 + [fake("wedged", True)] * 2 + [fake("inserted", False)]
+    rate = ins.success_rate(runs)
+    assert (rate["n"], rate["inserted"], rate["invalid"]) == (10, 8, 1)
+    assert rate["rate"] == 0.8
+    # Wilson 95 % interval of 8/10.
+    assert rate["low"] == pytest.approx(0.4902, abs=1e-4) and rate["high"] == pytest.approx(0.9433, abs=1e-4)
+
+
+@pytest.mark.parametrize("changes, message", [
+    (dict(peg_diameter_m=-0.01), "peg_diameter_m"),
+    (dict(lateral_error_m=(1e-3,)), "lateral_error_m"),
+    (dict(tilt_rad=math.radians(40)), "tilt_rad"),
+    (dict(compliance_offset_m=0.05), "compliance_offset_m"),
+    (dict(friction=math.nan), "friction"),
+])
+def test_bad_trials_raise(changes, message):
+    with pytest.raises(ValueError, match=message):
+        small_trial(**changes)
+
+
+def test_bad_spaces_and_settings_raise():
+    with pytest.raises(ValueError, match="tilt_deg"):
+        ins.TrialSpace((0.01, 0.01), (0.02, 0.02), (1e-5, 1e-5), (0, 1e-3), (2.0, 1.0), (0.1, 0.1))
+    with pytest.raises(ValueError, match="lateral_mode"):
+        ins.TrialSpace((0.01, 0.01), (0.02, 0.02), (1e-5, 1e-5), (0, 1e-3), (0, 0), (0.1, 0.1), lateral_mode="x")
+    with pytest.raises(ValueError, match="n_segments"):
+        replace(SETTINGS, n_segments=4)
