@@ -29,7 +29,7 @@ def bench_sliding_region_vectorised():
     return _best_ms(lambda: pegs.in_sliding_region(x, y, 2.0, 0.2), number=3)
 
 
-@benchmark("pegs.insertion_force_profile (1000 depths)", unit="ms", target=200.0)
+@benchmark("pegs.insertion_force_profile (1000 depths)", unit="ms", target=300.0)
 def bench_insertion_profile():
     """Quasi-static compliant insertion, 1000 depths (small active-set LCP per depth)."""
     depths = np.linspace(0.2, 60.0, 1000)

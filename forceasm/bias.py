@@ -100,8 +100,8 @@ def contact_residual_2d(x, c) -> np.ndarray:
     hole radius, and the tilt (rad). Vectorised over ``(..., 3)``. Note the spurious
     zero set ``sin x6 = 0, x1 x2 = 0`` (no tilt): data must come from tilted poses.
 
-    >>> float(contact_residual_2d(pivot_contact_points([0.2], rho=0.5, c=0.012)[0], 0.012))  # doctest: +ELLIPSIS
-    ...e-1...
+    >>> bool(abs(contact_residual_2d(pivot_contact_points([0.2], rho=0.5, c=0.012)[0], 0.012)) < 1e-15)
+    True
     """
     c = _clearance(c)
     x = as_array(x, "x", (..., 3))
@@ -134,7 +134,7 @@ def pivot_contact_points(phi, rho: float, c: float) -> np.ndarray:
     of L. These satisfy C‑3 identically. Returns ``(N, 3)``.
 
     >>> pivot_contact_points([0.0], rho=0.5, c=0.012).round(6)
-    array([[0.      , 0.023452, 0.      ]])
+    array([[0.      , 0.023313, 0.      ]])
     """
     c = _clearance(c)
     rho = positive(rho, "rho")
@@ -367,7 +367,7 @@ def crb_2d(n_points: int, rho: float, dphi: float, r: float, *, phi_start: float
     C‑3 (see :func:`constrained_bias_crb`).
 
     >>> crb_2d(50, rho=0.5, dphi=0.1, r=1e-4).round(4)
-    array([0.0548, 0.049 , 0.098 ])
+    array([0.049 , 0.0548, 0.098 ])
     """
     return crb_2d_detail(n_points, rho, dphi, r, phi_start=phi_start).bias
 
@@ -648,6 +648,7 @@ def recursive_estimator(
     b0_cov,
     iterations: int = 1,
     linearize: str = "measurement",
+    relinearize: bool = False,
     newton_tol: float = 1e-10,
     newton_max_iter: int = 50,
     check_fit: float | None = 25.0,
@@ -694,6 +695,13 @@ def recursive_estimator(
         With ``"previous"`` the motion between two points enters as a
         second-order linearisation error that the filter mistakes for information
         when the noise is small compared with the step.
+    relinearize : bool
+        Our extension. After each update, take one Gauss–Newton step of the
+        first-order maximum-likelihood cost of all points so far (the smooth
+        estimator's ``cost="ml"``, plus the prior), re-evaluating every past point
+        at the new bias. It removes the error floor that the EKF's frozen early
+        linearisations leave on a strongly curved contact surface, at a cost that
+        grows with ``n``; the estimate at ``n`` still uses only ``z(1…n)``.
     newton_tol : float
         Relative tolerance of the Newton solution of ``q`` (the thesis: 1e-6).
     check_fit : float or None
@@ -721,8 +729,9 @@ def recursive_estimator(
         raise ValueError(f"iterations must be a positive integer, got {iterations!r}")
     if linearize not in ("measurement", "previous"):
         raise ValueError(f"linearize must be 'measurement' or 'previous', got {linearize!r}")
-    info_b = np.linalg.inv(P0)
+    info_b = info_0 = np.linalg.inv(P0)
     cov_b = P0.copy()
+    b0_mean = b.copy()
     all_idx = range(kx)
     free_of: dict[tuple, np.ndarray] = {}
 
@@ -738,7 +747,10 @@ def recursive_estimator(
             x = np.array(model.state_from_measurement(z[k], b), dtype=float)
         _, dh = model.constraint_point(x)
         dep = _dependent_components(dh, kh)
-        free = free_of.setdefault(tuple(dep), np.array([i for i in all_idx if i not in dep]))
+        key = tuple(dep.tolist())
+        free = free_of.get(key)
+        if free is None:
+            free = free_of[key] = np.array([i for i in all_idx if i not in key])
         x, newton_steps = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
         for it in range(iterations):
             nu = z[k] - model.measure(b, x)
@@ -765,12 +777,27 @@ def recursive_estimator(
             x[free] += delta_p
             x, more = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
             newton_steps += more
+        if relinearize:
+            b, info_b, cov_b = _gauss_newton_step(z[: k + 1], Rn[: k + 1], model, b, b0_mean, info_0)
+            x = np.array(model.state_from_measurement(z[k], b), dtype=float)
+            x, more = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
+            newton_steps += more
         out.bias[k], out.bias_cov[k], out.state[k] = b, cov_b, x
         out.residual[k] = z[k] - model.measure(b, x)
         out.dependent[k], out.newton_iterations[k] = dep, newton_steps
     if check_fit is not None:
         _check_fit(out.nis, kh, check_fit, "recursive_estimator")
     return out
+
+
+def _gauss_newton_step(z, Rn, model: ContactModel, b, b_prior, info_prior):
+    """One Gauss–Newton step on ``Σ hᵀ (J R Jᵀ)⁻¹ h + (b − b_prior)ᵀ Λ0 (b − b_prior)`` over the points given."""
+    _, h, V, G = _smooth_terms(z, b, model, Rn)
+    VinvG = np.linalg.solve(V, G)
+    info = info_prior + np.einsum("nji,njk->ik", G, VinvG)
+    gradient = -np.einsum("nji,nj->i", VinvG, h) - info_prior @ (b - b_prior)
+    cov = np.linalg.inv(info)
+    return b + cov @ gradient, info, cov
 
 
 # --------------------------------------------------------------------------- #
@@ -943,6 +970,7 @@ def estimate_bias_2d(
     b0_std: float = 0.1,
     cost: str = "ml",
     iterations: int = 1,
+    relinearize: bool = False,
     full_output: bool = False,
 ):
     """Bias ``(b1, b2, b6)`` of a peg kept in two-point contact, from ``z(n) = x(n) + b + v(n)`` (Ch. II).
@@ -967,8 +995,8 @@ def estimate_bias_2d(
         Smooth estimator's cost (see :func:`smooth_cost_terms`). The default is the
         maximum-likelihood weighting; ``"thesis"`` is L″ as coded in LKFCT, which is
         biased under noise (see the paper README).
-    iterations : int
-        Recursive estimator's Gauss–Newton passes per point.
+    iterations, relinearize
+        Options of :func:`recursive_estimator` (defaults: the thesis' EKF).
     full_output : bool
         Return the :class:`RecursiveEstimate` / :class:`SmoothEstimate` instead.
 
@@ -991,7 +1019,8 @@ def estimate_bias_2d(
     b0 = np.zeros(3) if b0 is None else as_array(b0, "b0", (3,))
     if method == "recursive":
         b0_std = positive(b0_std, "b0_std")
-        est = recursive_estimator(z, r, model, b0=b0, b0_cov=b0_std**2 * np.eye(3), iterations=iterations)
+        est = recursive_estimator(z, r, model, b0=b0, b0_cov=b0_std**2 * np.eye(3), iterations=iterations,
+                                  relinearize=relinearize)
     elif method == "smooth":
         est = smooth_estimator(z, r, model, b0=b0, cost=cost)
     else:

@@ -46,11 +46,13 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from forceasm.conventions import rodrigues_to_matrix, rotvec_to_matrix, skew
+from forceasm.conventions import rodrigues_to_matrix, rotvec_to_matrix, skew, unskew
 from forceasm.validation import as_array
 
 #: Relative threshold below which a vector, cross product or triple product counts as zero.
 DEGENERACY_TOL = 1e-9
+#: Relative threshold of §4.1.1's case tests (x1 × x2 = 0 means a half-turn).
+CASE_TOL = 1e-12
 #: Default relative residual of Eqs. 4.1–4.4 above which data are rejected as inconsistent.
 CONSISTENCY_RTOL = 1e-6
 #: Largest |cos| between two measured datum-plane normals still taken as orthogonal (≈ 11.5°):
@@ -74,10 +76,6 @@ def _cross(a, b):
 
 def _norm(a):
     return np.sqrt(_dot(a, a))
-
-
-def _unit(a):
-    return a / _norm(a)[..., None]
 
 
 def _matvec(R, v):
@@ -116,12 +114,8 @@ def rotation_angle_between(R_a, R_b) -> np.ndarray:
     R_a = as_array(R_a, "R_a", (..., 3, 3))
     R_b = as_array(R_b, "R_b", (..., 3, 3))
     cos = (np.einsum("...ij,...ij->...", R_a, R_b) - 1) / 2
-    sin = _norm(_skew_part(R_a @ np.swapaxes(R_b, -1, -2)))
+    sin = _norm(unskew(R_a @ np.swapaxes(R_b, -1, -2)))
     return np.arctan2(sin, np.clip(cos, -1.0, 1.0))
-
-
-def _skew_part(M):
-    return 0.5 * np.stack([M[..., 2, 1] - M[..., 1, 2], M[..., 0, 2] - M[..., 2, 0], M[..., 1, 0] - M[..., 0, 1]], -1)
 
 
 # --------------------------------------------------------------------------- #
@@ -291,10 +285,12 @@ def _rotation_core(f1, f2, F1, F2, tol):
     half_turn = n_c <= tol * scale**2
     # §4.1.1.2: Eq. 4.27 where y1 × y2 dominates (it stays accurate towards δ = π), the
     # combined formula where c = x1 × x2 dominates (towards case (ii) and R = I).
+    y1x2 = _dot(y1, x2)
+    use_427 = (n_yy >= n_c) & (y1x2 != 0)  # y1·x2 = 0 only on inconsistent data: the combined formula holds
     with np.errstate(divide="ignore", invalid="ignore"):  # those entries are replaced below
-        w_427 = yy / np.where(n_yy >= n_c, _dot(y1, x2), 1.0)[..., None]
+        w_427 = yy / np.where(use_427, y1x2, 1.0)[..., None]
         w_comb = _combined_gibbs(x1, y1, x2, y2, np.where(half_turn[..., None], 1.0, c))
-    w = np.where((n_yy >= n_c)[..., None], w_427, w_comb)
+    w = np.where(use_427[..., None], w_427, w_comb)
     R = rodrigues_to_matrix(2 * np.where(half_turn[..., None], 0.0, w))  # ρ = 2 tan(δ/2) â
     case = np.where(n_yy <= tol * scale**2, np.where(_norm(w) <= tol, 5, 4), 3)
     # §4.1.1.1: δ = π; the axis is x1 or x2 (Eqs. 4.12, 4.13), or f2 × F2 when both vanish (Eq. 4.10).
@@ -321,7 +317,7 @@ def _check_force_inputs(f1, F1, names=("f1", "F1")):
                          "information; the pose needs two linearly independent forces (§3.3.2.1)")
 
 
-def rotation_from_force_pairs(f1, f2, F1, F2, *, tol: float = 1e-12) -> ForceForceRotation:
+def rotation_from_force_pairs(f1, f2, F1, F2, *, tol: float = CASE_TOL) -> ForceForceRotation:
     """The rotation ``R`` with ``f1 = −R f2`` and ``F1 = −R F2`` in closed form (§4.1.1).
 
     Rodrigues' formula (Eq. 4.6) applied to both pairs, with ``x1 = f1 − f2``,
@@ -455,7 +451,7 @@ def force_force(f1, m1, F1, M1, f2, m2, F2, M2, *, consistency_rtol: float | Non
     f1, m1, F1, M1, f2, m2, F2, M2 = np.broadcast_arrays(*arrays)
     _check_force_inputs(f1, F1)
     _check_force_inputs(f2, F2, ("f2", "F2"))
-    R = _rotation_core(f1, f2, F1, F2, 1e-12)[0]
+    R = _rotation_core(f1, f2, F1, F2, CASE_TOL)[0]
     t = translation_from_moments(R, f1, m1, m2, F1, M1, M2, method=method)
     if consistency_rtol is not None:
         residual = _consistency_residual(R, t, f1, m1, f2, m2, F1, M1, F2, M2)
@@ -506,17 +502,18 @@ def _force_force_one(readings, consistency_rtol):
     scale = max(norm(f1), norm(F1))
     c, yy = cross(x1, x2), cross(y1, y2)
     n_c, n_yy = norm(c), norm(yy)
-    if n_c <= 1e-12 * scale**2:  # §4.1.1.1: δ = π
+    if n_c <= CASE_TOL * scale**2:  # §4.1.1.1: δ = π
         n_x1, n_x2 = norm(x1), norm(x2)
-        if max(n_x1, n_x2) <= 1e-12 * scale:
+        if max(n_x1, n_x2) <= CASE_TOL * scale:
             axis = cross(f2, F2)
         else:
             axis = x1 if n_x1 >= n_x2 else x2
         a = [v / norm(axis) for v in axis]
         R = [[2 * a[i] * a[j] - (i == j) for j in range(3)] for i in range(3)]
     else:  # §4.1.1.2
-        if n_yy >= n_c:
-            w = [v / dot(y1, x2) for v in yy]  # Eq. 4.27
+        y1x2 = dot(y1, x2)
+        if n_yy >= n_c and y1x2 != 0:
+            w = [v / y1x2 for v in yy]  # Eq. 4.27
         else:
             w = combine(dot(y2, c), x1, -dot(y1, c), x2, dot(y1, x2), c, dot(c, c))
         rho = [2 * v for v in w]  # Rodrigues parameters, R as in rodrigues_to_matrix
@@ -726,7 +723,7 @@ def touch_force(points_hand, points_table, *, consistency_rtol: float | None = C
         if np.linalg.norm(_cross(a, b)) <= DEGENERACY_TOL * max(np.linalg.norm(a) * np.linalg.norm(b), 1e-300):
             raise ValueError(f"{name}: the contact points U, V, W are collinear (or coincide); the pose "
                              "needs three non-collinear contacts (§3.3.2.2)")
-    R = _rotation_core(d1, -d2, D1, -D2, 1e-12)[0]
+    R = _rotation_core(d1, -d2, D1, -D2, CASE_TOL)[0]
     t = P1[0] - R @ P2[0]
     if consistency_rtol is not None:
         residual = np.abs(P2 @ R.T + t - P1).max() / max(np.abs(d1).max(), np.abs(D1).max())

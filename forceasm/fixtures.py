@@ -357,11 +357,18 @@ def contact_forces(W, v0, A, contacts) -> np.ndarray:
     """
     W, v0, A = _controller(W, v0, A)
     C = _contact_tuple(contacts, W.shape[1])
+    if not C:
+        return np.zeros(0)
     Wc = W[:, list(C)]
     M = Wc.T @ A @ Wc
-    if len(C) and np.linalg.cond(M) > 1e12:
+    if not _regular(M):
         raise ValueError(f"W_CᵀAW_C is singular for contacts {C}: the contact force law (19) has no unique solution")
-    return np.linalg.solve(M, -Wc.T @ v0) if len(C) else np.zeros(0)
+    return np.linalg.solve(M, -Wc.T @ v0)
+
+
+def _regular(M: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
+    """Non-singular square matrices (batched on leading axes): ``|det| > rtol·Π‖row‖`` (Hadamard's bound)."""
+    return np.abs(np.linalg.det(M)) > rtol * np.prod(np.linalg.norm(M, axis=-1), axis=-1)
 
 
 def _contact_tuple(contacts, m: int) -> tuple[int, ...]:
@@ -425,8 +432,7 @@ def check_force_assembly(W, v0, A, tol: float = 0.0) -> ForceAssemblyCheck:
     block = mask[:, :, None] & mask[:, None, :]
     eye = np.eye(m)
     padded = np.where(block, M, eye)
-    hadamard = np.prod(np.linalg.norm(padded, axis=2), axis=1)      # |det| ≤ Π‖row‖: a scale-free test
-    regular = np.abs(np.linalg.det(padded)) > 1e-12 * hadamard
+    regular = _regular(padded)
     padded[~regular] = eye
     phi = np.linalg.solve(padded, np.where(mask, nu, 0.0)[..., None])[..., 0]
     phi[~regular] = np.nan

@@ -37,7 +37,9 @@ What is here
 - planar representation (§4.1, Figs. 1–3): :func:`cross_section` (a sub-cone cut by
   ``a₃ = ±1``, in rotation-centre coordinates), :func:`cross_section_area`;
 - extension (not in the paper): :func:`contact_motion` and :func:`simulate_quasistatic` —
-  linearised, event-driven quasi-static insertion with Coulomb friction.
+  linearised, event-driven quasi-static insertion with Coulomb friction — and
+  :func:`simulate_insertion_friction`, the finite-motion simulation of
+  :mod:`forceasm.quasistatic` (1992) with Coulomb friction at the fixels.
 
 Why the decomposition is exact: with ``y_i = Aᵀw_i`` (row ``i`` of ``WᵀA``) every
 condition ``±w_iᵀ A w_j^± ≤ 0`` of Eq. 2 reads ``±(w_j^±)ᵀ y_i ≤ 0``, so the ``rN²``
@@ -58,6 +60,7 @@ Worked example (Example 1 of §3.2, the 2-DOF corner)::
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -66,8 +69,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import linprog
 
-from forceasm import fixtures
-from forceasm.validation import as_array
+from forceasm import fixtures, quasistatic
+from forceasm.validation import as_array, positive
 
 #: Relative tolerance for "this inequality is active" and "this ray satisfies the cone".
 CONE_RTOL = 1e-9
@@ -407,7 +410,9 @@ def cone_edges(L) -> np.ndarray:
     Duplicates are merged. Rays are sorted by their pattern of active rows
     (lexicographically, inactive before active), which at μ = 0 is the 1992 basis
     order. A cone that is only the origin has no edges: the result has shape ``(0, N)``.
-    ``L`` must have rank N (a pointed cone), else ``ValueError``.
+    ``L`` must have rank N (a pointed cone), else ``ValueError``. Row sets with
+    ``σ_min < 1e-6 σ_max`` count as dependent; for friction cones with tiny μ, whose
+    edge rows nearly coincide, :func:`subspace_edges` re-spans them exactly.
 
     >>> cone_edges([[-1, 0], [0, -1]])          # the positive quadrant
     array([[1., 0.],
@@ -1124,3 +1129,195 @@ def polygon_area(vertices) -> float:
 def cross_section_area(L, omega: float, window=((-1e3, 1e3), (-1e3, 1e3))) -> float:
     """Area of :func:`cross_section` (for a bounded section, independent of a large enough window)."""
     return polygon_area(cross_section(L, omega, window))
+
+
+# --------------------------------------------------------------------------- #
+# extension: finite-motion insertion with Coulomb friction (the 1992 simulation, extended)
+# --------------------------------------------------------------------------- #
+
+#: Tangent of a face in :func:`simulate_insertion_friction`: its inward normal rotated +90°.
+_ROT90 = np.array([[0.0, -1.0], [1.0, 0.0]])
+#: Mode codes per fixel in :func:`simulate_insertion_friction`: open, slide−, slide+, stick.
+_OPEN, _SLIDE_MINUS, _SLIDE_PLUS, _STICK = range(4)
+#: Statuses of :func:`simulate_insertion_friction`.
+FINITE_STATUSES = ("assembled", "jammed", "no_consistent_motion", "timeout")
+
+
+@lru_cache(maxsize=None)
+def _mode_combinations(m: int) -> tuple[tuple[int, ...], ...]:
+    """Every mode per fixel, fewest contacts first (as :func:`forceasm.quasistatic.solve_lcp`)."""
+    combos = itertools.product(range(4), repeat=m)
+    return tuple(sorted(combos, key=lambda c: sum(code != _OPEN for code in c)))
+
+
+def _solve_modes(combo, W, H, g, v0, A, mu, dt, tol):
+    """One time step of one mode combination for a batch of poses.
+
+    Contacting fixels close their gap exactly, ``g_i + dt w_iᵀt = 0``; sticking ones also
+    ``ŵ_iᵀt = 0``; sliding ones push along the friction edge opposing the slip. Returns
+    ``(consistent (k,), twist (k, 3), normal forces (k, m))``.
+    """
+    k, _, m = W.shape
+    gens, rows, rhs, kinds = [], [], [], []
+    for i, code in enumerate(combo):
+        if code == _OPEN:
+            continue
+        sigma = {_SLIDE_MINUS: 1.0, _SLIDE_PLUS: -1.0, _STICK: 0.0}[code]
+        gens.append(W[:, :, i] - sigma * mu * H[:, :, i])
+        rows.append(W[:, :, i])
+        rhs.append(-g[:, i] / dt - W[:, :, i] @ v0)
+        kinds.append(("phi", i))
+    for i, code in enumerate(combo):
+        if code == _STICK:
+            gens.append(H[:, :, i])
+            rows.append(H[:, :, i])
+            rhs.append(-H[:, :, i] @ v0)
+            kinds.append(("lam", i))
+    phi = np.zeros((k, m))
+    if gens:
+        G = np.stack(gens, axis=2)                  # (k, 3, u)
+        E = np.stack(rows, axis=1)                  # (k, u, 3)
+        M = E @ A @ G
+        b = np.stack(rhs, axis=1)
+        regular = np.abs(np.linalg.det(M)) > 1e-13 * np.prod(np.linalg.norm(M, axis=2), axis=1)
+        M[~regular] = np.eye(M.shape[1])
+        x = np.linalg.solve(M, b[..., None])[..., 0]
+        t = v0 + ((A @ G) @ x[..., None])[..., 0]
+        ok = regular.copy()
+    else:
+        x = np.zeros((k, 0))
+        t = np.broadcast_to(v0, (k, 3)).copy()
+        ok = np.ones(k, bool)
+    scale = max(np.linalg.norm(v0), 1.0)
+    lam = {}
+    for col, (kind, i) in enumerate(kinds):
+        if kind == "phi":
+            phi[:, i] = x[:, col]
+        else:
+            lam[i] = x[:, col]
+    normal_rate = np.einsum("kai,ka->ki", W, t)
+    slip = np.einsum("kai,ka->ki", H, t)
+    for i, code in enumerate(combo):
+        if code == _OPEN:
+            ok &= g[:, i] + dt * normal_rate[:, i] >= -tol * scale * dt
+            continue
+        ok &= phi[:, i] >= -tol * scale
+        if code == _STICK:
+            ok &= np.abs(lam[i]) <= mu * phi[:, i] + tol * scale
+        elif code == _SLIDE_MINUS:
+            ok &= slip[:, i] > tol * scale
+        else:
+            ok &= slip[:, i] < -tol * scale
+    return ok, t, np.maximum(phi, 0.0)
+
+
+def _full_contact_motion(W, H, g, v0, A, mu, dt, tol):
+    """Every fixel in contact (a deterministic fixture): the normal constraints fix the twist.
+
+    ``t = W⁻ᵀ(−g/dt)``; it is consistent if the wrench ``A⁻¹(t − v0)`` splits into
+    admissible Coulomb forces (an LP per trial: φ ≥ 0, λ opposing any slip, |λ| ≤ μφ).
+    Returns ``(consistent (k,), twist (k, 3), normal forces (k, m))``.
+    """
+    k, _, m = W.shape
+    t = np.linalg.solve(np.swapaxes(W, 1, 2), (-g / dt)[..., None])[..., 0]
+    wrench = np.linalg.solve(A, (t - v0).T).T
+    slip = np.einsum("kai,ka->ki", H, t)
+    scale = max(np.linalg.norm(v0), 1.0)
+    ok = np.zeros(k, bool)
+    phi = np.zeros((k, m))
+    for trial in range(k):
+        # variables [φ (m), λ (m)]: W φ + H λ = wrench
+        A_eq = np.concatenate([W[trial], H[trial]], axis=1)
+        A_ub, b_ub, bounds = [], [], [(0, None)] * m + [(None, None)] * m
+        for i in range(m):
+            if abs(slip[trial, i]) > tol * scale:       # sliding: λ = −μφ sgn(slip)
+                row = np.zeros(2 * m)
+                row[i], row[m + i] = mu * np.sign(slip[trial, i]), 1.0
+                A_eq = np.vstack([A_eq, row])
+            else:                                       # sticking: |λ| ≤ μφ
+                for sign in (1.0, -1.0):
+                    row = np.zeros(2 * m)
+                    row[m + i], row[i] = sign, -mu
+                    A_ub.append(row)
+                    b_ub.append(0.0)
+        b_eq = np.concatenate([wrench[trial], np.zeros(A_eq.shape[0] - 3)])
+        res = linprog(np.zeros(2 * m), A_ub=np.array(A_ub) if A_ub else None, b_ub=b_ub or None,
+                      A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
+        ok[trial] = res.status == 0
+        if ok[trial]:
+            phi[trial] = res.x[:m]
+    return ok, t, phi
+
+
+def simulate_insertion_friction(fixture, mu, initial_poses, dt: float = 1e-3, max_time: float = 1.0,
+                                gap_tol: float = 1e-12, tol: float = 1e-9) -> np.ndarray:
+    """Extension: :func:`forceasm.quasistatic.simulate_insertion` (finite motion, 1992) with Coulomb friction.
+
+    Same model — a convex planar workpiece, fixels fixed in the world, the damper
+    ``t = v0 + A f`` of ``fixture`` (a :class:`forceasm.quasistatic.PlanarFixture`), exact
+    screw steps of ``dt`` s — but each fixel can also push tangentially, along its face
+    (the inward normal rotated +90°), with ``|λ| ≤ μφ``. Each step solves the contact
+    problem by enumerating a mode per fixel (open, slide−, slide+, stick), keeping last
+    step's modes while they stay consistent (no spurious switching) and otherwise taking
+    the first consistent combination with the fewest contacts; when every fixel touches,
+    the normal constraints fix the twist and an LP checks that admissible Coulomb forces
+    produce it. Status per trial (:data:`FINITE_STATUSES`): ``"assembled"`` (every gap
+    closed and held), ``"jammed"`` (zero twist), ``"no_consistent_motion"`` or
+    ``"timeout"`` (still moving at ``max_time``, e.g. creeping into a wedged state).
+    Contact points are assumed to stay on their faces (true for small misalignments).
+    """
+    q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
+    dt, max_time = positive(dt, "dt"), positive(max_time, "max_time")
+    mu = _require_mu(mu)
+    tangents = dataclasses.replace(fixture, face_normals=fixture.face_normals @ _ROT90.T)
+    n, m = q.shape[0], fixture.fixel_points.shape[0]
+    combos = _mode_combinations(m)
+    status = np.full(n, "timeout", dtype=object)
+    running = np.ones(n, bool)
+    previous = np.zeros(n, dtype=int)           # index into combos of the last accepted modes
+    for step in range(int(np.ceil(max_time / dt))):
+        idx = np.flatnonzero(running)
+        if idx.size == 0:
+            break
+        qi = q[idx]
+        W = quasistatic.wrench_matrices(fixture, qi)
+        H = quasistatic.wrench_matrices(tangents, qi)
+        g = quasistatic.gaps(fixture, qi)
+        # every gap closed: the fixels hold the part still if the frictionless split of the
+        # static wrench −A⁻¹v0 pushes at every fixel (one admissible Coulomb force)
+        closed = np.all(np.abs(g) <= gap_tol, axis=1)
+        if np.any(closed):
+            holds, _, _ = _full_contact_motion(W[closed], H[closed], np.zeros((int(closed.sum()), m)),
+                                               fixture.v0, fixture.A, mu, dt, tol)
+            held = np.flatnonzero(closed)[holds]
+            status[idx[held]] = "assembled"
+            running[idx[held]] = False
+            keep = np.setdiff1d(np.arange(len(idx)), held)
+            idx, qi, W, H, g = idx[keep], qi[keep], W[keep], H[keep], g[keep]
+            if idx.size == 0:
+                continue
+        twist = np.zeros((len(idx), 3))
+        phi = np.zeros((len(idx), m))
+        chosen = np.full(len(idx), -1)
+        for c in np.unique(previous[idx]):     # keep the modes that still fit (no spurious switching)
+            sub = np.flatnonzero(previous[idx] == c)
+            ok, t, f = _solve_modes(combos[c], W[sub], H[sub], g[sub], fixture.v0, fixture.A, mu, dt, tol)
+            twist[sub[ok]], phi[sub[ok]], chosen[sub[ok]] = t[ok], f[ok], c
+        for c, combo in enumerate(combos):
+            sub = np.flatnonzero(chosen < 0)
+            if sub.size == 0:
+                break
+            ok, t, f = _solve_modes(combo, W[sub], H[sub], g[sub], fixture.v0, fixture.A, mu, dt, tol)
+            twist[sub[ok]], phi[sub[ok]], chosen[sub[ok]] = t[ok], f[ok], c
+        sub = np.flatnonzero(chosen < 0)
+        if sub.size:                    # the last contact closes: every fixel in contact
+            ok, t, f = _full_contact_motion(W[sub], H[sub], g[sub], fixture.v0, fixture.A, mu, dt, tol)
+            twist[sub[ok]], phi[sub[ok]], chosen[sub[ok]] = t[ok], f[ok], 0
+        stuck = chosen < 0
+        previous[idx[~stuck]] = chosen[~stuck]
+        q[idx[~stuck]] = quasistatic.screw_step(qi[~stuck], twist[~stuck], dt)
+        jammed = ~stuck & (np.linalg.norm(twist, axis=1) <= tol * max(np.linalg.norm(fixture.v0), 1.0))
+        status[idx[stuck]] = "no_consistent_motion"
+        status[idx[jammed]] = "jammed"
+        running[idx[stuck | jammed]] = False
+    return status.astype(str)

@@ -61,7 +61,7 @@ __all__ = [
     "wedging_possible_exact", "cone_intersection_point", "in_sliding_region",
     "sliding_boundaries", "axial_force_required", "jam_distance",
     "jam_distance_coefficients", "jam_distance_rate", "compliance_about_centre",
-    "compliance_centre", "second_order_wrench", "second_order_planar",
+    "second_order_wrench", "second_order_planar",
     "direct_control_terms", "passive_control_terms", "chamfer_reaction_angle",
     "effective_length_ratio", "INSERTION_CONTACTS", "InsertionProfile", "insertion_force_profile",
 ]
@@ -523,7 +523,8 @@ def compliance_about_centre(principal, centre) -> np.ndarray:
 
         D = diag(c1, c2, c3) − [h]× G [h]×,   H = [h]× G,   G = diag(c4, c5, c6)
 
-    (the thesis labels H as "E"). Ordering ``[f; m] → [dr; dω]`` as in B-19.
+    (the thesis labels H as "E"). Ordering ``[f; m] → [dr; dω]`` as in B-19. The
+    inverse, ``h`` from ``C`` (Eq. A-80), is :func:`forceasm.kinematics.compliance_center`.
 
     >>> C = compliance_about_centre([1, 1, 1, 2, 2, 2], [0, 0, 3])
     >>> float(C[0, 4]), float(C[0, 0])
@@ -537,15 +538,6 @@ def compliance_about_centre(principal, centre) -> np.ndarray:
     H = hx @ G
     D = np.diag(c[:3]) - hx @ G @ hx
     return np.block([[D, H], [H.T, G]])
-
-
-def compliance_centre(compliance) -> np.ndarray:
-    """Centre ``h`` of a compliance built as in B-24, recovered from ``H = [h]× G``
-    (the definition of App. A, Eq. A-80): least-squares over the entries of
-    ``H G⁻¹``, which is skew-symmetric exactly when such a centre exists."""
-    C = as_array(compliance, "compliance", (6, 6))
-    hx = C[:3, 3:] @ np.linalg.inv(C[3:, 3:])
-    return np.array([hx[2, 1] - hx[1, 2], hx[0, 2] - hx[2, 0], hx[1, 0] - hx[0, 1]]) / 2
 
 
 def second_order_wrench(compliance, force, moment) -> tuple[np.ndarray, np.ndarray]:
@@ -673,7 +665,8 @@ class InsertionProfile:
     :data:`INSERTION_CONTACTS`; ``tilt``: the peg's angle θ (rad); ``lateral``: the
     lateral position of the tip centre; ``contact``: the active contacts, e.g.
     ``"free"``, ``"A+"``, ``"A+B-"`` (two-point, Fig. B-3) or ``"A+B+"`` (flat on the
-    wall); ``jammed``: no sliding state exists at that depth.
+    wall); ``jammed``: no sliding state exists at that depth. :meth:`summary` condenses
+    it into the predictions a simulation can be checked against.
     """
 
     depth: np.ndarray
@@ -683,6 +676,25 @@ class InsertionProfile:
     lateral: np.ndarray
     contact: np.ndarray
     jammed: np.ndarray
+    peg_radius: float
+    mu: float
+
+    def summary(self) -> dict:
+        """Predictions for the insertion: ``two_point_depth`` (first depth in two-point
+        contact, or ``None``), ``lam_at_two_point`` (λ = l/(2rμ) there), ``wedging_possible``
+        (λ ≤ 1 there, B-7: the wedge can then hold any push), ``jam_depth`` (first jammed
+        depth, or ``None``) and ``peak_force`` (largest finite axial force)."""
+        two_point = np.flatnonzero(np.char.str_len(self.contact.astype(str)) == 4)
+        jammed = np.flatnonzero(self.jammed)
+        finite = self.axial_force[np.isfinite(self.axial_force)]
+        out = {"two_point_depth": None, "lam_at_two_point": None, "wedging_possible": False,
+               "jam_depth": float(self.depth[jammed[0]]) if jammed.size else None,
+               "peak_force": float(finite.max()) if finite.size else 0.0}
+        if two_point.size:
+            depth = float(self.depth[two_point[0]])
+            lam = wedging_ratio(depth, self.peg_radius, self.mu)
+            out.update(two_point_depth=depth, lam_at_two_point=lam, wedging_possible=bool(lam <= 1))
+        return out
 
 
 def insertion_force_profile(depths, *, hole_radius, peg_radius, mu, lateral_stiffness,
@@ -741,7 +753,7 @@ def insertion_force_profile(depths, *, hole_radius, peg_radius, mu, lateral_stif
         if rows[-1][-1]:
             stuck = (np.inf, np.full(4, np.nan), rows[-1][2], rows[-1][3], rows[-1][4], True)
     f1, normals, tilt, lateral, contact, jammed = (np.array(col) for col in zip(*rows))
-    return InsertionProfile(depths, f1, normals, tilt, lateral, contact, jammed.astype(bool))
+    return InsertionProfile(depths, f1, normals, tilt, lateral, contact, jammed.astype(bool), r, model.mu)
 
 
 @dataclass(frozen=True)
@@ -766,13 +778,10 @@ class _CompliantPeg:
             "B-": (1.0, (g, 1.0, -depth), -(depth + mu * r)),
         }
 
-    def _balance(self, y, theta, active, normals):
-        """Residuals (lateral, moment) of the equilibrium for given normal forces."""
+    def _spring(self, y, theta):
+        """Lateral force and moment about the tip of the compliance at state (y, θ)."""
         fy = -self.ky * (y - self.L * theta - self.eps)
-        moment = -self.kt * (theta - self.theta0) - self.L * fy
-        lateral = fy + sum(active[k][0] * n for k, n in zip(active, normals))
-        moment += sum(active[k][2] * n for k, n in zip(active, normals))
-        return lateral, moment + self.mu * self.L * theta * sum(normals)
+        return fy, -self.kt * (theta - self.theta0) - self.L * fy
 
     def _single(self, name, contact):
         n, (g0, gy, gt), arm = contact
@@ -784,31 +793,24 @@ class _CompliantPeg:
         k = self.L * n + arm
         coeffs = [self.mu * self.L * a1, -self.kt + k * a1 + self.mu * self.L * a0,
                   self.kt * self.theta0 + k * a0]
-        if coeffs[0] == 0:
-            roots = np.array([-coeffs[2] / coeffs[1]]) if coeffs[1] != 0 else np.array([])
-        else:
-            roots = np.roots(coeffs)
-            roots = roots[np.abs(roots.imag) < 1e-12].real
-        return [(y0 + s * t, t, [a0 + a1 * t]) for t in roots]
+        return [(y0 + s * t, t, [a0 + a1 * t]) for t in _real_roots(*coeffs)]
 
     def _pair(self, contacts):
-        (n1, (g1, y1, t1), _), (n2, (g2, y2, t2), _) = contacts.values()
-        geometry = np.array([[y1, t1], [y2, t2]])
-        if abs(np.linalg.det(geometry)) < 1e-14:
+        (n1, (g1, y1, t1), arm1), (n2, (g2, y2, t2), arm2) = contacts.values()
+        geometry = _solve2(y1, t1, y2, t2, -g1, -g2)
+        if geometry is None:
             return []
-        y, theta = np.linalg.solve(geometry, [-g1, -g2])
-        # The balance is linear in (N1, N2) once θ is fixed. The push μΣN acting through
-        # the centre's offset −Lθ adds μLθ to both moment columns; if that flips the sign
-        # of the determinant, no push can make the peg slide: it is jammed (in B-10
-        # terms, the push line passes outside I: Lθ/r > λ).
-        base = np.array(self._balance(y, theta, contacts, [0.0, 0.0]))
-        columns = np.array([np.array(self._balance(y, theta, contacts, e)) - base for e in np.eye(2)]).T
-        without_push = columns.copy()
-        without_push[1] -= self.mu * self.L * theta
-        det, det_rigid = np.linalg.det(columns), np.linalg.det(without_push)
-        if det * det_rigid <= 0 or abs(det) < 1e-12 * max(1.0, np.abs(columns).max()) ** 2:
+        y, theta = geometry
+        fy, moment = self._spring(y, theta)
+        # lateral: fy + n1 N1 + n2 N2 = 0;  moment: M + (arm1 + μLθ) N1 + (arm2 + μLθ) N2 = 0.
+        # The push μΣN acts through the centre's offset −Lθ: if its μLθ flips the sign of
+        # the determinant, no push makes the peg slide: it is jammed (in B-10 terms the
+        # push line passes outside I, Lθ/r > λ).
+        push = self.mu * self.L * theta
+        det, det_rigid = n1 * (arm2 + push) - n2 * (arm1 + push), n1 * arm2 - n2 * arm1
+        if det * det_rigid <= 0 or abs(det) < 1e-12 * max(1.0, abs(arm1), abs(arm2)):
             return [(y, theta, None)]
-        return [(y, theta, list(np.linalg.solve(columns, -base)))]
+        return [(y, theta, list(_solve2(n1, n2, arm1 + push, arm2 + push, -fy, -moment)))]
 
     def state(self, depth):
         """``(f1, normals[4], θ, y, contact, jammed)`` at one depth."""
@@ -826,7 +828,7 @@ class _CompliantPeg:
             return self.mu * normals.sum(), normals, theta, y, "".join(active) or "free", False
 
         y, theta = self.eps + self.L * self.theta0, self.theta0
-        if closed_ok(y, theta, ()):
+        if closed_ok(y, theta, ()):  # free
             return result(y, theta, (), [])
         for name in INSERTION_CONTACTS:
             for y, theta, forces in self._single(name, contacts[name]):
@@ -843,3 +845,22 @@ class _CompliantPeg:
                     return result(y, theta, pair, forces)
         y, theta, label = jam if jam else (np.nan, np.nan, "none")
         return np.inf, np.full(4, np.nan), theta, y, label, True
+
+
+def _real_roots(a: float, b: float, c: float) -> list[float]:
+    """Real roots of ``a t² + b t + c`` (linear if ``a = 0``), without cancellation."""
+    if a == 0:
+        return [-c / b] if b != 0 else []
+    disc = b * b - 4 * a * c
+    if disc < 0:
+        return []
+    q = -0.5 * (b + np.copysign(np.sqrt(disc), b))
+    return [q / a, c / q] if q != 0 else [0.0]
+
+
+def _solve2(a, b, c, d, e, f):
+    """Solution of ``[[a, b], [c, d]] x = [e, f]`` by Cramer's rule, ``None`` if singular."""
+    det = a * d - b * c
+    if det == 0:
+        return None
+    return (e * d - b * f) / det, (a * f - e * c) / det

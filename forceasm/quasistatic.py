@@ -256,7 +256,9 @@ def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, 
                        gap_tol: float = 1e-12, record: bool = False) -> InsertionResult:
     """Quasi-static LCP time stepping of Eq. (13) from each initial pose ``(n, 3)`` (or one ``(3,)``).
 
-    Initial poses must not penetrate (every gap ≥ 0) and every fixel must face its
+    ``dt`` and ``max_time`` in s; ``gap_tol`` (length unit) is how closed every gap must
+    be, before and after a step with all fixels pushing, for a trial to count as inserted.
+    Initial poses must not penetrate (every gap ≥ −gap_tol) and every fixel must face its
     segment; ``ValueError`` names the offending trials otherwise.
     """
     q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
@@ -323,7 +325,7 @@ def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, 
         if record:
             hist["time"].append(time)
             hist["poses"].append(q.copy())
-            forces = np.zeros((n, m))
+            forces = hist["forces"][-1].copy()          # finished trials keep their final forces
             forces[idx] = phi
             hist["forces"].append(forces)
             all_g = hist["gaps"][-1].copy()

@@ -378,7 +378,7 @@ class _Funct:
 
     def __init__(self, legs, g: TableGeometry):
         pairs = pair_triangles(legs, geometry=g)
-        self.foot, self.height = pairs.foot.tolist(), pairs.height.tolist()
+        self.foot, self.height = pairs.foot.tolist(), pairs.height.tolist()  # C_k, h_k (listing 0660–0665)
         self.u, self.px, self.py = g.link_cd.tolist(), g.base_a[:, 0].tolist(), g.base_a[:, 1].tolist()
         self.cg, self.sg = np.cos(g.pair_direction).tolist(), np.sin(g.pair_direction).tolist()
         self.sides2 = (g.platform_sides**2).tolist()
@@ -456,7 +456,8 @@ def forward_kinematics(legs, method: str = "brown", *, x0=None, geometry: TableG
     -------
     R : (3, 3) ndarray
         Platform orientation: CORD4's frame (x from D3 to D2, z the normal of
-        D1D2D3, y = z × x; listing 0688–0696), made exactly orthonormal.
+        D1D2D3, y = z × x; listing 0688–0696), made exactly orthonormal (z kept,
+        x re-orthogonalised: they are orthogonal only to the solver tolerance).
     T : (3,) ndarray
         Platform centroid ``(ΣD_k + Σv_k n̂)/3`` (listing 0683–0686), mm.
     info : ForwardKinematicsInfo
@@ -502,7 +503,7 @@ def forward_kinematics(legs, method: str = "brown", *, x0=None, geometry: TableG
                                reason="infeasible_root")
     info = ForwardKinematicsInfo(angles=np.asarray(angles, dtype=float), rodrigues=rodrigues_cord4(R_cord4),
                                  iterations=iterations, residual=residual, method=method, converged_by=how)
-    return _nearest_rotation(R_cord4), T, info
+    return _orthonormal_frame(R_cord4), T, info
 
 
 def platform_pose(angles, legs, *, geometry: TableGeometry | None = None):
@@ -525,13 +526,12 @@ def _cord4_frame(D: np.ndarray, n: np.ndarray, g: TableGeometry):
     return np.stack([x_axis, np.cross(n, x_axis), n], axis=-1), T
 
 
-def _nearest_rotation(M) -> np.ndarray:
-    """The rotation nearest to ``M`` in the Frobenius norm (polar decomposition); vectorised."""
-    M = as_array(M, "M", (..., 3, 3))
-    U, _, Vt = np.linalg.svd(M)
-    sign = np.sign(np.linalg.det(U @ Vt))
-    U[..., :, 2] *= sign[..., None]
-    return U @ Vt
+def _orthonormal_frame(R: np.ndarray) -> np.ndarray:
+    """CORD4's frame made exactly orthonormal: z kept as the platform normal, x re-orthogonalised to it."""
+    z = R[:, 2] / math.sqrt(R[:, 2] @ R[:, 2])
+    x = R[:, 0] - (R[:, 0] @ z) * z
+    x /= math.sqrt(x @ x)
+    return np.column_stack([x, np.cross(z, x), z])
 
 
 def rodrigues_cord4(R) -> np.ndarray:

@@ -39,9 +39,10 @@ import math
 import os
 import sys
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field, replace
 from functools import lru_cache
+from typing import Callable
 
 import numpy as np
 
@@ -663,21 +664,34 @@ def default_executor(max_workers: int | None = None) -> Executor:
 
 
 def run_trials(trials: list[Trial], settings: SimSettings | None = None, *,
-               executor: Executor | None = None, keep_trace: bool = False) -> list[TrialResult]:
-    """Run ``trials`` through ``executor.map`` and return their results in order.
+               executor: Executor | None = None, keep_trace: bool = False,
+               on_result: Callable[[int, TrialResult], None] | None = None) -> list[TrialResult]:
+    """Run ``trials`` through ``executor.submit`` and return their results in order.
 
     ``executor`` is any ``concurrent.futures.Executor`` (a trial and its result are
-    plain picklable dataclasses; the Drake model is built inside the worker). By
+    plain picklable dataclasses; the Drake model is built inside the worker); by
     default a local process pool (:func:`default_executor`) is created and shut down.
+    ``on_result(index, result)`` is called as each trial finishes (in completion order).
     """
     settings = settings_from_data() if settings is None else settings
     jobs = [(trial, settings, keep_trace) for trial in trials]
     if not jobs:
         return []
+
+    def drain(pool: Executor) -> list[TrialResult]:
+        futures = {pool.submit(_run_one, job): i for i, job in enumerate(jobs)}
+        results: list = [None] * len(jobs)
+        for future in as_completed(futures):
+            index = futures[future]
+            results[index] = future.result()
+            if on_result is not None:
+                on_result(index, results[index])
+        return results
+
     if executor is not None:
-        return list(executor.map(_run_one, jobs))
+        return drain(executor)
     with default_executor(min(len(jobs), os.cpu_count() or 1)) as pool:
-        return list(pool.map(_run_one, jobs))
+        return drain(pool)
 
 
 def success_rate(results: list[TrialResult], confidence: float = 0.95) -> dict:
@@ -751,8 +765,8 @@ def sweep_cells() -> list[Cell]:
       with positional error only, then adding the drill-press tilts of 1.5°–2.5°;
     - ``drill_press``: every range of the drill-press trials at once;
     - ``rigid``: the same with the platform welded to the flange (baseline);
-    - ``clearance_tilt``: clearance × initial tilt for a 20 mm peg;
-    - ``ld_mu``: compliance offset L/D × friction for a 20 mm peg;
+    - ``clearance_tilt``: clearance × initial tilt for a 12 mm peg;
+    - ``ld_mu``: compliance offset L/D × friction for a 12 mm peg;
     - ``stiffness``: the wrist's tilt stiffness × L/D at fixed lateral stiffness.
     """
     d = fdata.load(DATA_FILE)
@@ -772,20 +786,20 @@ def sweep_cells() -> list[Cell]:
         tag = f"{rep * 1e3:.1f}"
         cells.append(Cell(f"unimate_{tag}mm", TrialSpace(**plate, lateral_error_m=(0.0, rep), tilt_deg=(0, 0),
                                                           friction=mu, lateral_mode="per_axis"),
-                          3, 40, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", False))))
+                          2, 40, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", False))))
         cells.append(Cell(f"unimate_{tag}mm_tilted", TrialSpace(**plate, lateral_error_m=(0.0, rep), tilt_deg=tilts,
                                                                  friction=mu, lateral_mode="per_axis"),
-                          2, 40, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", True))))
-    cells.append(Cell("drill_press", TrialSpace(**drill), 3, 100, group="drill_press"))
+                          1, 40, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", True))))
+    cells.append(Cell("drill_press", TrialSpace(**drill), 2, 100, group="drill_press"))
     cells.append(Cell("unimate_1.2mm_rigid", TrialSpace(**plate, lateral_error_m=(0.0, 1.2e-3), tilt_deg=(0, 0),
                                                          friction=mu, lateral_mode="per_axis", rigid=True),
-                      2, 20, group="rigid", keys=(("case", "Unimate ±1.2 mm, no tilt"),)))
-    cells.append(Cell("drill_press_rigid", TrialSpace(**drill, rigid=True), 2, 20, group="rigid",
+                      1, 20, group="rigid", keys=(("case", "Unimate ±1.2 mm, no tilt"),)))
+    cells.append(Cell("drill_press_rigid", TrialSpace(**drill, rigid=True), 1, 20, group="rigid",
                       keys=(("case", "drill-press ranges"),)))
-    small = dict(peg_diameter_m=(0.02, 0.02), peg_length_m=(0.04, 0.04))
+    small = dict(peg_diameter_m=(0.012, 0.012), peg_length_m=(0.025, 0.025))
     for clearance in (12e-6, 18e-6, 24e-6):
         for tilt in (0.0, 0.25, 0.5, 1.0, 1.5, 2.5):
-            reduced = 1 if clearance != 18e-6 and tilt in (0.0, 0.5, 1.5, 2.5) else 0
+            reduced = 1 if clearance != 18e-6 and tilt in (0.0, 1.0, 2.5) else 0
             cells.append(Cell(f"clearance_tilt_{clearance * 1e6:.0f}um_{tilt}deg", TrialSpace(
                 **small, diametral_clearance_m=(clearance, clearance), lateral_error_m=(1.5e-3, 1.5e-3),
                 tilt_deg=(tilt, tilt), friction=(0.1, 0.1)), reduced, 10, group="clearance_tilt",
@@ -857,12 +871,16 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
     settings = settings_from_data() if settings is None else settings
     paths = [_cache_path(t, settings, keep_trace) for t in trials]
     todo = [i for i, p in enumerate(paths) if not p.is_file()]
-    fresh = run_trials([trials[i] for i in todo], settings, executor=executor, keep_trace=keep_trace)
-    for i, result in zip(todo, fresh):
-        paths[i].parent.mkdir(parents=True, exist_ok=True)
-        tmp = paths[i].with_suffix(f".{os.getpid()}.tmp")
+
+    def store(k: int, result: TrialResult) -> None:  # as each finishes, so interrupted runs keep their work
+        path = paths[todo[k]]
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_bytes(pickle.dumps(result))
-        tmp.replace(paths[i])
+        tmp.replace(path)
+
+    fresh = run_trials([trials[i] for i in todo], settings, executor=executor, keep_trace=keep_trace,
+                       on_result=store)
     done = dict(zip(todo, fresh))
     return [done[i] if i in done else pickle.loads(paths[i].read_bytes()) for i in range(len(trials))]
 

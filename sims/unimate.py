@@ -452,7 +452,7 @@ def _build_experiment(layout: ExperimentLayout):
     return diagram, plant, arm, block, bushing
 
 
-def run_experiment(*, progress: bool = True, strict: bool = True) -> ExperimentRun:
+def run_experiment(*, progress: bool = True, strict: bool = True, sweep_seconds: float | None = None) -> ExperimentRun:
     """Re-simulate Simunovic's big-peg experiment (App. E; Ch. II §4) in Drake.
 
     The servoed arm (:func:`add_arm`) holds the Ø188.2 mm peg, whose tip centre is
@@ -474,6 +474,8 @@ def run_experiment(*, progress: bool = True, strict: bool = True) -> ExperimentR
     −5 N (contact lost), the contact has fewer than two points, or a penetration
     exceeds ``penetration_limit`` of the radial clearance. ``strict=False`` only
     reports these (for diagnosing a configuration) and returns the log.
+    ``sweep_seconds`` stops the run that long after the sweep began (same motion,
+    shorter record; for tests and benchmarks).
     """
     import sys
     import time as wall
@@ -547,7 +549,7 @@ def run_experiment(*, progress: bool = True, strict: bool = True) -> ExperimentR
             if contact_start is None and wrench[2] <= -50.0:
                 contact_start = t
                 sweep_start = t + settle
-                t_end = sweep_start + sweep
+                t_end = sweep_start + (sweep if sweep_seconds is None else min(sweep, float(sweep_seconds)))
             problem = None
             if sweep_start is not None and t >= sweep_start:
                 if wrench[2] > -5.0:

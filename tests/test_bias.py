@@ -28,6 +28,14 @@ def central_jacobian(f, x, step=1e-6):
 # --------------------------------------------------------------------------- #
 
 
+@pytest.mark.parametrize("module", [B, K])
+def test_docstring_examples(module):
+    import doctest
+
+    result = doctest.testmod(module, extraglobs={"np": np}, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 5 and result.failed == 0
+
+
 def test_minimum_measurements_II6():
     assert B.minimum_measurements(2) == 3
     assert B.minimum_measurements(1) == 6
@@ -254,6 +262,18 @@ def test_thesis_linearisation_is_worse_when_the_steps_exceed_the_noise():
     crb = np.sqrt(np.diag(B.constrained_bias_crb(B.pivot_contact_points(np.linspace(0.1, 0.7, 100), 1.0, C), BIAS, 1e-10, model)))
     assert np.all(np.abs(ours.estimate - BIAS) < 5 * crb)
     assert np.max(np.abs(thesis.estimate - BIAS) / crb) > 10
+
+
+def test_relinearized_recursive_removes_the_ekf_error_floor():
+    x, z = simulated(1e-4)
+    model = B.PlanarContactModel(C)
+    bound = np.sqrt(np.diag(B.constrained_bias_crb(x, BIAS, 1e-8, model)))
+    common = dict(b0=np.zeros(3), b0_cov=0.01 * np.eye(3))
+    ekf = B.recursive_estimator(z, 1e-8, model, check_fit=None, **common)
+    relin = B.recursive_estimator(z, 1e-8, model, relinearize=True, **common)
+    assert np.all(np.abs(relin.estimate - BIAS) < 4 * bound)
+    assert np.max(np.abs(ekf.estimate - BIAS) / bound) > 5
+    assert np.allclose(np.sqrt(np.diag(relin.cov)), bound, rtol=0.1)
 
 
 def test_smooth_ml_estimate_and_covariance():

@@ -499,3 +499,17 @@ def test_library_basis_is_the_papers_example1_basis():
     paper = [A / np.abs(A).max() for A in recipes.ex1_basis_matrices()]
     for A, k in zip(ours, (1, 0, 3, 2)):
         np.testing.assert_allclose(A, paper[k], atol=1e-12)
+
+
+def test_finite_motion_friction_extends_the_1992_simulation():
+    """At μ = 0 the frictional finite-motion model inserts where forceasm.quasistatic does; past the App. A limit some wedge."""
+    from forceasm import quasistatic
+
+    fixture = recipes.example2_planar_fixture()
+    poses, _ = quasistatic.sample_cone_poses(fixture, 12, 0.03, seed=1)
+    frictionless = quasistatic.simulate_insertion(fixture, poses, dt=1e-3, max_time=0.3)
+    assert np.all(frictionless.success)
+    assert set(fr.simulate_insertion_friction(fixture, 0.0, poses, dt=1e-3, max_time=0.3)) == {"assembled"}
+    assert set(fr.simulate_insertion_friction(fixture, 0.3, poses, dt=1e-3, max_time=0.3)) == {"assembled"}
+    wedged = fr.simulate_insertion_friction(fixture, 0.45, poses, dt=1e-3, max_time=0.3)
+    assert "assembled" in wedged and set(wedged) - {"assembled"}

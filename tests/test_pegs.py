@@ -11,6 +11,9 @@ from hypothesis import strategies as st
 
 from forceasm import pegs
 from forceasm.conventions import twist_adjoint, wrench_adjoint
+from forceasm.kinematics import compliance_center
+from papers.pham1979.recipes_pegs import reaction_axis_crossing
+from papers.simunovic1979.recipes_pegs import frame_change_rate
 
 #: Relative distance from a boundary inside which the LP (tolerance 1e-7) may go either way.
 MARGIN = 1e-4
@@ -310,7 +313,18 @@ def test_b24_equals_rigid_transform_and_centre_is_recovered():
         expected = twist_adjoint(np.eye(3), h) @ np.diag(c) @ wrench_adjoint(np.eye(3), -h)
         np.testing.assert_allclose(C, expected, atol=1e-12)
         np.testing.assert_allclose(C, C.T, atol=1e-12)
-        np.testing.assert_allclose(pegs.compliance_centre(C), h, atol=1e-12)
+        np.testing.assert_allclose(compliance_center(C), h, atol=1e-12)
+
+
+def test_b22_is_the_first_order_change_of_frame():
+    """B-18 … B-22 against the exact re-expression of the wrench in the deflected frame."""
+    rng = np.random.default_rng(14)
+    for _ in range(20):
+        C = pegs.compliance_about_centre(rng.uniform(0.1, 3.0, 6), rng.normal(size=3))
+        f, m = rng.normal(size=3), rng.normal(size=3)
+        exact = frame_change_rate(C, f, m)
+        for got, want in zip(pegs.second_order_wrench(C, f, m), exact):
+            np.testing.assert_allclose(got, want, atol=1e-7)
 
 
 def test_erratum_b23_terms():
@@ -352,20 +366,10 @@ def test_b27_terms_vanish_only_at_the_tip_with_equal_compliances():
 # --------------------------------------------------------------------------- Pham's chamfer rule
 
 
-def _axis_crossing(chamfer_angle, mu, d=1.0):
-    """Where the chamfer reaction crosses the peg axis, by intersecting lines: the peg
-    rim at (0, d/2) (axial, lateral), the face direction (−cos α, sin α)… into the hole."""
-    face_down_in = np.array([np.cos(chamfer_angle), -np.sin(chamfer_angle)])  # (axial in, lateral in)
-    normal_on_peg = np.array([-np.sin(chamfer_angle), -np.cos(chamfer_angle)])  # pushes the peg back and in
-    force = normal_on_peg - mu * face_down_in  # friction opposes the inward slide
-    s = (0 - d / 2) / force[1]
-    return -(s * force[0]) / d  # distance behind the tip, over d
-
-
 @pytest.mark.parametrize("alpha_deg, mu", [(45, 0.0), (45, 0.1), (30, 0.0), (60, 0.2), (20, 0.3)])
 def test_effective_length_ratio_is_where_the_reaction_crosses_the_axis(alpha_deg, mu):
     alpha = np.radians(alpha_deg)
-    assert pegs.effective_length_ratio(alpha, mu) == pytest.approx(_axis_crossing(alpha, mu), rel=1e-12)
+    assert pegs.effective_length_ratio(alpha, mu) == pytest.approx(reaction_axis_crossing(alpha, mu), rel=1e-12)
     assert pegs.effective_length_ratio(alpha, mu) == pytest.approx(np.tan(alpha + np.arctan(mu)) / 2, rel=1e-12)
 
 
@@ -419,10 +423,28 @@ def test_insertion_profile_jam_is_confirmed_by_the_lp():
     for push in (1e3, 1e6, 1e9):
         assert pegs.equilibrium_lp(*_applied_wrench(prof, first, params, push), params["peg_radius"], depth,
                                    params["mu"])
+    assert prof.summary()["jam_depth"] == pytest.approx(depth)
     # The same peg with its centre at the tip goes in.
-    assert not pegs.insertion_force_profile(prof.depth, **dict(params, centre_distance=0.0)).jammed.any()
+    at_tip = pegs.insertion_force_profile(prof.depth, **dict(params, centre_distance=0.0)).summary()
+    assert at_tip["jam_depth"] is None and at_tip["two_point_depth"] > 0
+
+
+def test_insertion_summary_flags_wedging_when_two_point_contact_comes_early():
+    """A large angular error reaches two-point contact at λ < 1, where B-7 allows a wedge."""
+    early = pegs.insertion_force_profile(np.linspace(0.1, 40, 400), **dict(PROFILE, angular_error=0.02)).summary()
+    late = pegs.insertion_force_profile(np.linspace(0.1, 40, 400), **dict(PROFILE, angular_error=0.0005)).summary()
+    for s in (early, late):
+        assert s["lam_at_two_point"] == pytest.approx(s["two_point_depth"] / (2 * PROFILE["peg_radius"] * 0.2))
+    assert early["wedging_possible"] and not late["wedging_possible"]
 
 
 def test_insertion_profile_rejects_unordered_depths():
     with pytest.raises(ValueError, match="increase"):
         pegs.insertion_force_profile([2.0, 1.0], **PROFILE)
+
+
+def test_docstring_examples():
+    import doctest
+
+    failures, tried = doctest.testmod(pegs, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert tried > 15 and failures == 0

@@ -50,8 +50,8 @@ def _group(name: str) -> pd.DataFrame:
     return cells.loc[cells["group"] == name].copy()
 
 
-@figure("ins-1", title="Success against clearance and initial tilt (Drake, 20 mm peg)",
-        caption="Simulated success of a 20 mm peg (1.5 mm lateral error, μ = 0.1) through the chosen wrist "
+@figure("ins-1", title="Success against clearance and initial tilt (Drake, 12 mm peg)",
+        caption="Simulated success of a 12 mm peg (1.5 mm lateral error, μ = 0.1) through the chosen wrist "
                 "against diametral clearance and initial tilt; j = jammed, w = wedged. White line: the "
                 "quasi-static tilt above which two-point contact comes at a depth l < μD, where Whitney's "
                 "wedging is possible (forceasm.pegs.two_point_depth). " + _REDUCED_NOTE, data=DATA)
@@ -60,7 +60,7 @@ def ins_clearance_tilt():
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     image, xs, ys = _map(ax, cells, "tilt_deg", "clearance_um", "initial tilt (deg)", "diametral clearance (µm)")
     # Whitney's boundary: tilt at which two-point contact happens at depth μ·D.
-    radius, mu = 0.01, 0.1
+    radius, mu = 0.006, 0.1
     boundary = [math.degrees(pegs.two_point_tilt(2 * radius * mu, radius + 0.5 * c * 1e-6, radius)) for c in ys]
     ax.plot(np.interp(boundary, xs, range(len(xs))), range(len(ys)), "w-", lw=2, label="wedging possible beyond")
     ax.legend(loc="upper right", fontsize=7)
@@ -68,8 +68,8 @@ def ins_clearance_tilt():
     return fig, {"cells": cells, "wedging_boundary": pd.DataFrame({"clearance_um": ys, "tilt_deg": boundary})}
 
 
-@figure("ins-2", title="Success against compliance-centre height L/D and friction (Drake, 20 mm peg)",
-        caption="Simulated success of an untilted 20 mm peg (1–2 mm lateral error, 20 µm clearance) against "
+@figure("ins-2", title="Success against compliance-centre height L/D and friction (Drake, 12 mm peg)",
+        caption="Simulated success of an untilted 12 mm peg (1–2 mm lateral error, 20 µm clearance) against "
                 "the compliance centre's height above the tip over D and the friction coefficient. White "
                 "line: L/D = tan(45° + atan μ)/2, where the chamfer reaction passes through the compliance "
                 "centre (§6.4's rule, 0.5 for μ → 0). " + _REDUCED_NOTE, data=DATA)
@@ -85,7 +85,7 @@ def ins_ld_mu():
 
 
 @figure("ins-3", title="Success against the wrist's tilt stiffness and compliance-centre height (Drake)",
-        caption="Simulated success of a 20 mm peg (1–2 mm lateral error, 0.5° tilt, μ = 0.1, 20 µm "
+        caption="Simulated success of a 12 mm peg (1–2 mm lateral error, 0.5° tilt, μ = 0.1, 20 µm "
                 "clearance) for Fig. 6.5 devices of equal lateral stiffness (7.5 N/mm) and tilt "
                 "stiffness 4–256 N·m/rad about O (h = √(3 S_θ/S_x), Eq. 6.3), against L/D. "
                 + _REDUCED_NOTE, data=DATA)

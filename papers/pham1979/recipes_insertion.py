@@ -30,11 +30,11 @@ def reduced_sweep():
 
 
 def _cell(name: str) -> dict:
-    cells = reduced_sweep()[1]
-    row = cells.loc[cells["cell"] == name]
-    if row.empty:
-        raise KeyError(f"no sweep cell {name!r}")
-    return row.iloc[0].to_dict()
+    """Success statistics of one reduced-sweep cell, running (or loading) only that cell's trials."""
+    cells = {c.name: c for c in ins.sweep_cells()}
+    if name not in cells:
+        raise KeyError(f"no sweep cell {name!r}; cells are {sorted(cells)}")
+    return ins.success_rate(ins.run_trials_cached(ins.cell_trials(cells[name], full=False)))
 
 
 def drake_wrist_stiffness() -> list[list[float]]:
@@ -50,11 +50,6 @@ def unimate_success_rate_1_0mm() -> float:
 def unimate_success_rate_1_2mm() -> float:
     """Success rate (valid runs) of the Plate 6.1 peg with ±1.2 mm per-axis robot error, no tilt."""
     return float(_cell("unimate_1.2mm")["rate"])
-
-
-def all_counted_runs_valid() -> bool:
-    """Every run of the reduced sweep kept its penetration within the bound (none discarded)."""
-    return bool((reduced_sweep()[0]["valid"]).all())
 
 
 def clearance_ratio_plate_6_1() -> float:

@@ -175,7 +175,9 @@ def fig_mu_sweep():
                 "dominance-LP design A at μ = 0.25, from random initial gaps (exponential, some fixels already "
                 "touching, seed 0). Stacked: fraction of trials by outcome. Grey band: μ where the design passes "
                 "the necessary-and-sufficient conditions of App. A; there every trial assembles. Failures are "
-                "contact states with no consistent Coulomb motion (wedging).",
+                "contact states with no consistent Coulomb motion (wedging). Diamonds: assembled fraction of the "
+                "finite-motion time-stepping model of the 1992 simulation (forceasm.quasistatic) with Coulomb "
+                "friction added, from detaching misalignments of size 0.03 on the chosen rectangular workpiece.",
         data=EX2_FILES + ["schimmels1994/design.toml", "schimmels1994/simulation.toml"])
 def fig_success():
     frame = recipes.success_rate_sweep()
@@ -191,6 +193,8 @@ def fig_success():
             ax.bar(frame.mu, share, width=width, bottom=bottom, color=colours[outcome], label=outcome.replace("_", " "))
             bottom += share
     ax.axvspan(frame.mu.min() - width, limit, color="0.85", zorder=0, label=f"App. A holds (μ ≤ {limit:.4f})")
+    finite = recipes.finite_motion_sweep()
+    ax.plot(finite.mu, finite.assembled, "kD", ms=5, label="assembled, finite-motion model (1992 simulation + Coulomb)")
     ax.axvline(0.25, color="0.3", ls=":", lw=1)
     ax.axvline(recipes.ex2_mu_star(), color="#0072B2", lw=1)
     ax.text(recipes.ex2_mu_star(), 1.02, "μ*", color="#0072B2", ha="center")
@@ -199,4 +203,4 @@ def fig_success():
     ax.set_ylabel("fraction of trials")
     ax.set_ylim(0, 1.08)
     ax.legend(loc="lower left", fontsize=7)
-    return fig, {"success": frame}
+    return fig, {"success": frame, "finite_motion": finite}

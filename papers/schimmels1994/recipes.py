@@ -4,8 +4,8 @@ Every value is computed from the inputs in ``data/schimmels1994/`` with
 :mod:`forceasm.friction`; none is typed in. Example 1 is the 2-DOF corner of
 §3.2–3.3, Example 2 the planar fixture of §4.1 (Figs. 1–3).
 
-``python -m papers.schimmels1994.recipes --sweep`` runs the long version of the
-friction-robustness extension (see :func:`success_rate_sweep`).
+``python -m papers.schimmels1994.recipes --sweep`` runs the long versions of the
+friction-robustness extension (:func:`success_rate_sweep`, :func:`finite_motion_sweep`).
 """
 
 from __future__ import annotations
@@ -340,10 +340,6 @@ def count_Y_spatial():
     return float(fr.combination_count_full(4, 6))
 
 
-def count_Y_spatial_exact_text():
-    return str(fr.combination_count_full(4, 6))
-
-
 def count_Z_example1():
     return fr.combination_count_decomposed(2, 2)
 
@@ -550,11 +546,6 @@ def ex2_power_rows():
     return [(np.flatnonzero(row) + 1).tolist() for row in nonzero]
 
 
-def ex2_power_rows_expected():
-    W, W_hat, mu = example2()
-    return [[i + 1] for i, _ in fr.basis_labels(W, W_hat, mu)]
-
-
 def example2_v0():
     W, _, _ = example2()
     return fixtures.nominal_velocity_basis(W) @ np.array(data.value(DESIGN, "nominal_rates"))
@@ -677,19 +668,47 @@ def success_rate_sweep(trials: int | None = None):
     return pd.DataFrame(rows)
 
 
+def example2_planar_fixture():
+    """The §4.1 fixture on the chosen workpiece, with the μ = 0.25 design, for :mod:`forceasm.quasistatic`."""
+    from forceasm import quasistatic
+
+    d = data.load(EX2)
+    return quasistatic.fixture_from_polygon(d["workpiece_outline"], d["contact_points"], d["inward_normals"],
+                                            example2_v0(), example2_design().A)
+
+
+def finite_motion_sweep(trials: int | None = None):
+    """Per μ of ``finite_mu``: outcome fractions of :func:`forceasm.friction.simulate_insertion_friction`."""
+    import pandas as pd
+    from forceasm import quasistatic
+
+    d = data.load(SIM)
+    trials = d["finite_trials"] if trials is None else trials
+    fixture = example2_planar_fixture()
+    poses, _ = quasistatic.sample_cone_poses(fixture, trials, d["finite_misalignment"], d["seed"])
+    rows = []
+    for mu in d["finite_mu"]:
+        status = fr.simulate_insertion_friction(fixture, mu, poses, dt=d["finite_dt"], max_time=d["finite_max_time"])
+        row = {"mu": mu, "trials": trials}
+        row.update({k: float(np.mean(status == k)) for k in fr.FINITE_STATUSES})
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def _main() -> None:
     parser = argparse.ArgumentParser(description="Schimmels & Peshkin (1994) extension sweeps")
     parser.add_argument("--sweep", action="store_true", help="success rate with sweep_trials misalignments per μ")
     args = parser.parse_args()
     if args.sweep:
-        frame = success_rate_sweep(int(data.value(SIM, "sweep_trials")))
         from forceasm import BUILD
 
-        out = BUILD / "schimmels1994_success_sweep.csv"
-        out.parent.mkdir(parents=True, exist_ok=True)
-        frame.to_csv(out, index=False)
-        print(frame.to_string(index=False))
-        print(f"wrote {out}")
+        BUILD.mkdir(parents=True, exist_ok=True)
+        for name, frame in (("success_sweep", success_rate_sweep(int(data.value(SIM, "sweep_trials")))),
+                            ("finite_motion_sweep", finite_motion_sweep(int(data.value(SIM, "finite_sweep_trials"))))):
+            out = BUILD / f"schimmels1994_{name}.csv"
+            frame.to_csv(out, index=False)
+            print(frame.to_string(index=False))
+            print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -21,7 +21,8 @@ from papers.simunovic1979 import recipes as rc
 
 SIM, CRB = rc.SIM, rc.CRB
 COMPONENTS = ("b1 (axial)", "b2 (lateral)", "b6 (angle)")
-ESTIMATORS = {"recursive": ("recursive (EKF)", "#0072B2", "o"),
+ESTIMATORS = {"recursive": ("recursive (EKF, thesis)", "#0072B2", "o"),
+              "recursive-relinearized": ("recursive, re-linearised (ours)", "#56B4E9", "D"),
               "smooth-ml": ("smooth, ML cost", "#009E73", "s"),
               "smooth-thesis": ("smooth, cost as coded (LKFCT)", "#D55E00", "^")}
 
@@ -129,11 +130,13 @@ def fig_ii9():
 
 @figure("II-10", title="Fig. II-10 — actual and estimated bias, two-component; degradation with noise",
         caption=("(a) Recursive estimate b̂2(n) for three noise levels (one run each; band: ±1 σ reported by the "
-                 "filter) converging on the actual b2 (black). (b) RMS final error of b2 over the Monte Carlo runs, "
-                 "divided by the Cramér–Rao bound of the estimators' model, against the noise √r/R: near 1 for "
-                 "small noise, then the estimators degrade — the recursive one is held near its prior, the smooth "
-                 "one wanders — and by √r/R ≈ 0.1 (dotted, the threshold of Ch. II §5) runs fail outright "
-                 "(crosses: fraction of runs that diverged)."),
+                 "filter) converging on the actual b2 (black). (b) RMS final error of b2 over the Monte Carlo runs "
+                 "against the noise √r/R, with the Cramér–Rao bound of the estimators' model (black) and the "
+                 "recursive estimator's prior σ (dashed). At small noise the errors follow the bound ∝ √r; from "
+                 "√r/R ≈ 0.01 the strongly curved contact surface defeats the linearisations (the smooth fit finds "
+                 "wrong minima, the recursive one stays near its prior, below a bound that ignores the prior), and "
+                 "at √r/R ≥ 0.1 (dotted, the threshold Ch. II §5 reports) recursive runs fail outright (labels: "
+                 "fraction of runs whose Newton solution of the contact diverged)."),
         data=[SIM])
 def fig_ii10():
     b2 = _p("bias")[1]
@@ -153,13 +156,17 @@ def fig_ii10():
     for est_name in ("recursive", "smooth-ml"):
         label, color, marker = ESTIMATORS[est_name]
         part = sweep[sweep.estimator == est_name]
-        bx.loglog(part.sqrt_r, part.ratio_b2, marker + "-", color=color, label=label)
-        failed = part[part.failure_fraction > 0]
-        bx.plot(failed.sqrt_r, failed.failure_fraction * 10 + 1e-9, "x", color=color, ms=7)
-    bx.axhline(1.0, color="k", lw=0.8)
+        bx.loglog(part.sqrt_r, part.rms_b2, marker + "-", color=color, label=label)
+        for s, e, f in zip(part.sqrt_r, part.rms_b2, part.failure_fraction):
+            if f > 0:
+                bx.annotate(f"{f:.0%} failed", (s, e if np.isfinite(e) else 0.1), color=color, fontsize=7,
+                            xytext=(3, -10 if est_name == "recursive" else 6), textcoords="offset points")
+    part = sweep[sweep.estimator == "recursive"]
+    bx.loglog(part.sqrt_r, part.bound_b2, "k-", lw=0.9, label="bound, estimators' model")
+    bx.axhline(_p("prior_std"), color="0.5", ls="--", lw=0.9, label="prior σ (recursive)")
     bx.axvline(0.1, color="k", ls=":", lw=1.0)
-    bx.set(xlabel="√r / R", ylabel="RMS(b̂2 − b2) / bound   (×: 10 × fraction failed)", title="(b)")
-    bx.legend(loc="lower left")
+    bx.set(xlabel="√r / R", ylabel="RMS(b̂2 − b2) / R", title="(b)")
+    bx.legend(loc="upper left")
     return fig, {"recursive_b2": pd.DataFrame(rows), "noise_sweep": sweep}
 
 
@@ -172,7 +179,8 @@ def _noise_sweep() -> pd.DataFrame:
         for est in ("recursive", "smooth-ml"):
             mc = rc.monte_carlo(noise, est)
             ratio = mc["rms"] / bound
-            rows.append({"sqrt_r": noise, "estimator": est, "ratio_b1": ratio[0], "ratio_b2": ratio[1],
+            rows.append({"sqrt_r": noise, "estimator": est, "rms_b2": mc["rms"][1],
+                         "ratio_b1": ratio[0], "ratio_b2": ratio[1],
                          "ratio_b6": ratio[2], "failure_fraction": mc["failures"] / runs,
                          "bound_b1": bound[0], "bound_b2": bound[1], "bound_b6": bound[2]})
     return pd.DataFrame(rows)
@@ -229,8 +237,12 @@ def fig_ii12():
                  "estimators' own model (each pose free on the contact surface C-3), per component, (a) against "
                  "the noise √r/R at N = 100 and (b) against N at the smallest noise level of Fig. II-10. 1 = "
                  "efficient. The smooth estimator with the maximum-likelihood cost is efficient at small noise; "
-                 "the recursive EKF loses a factor ~2 because it cannot re-linearise points it has absorbed; the "
-                 "smooth cost as coded in the thesis (L″ multiplies h² by its variance) is biased. Grey (a): "
+                 "the thesis' recursive EKF keeps an error floor (it cannot re-linearise the points it has "
+                 "absorbed, and the first ones were linearised about a bias 0.05 R off), so its ratio grows as the "
+                 "noise falls and as N grows; re-linearising all past points after each update (light blue, our "
+                 "extension, shown at the smallest noise) removes most of it; the smooth cost as coded in the "
+                 "thesis (L″ multiplies h² by its variance) is biased. Above √r/R ≈ 0.01 ratios below 1 only mean "
+                 "that the prior (recursive) or the search range (smooth) bounds the error. Grey (a): "
                  "the App. C bound divided by this bound — App. C also knows the pivot, so its bound is lower "
                  "and cannot be reached by these estimators (not strict for their model)."),
         data=[SIM])
@@ -239,11 +251,12 @@ def fig_efficiency():
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.2))
     levels = _p("noise_levels")
     extra = []
-    for noise in levels:
+    cells = [(noise, "smooth-thesis") for noise in levels] + [(levels[0], "recursive-relinearized")]
+    for noise, est in cells:
         bound = rc.surface_bound(noise)
-        mc = rc.monte_carlo(noise, "smooth-thesis")
+        mc = rc.monte_carlo(noise, est)
         r = mc["rms"] / bound
-        extra.append({"sqrt_r": noise, "estimator": "smooth-thesis", "ratio_b1": r[0], "ratio_b2": r[1],
+        extra.append({"sqrt_r": noise, "estimator": est, "ratio_b1": r[0], "ratio_b2": r[1],
                       "ratio_b6": r[2], "failure_fraction": mc["failures"] / _p("monte_carlo_runs")})
     table = pd.concat([sweep, pd.DataFrame(extra)], ignore_index=True)
     for est, (label, color, marker) in ESTIMATORS.items():

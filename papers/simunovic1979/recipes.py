@@ -53,10 +53,12 @@ def simulated_measurements(noise: float, run: int = 0, n_points: int | None = No
     return x, y, y + v
 
 
-def run_recursive(noise: float, run: int = 0, n_points: int | None = None) -> B.RecursiveEstimate:
+def run_recursive(noise: float, run: int = 0, n_points: int | None = None,
+                  relinearize: bool = False) -> B.RecursiveEstimate:
     p = simulation()
     _, _, z = simulated_measurements(noise, run, n_points)
-    return B.estimate_bias_2d(z, noise**2, p["clearance_ratio"], b0_std=p["prior_std"], full_output=True)
+    return B.estimate_bias_2d(z, noise**2, p["clearance_ratio"], b0_std=p["prior_std"], relinearize=relinearize,
+                              full_output=True)
 
 
 def run_smooth(noise: float, run: int = 0, cost: str = "ml", n_points: int | None = None) -> B.SmoothEstimate:
@@ -87,7 +89,8 @@ def appendix_c_bound(noise: float, n_points: int | None = None) -> np.ndarray:
 def monte_carlo(noise: float, estimator: str, n_points: int | None = None, runs: int | None = None) -> dict:
     """Final bias errors over Monte Carlo runs: ``{"errors": (runs, 3), "rms": (3,), "failures": int, "nis": float}``.
 
-    ``estimator`` is ``"recursive"``, ``"smooth-ml"`` or ``"smooth-thesis"``. A run whose
+    ``estimator`` is ``"recursive"`` (the thesis' EKF), ``"recursive-relinearized"`` (our extension),
+    ``"smooth-ml"`` or ``"smooth-thesis"``. A run whose
     estimator raises (diverges) counts as a failure and is left out of the RMS.
     """
     p = simulation()
@@ -95,8 +98,8 @@ def monte_carlo(noise: float, estimator: str, n_points: int | None = None, runs:
     errors, nis, failures = [], [], 0
     for k in range(runs):
         try:
-            if estimator == "recursive":
-                est = run_recursive(noise, k, n_points)
+            if estimator.startswith("recursive"):
+                est = run_recursive(noise, k, n_points, relinearize=estimator == "recursive-relinearized")
                 nis.append(est.nis[20:].mean())
             else:
                 est = run_smooth(noise, k, estimator.split("-")[1], n_points)
@@ -292,9 +295,9 @@ def sweep(runs: int = 200) -> None:  # pragma: no cover - manual command
     for n in (25, 50, 100, 200):
         for noise in simulation()["noise_levels"]:
             bound = surface_bound(noise, n)
-            cells = [monte_carlo(noise, est, n, runs)["rms"] / bound for est in ("recursive", "smooth-ml", "smooth-thesis")]
-            print(f"N={n:4d} √r={noise:<6g} " + "  ".join(f"{name}: {np.round(v, 2)}" for name, v in
-                                                      zip(("recursive", "smooth-ml", "smooth-thesis"), cells)))
+            names = ("recursive", "recursive-relinearized", "smooth-ml", "smooth-thesis")
+            cells = [monte_carlo(noise, est, n, runs)["rms"] / bound for est in names]
+            print(f"N={n:4d} √r={noise:<6g} " + "  ".join(f"{name}: {np.round(v, 2)}" for name, v in zip(names, cells)))
 
 
 if __name__ == "__main__":  # pragma: no cover

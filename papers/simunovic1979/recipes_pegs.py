@@ -14,7 +14,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from forceasm import data, pegs
-from forceasm.conventions import twist_adjoint, wrench_adjoint
+from forceasm.conventions import rotvec_to_matrix, twist_adjoint, wrench_adjoint
 
 DATA = "simunovic1979/pegs.toml"
 #: Bisection to 2⁻⁴⁰ of the bracket: well below the LP's own feasibility tolerance.
@@ -205,15 +205,31 @@ def margin_grows_with_depth():
 # ----------------------------------------------------------------------------- second order
 
 
+def frame_change_rate(compliance, force, moment, step: float = 1e-5) -> tuple[np.ndarray, np.ndarray]:
+    """``(df, dm)``: the rate at which the wrench ``(force, moment)`` changes when it is
+    re-expressed in the frame displaced by the deflection ``ε C [f; m]`` (exact rigid
+    transform with :func:`forceasm.conventions.wrench_adjoint`, central difference in ε).
+    This is what B-18 linearises, computed without B-18 … B-22."""
+    wrench = np.concatenate([force, moment]).astype(float)
+    deflection = np.asarray(compliance, float) @ wrench
+
+    def in_displaced_frame(eps):
+        R = rotvec_to_matrix(eps * deflection[3:])  # pose of the displaced frame in the old one
+        return wrench_adjoint(R.T, -R.T @ (eps * deflection[:3])) @ wrench
+
+    rate = (in_displaced_frame(step) - in_displaced_frame(-step)) / (2 * step)
+    return rate[:3], rate[3:]
+
+
 def _second_order_case():
     C = pegs.compliance_about_centre(_p("second_order_principal"), _p("second_order_centre"))
     return C, np.array(_p("second_order_force"), float), np.array(_p("second_order_moment"), float)
 
 
-def second_order_planar_b22():
-    """B-23 evaluated through the general B-22 (components df2, dm3)."""
+def second_order_planar_exact():
+    """The (df2, dm3) that B-23 expresses, from the exact change of frame."""
     C, f, m = _second_order_case()
-    df, dm = pegs.second_order_wrench(C, f, m)
+    df, dm = frame_change_rate(C, f, m)
     return [df[1], dm[2]]
 
 
@@ -232,13 +248,14 @@ def _symmetric_case():
     return c, h1, r, f1, f2, m3
 
 
-def second_order_ratios_b22():
-    """``(df2/f1, dm3/(f1 r))`` via B-22 with the B-24 compliance for h = (h1, 0, 0):
-    what B-26 (in terms of the residual errors) and B-27 (in terms of the deflections)
-    both express."""
+def second_order_ratios_exact():
+    """``(df2/f1, dm3/(f1 r))`` from the exact change of frame, with the compliance of
+    h = (h1, 0, 0) built by rigid transform (not B-24): what B-26 (in terms of the
+    residual errors) and B-27 (in terms of the deflections) both express."""
     c, h1, r, f1, f2, m3 = _symmetric_case()
-    C = pegs.compliance_about_centre(c, [h1, 0.0, 0.0])
-    df, dm = pegs.second_order_wrench(C, [f1, f2, 0.0], [0.0, 0.0, m3])
+    h = np.array([h1, 0.0, 0.0])
+    C = twist_adjoint(np.eye(3), h) @ np.diag(c) @ wrench_adjoint(np.eye(3), -h)
+    df, dm = frame_change_rate(C, [f1, f2, 0.0], [0.0, 0.0, m3])
     return [df[1] / f1, dm[2] / (f1 * r)]
 
 
