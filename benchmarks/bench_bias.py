@@ -11,7 +11,6 @@ from __future__ import annotations
 import time
 import timeit
 
-import numpy as np
 
 from forceasm import bias as B
 from forceasm.registry import benchmark

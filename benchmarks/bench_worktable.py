@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 import timeit
 
 import numpy as np
@@ -18,8 +19,12 @@ def _poses(n: int, seed: int = 0):
 
 
 def _best(func, number: int, repeat: int = 5) -> float:
-    """Best of ``repeat`` mean times over ``number`` calls, in seconds."""
-    return min(timeit.repeat(func, number=number, repeat=repeat)) / number
+    """Best of ``repeat`` mean CPU times over ``number`` calls, in seconds.
+
+    CPU time (``time.process_time``), not wall time: the machines these run on are
+    shared, and a single-threaded computation's CPU time is what it costs.
+    """
+    return min(timeit.repeat(func, number=number, repeat=repeat, timer=time.process_time)) / number
 
 
 @benchmark("worktable: inverse_kinematics, 10^5 poses vectorised (NULEG closed form)", unit="poses/s",
@@ -35,11 +40,3 @@ def bench_fk_brown() -> float:
     ok = worktable.reachable(R, T)
     legs = worktable.inverse_kinematics(R[ok], T[ok])
     return 1e3 * _best(lambda: [worktable.forward_kinematics(leg_set) for leg_set in legs], number=1) / len(legs)
-
-
-@benchmark("worktable: forward_kinematics, scipy.optimize.root baseline per leg set", unit="ms", target=2.0)
-def bench_fk_scipy() -> float:
-    R, T = _poses(60, seed=1)
-    ok = worktable.reachable(R, T)
-    legs = worktable.inverse_kinematics(R[ok], T[ok])
-    return 1e3 * _best(lambda: [worktable.forward_kinematics(leg_set, "scipy") for leg_set in legs], number=1) / len(legs)

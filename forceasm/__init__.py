@@ -6,6 +6,8 @@ Modules (numpy/scipy only; none imports Drake):
   Drake and Pinocchio boundary converters (read this first).
 - :mod:`forceasm.fixtures` — Schimmels & Peshkin (1992), admittance design for
   deterministic frictionless fixtures.
+- :mod:`forceasm.quasistatic` — quasi-static LCP insertion of a workpiece into a
+  frictionless fixture under a damper law (extension of Schimmels & Peshkin 1992).
 - :mod:`forceasm.friction` — Schimmels & Peshkin (1994), force assembly with friction.
 - :mod:`forceasm.bias` — Simunovic (1979), bias estimation from contact.
 - :mod:`forceasm.pegs` — quasi-static peg-in-hole mechanics (Simunovic App. B, Pham §6.4).

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -791,13 +791,17 @@ def recursive_estimator(
 
 
 def _gauss_newton_step(z, Rn, model: ContactModel, b, b_prior, info_prior):
-    """One Gauss–Newton step on ``Σ hᵀ (J R Jᵀ)⁻¹ h + (b − b_prior)ᵀ Λ0 (b − b_prior)`` over the points given."""
-    _, h, V, G = _smooth_terms(z, b, model, Rn)
-    VinvG = np.linalg.solve(V, G)
-    info = info_prior + np.einsum("nji,njk->ik", G, VinvG)
-    gradient = -np.einsum("nji,nj->i", VinvG, h) - info_prior @ (b - b_prior)
+    """One Gauss–Newton step on ``Σ hᵀ (J R Jᵀ)⁻¹ h + (b − b_prior)ᵀ Λ0 (b − b_prior)`` over the points given.
+
+    The weights ``(J R Jᵀ)⁻¹`` depend on ``b`` too; differentiating the whitened
+    residuals (not freezing the weights) makes the fixed point the minimiser of the
+    smooth estimator's ML cost.
+    """
+    e = _whitened_residuals(z, Rn, model, b, "ml")
+    Je = _central_jacobian(lambda v: _whitened_residuals(z, Rn, model, v, "ml"), b)
+    info = info_prior + Je.T @ Je
     cov = np.linalg.inv(info)
-    return b + cov @ gradient, info, cov
+    return b - cov @ (Je.T @ e + info_prior @ (b - b_prior)), info, cov
 
 
 # --------------------------------------------------------------------------- #
@@ -819,7 +823,7 @@ class SmoothEstimate:
     success: bool
     message: str
     nfev: int
-    method: str = field(default="thesis")
+    method: str = "thesis"       #: the cost minimised
 
 
 def _smooth_terms(z, b, model: ContactModel, Rn):
@@ -829,6 +833,26 @@ def _smooth_terms(z, b, model: ContactModel, Rn):
     J = dh @ dx_dz                      # ∂h/∂z (F‑12: ∂h/∂x^{HP} ∂x^{HP}/∂x^{RP})
     V = J @ Rn @ np.swapaxes(J, -1, -2)  # propagated constraint variance J R Jᵀ
     return x, h, V, dh @ dx_db
+
+
+def _whitened_residuals(z, Rn, model: ContactModel, b, cost: str) -> np.ndarray:
+    """Per-point residuals whose squares sum to the cost: ``Lᵀh`` (thesis) or ``L⁻¹h`` (ML), ``V = L Lᵀ``."""
+    _, h, V, _ = _smooth_terms(z, b, model, Rn)
+    L = np.linalg.cholesky(V)
+    if cost == "thesis":
+        return np.einsum("nji,nj->ni", L, h).ravel()
+    return np.linalg.solve(L, h[..., None])[..., 0].ravel()
+
+
+def _central_jacobian(f, b: np.ndarray) -> np.ndarray:
+    """Central-difference Jacobian of ``f`` at ``b`` (relative steps 1e-7)."""
+    step = 1e-7 * (1.0 + np.abs(b))
+    cols = []
+    for i in range(b.size):
+        e = np.zeros_like(b)
+        e[i] = step[i]
+        cols.append((f(b + e) - f(b - e)) / (2 * step[i]))
+    return np.stack(cols, axis=-1)
 
 
 def smooth_cost_terms(b, z, R, model: ContactModel, cost: str = "thesis") -> np.ndarray:
@@ -889,26 +913,14 @@ def smooth_estimator(
     Rn = _measurement_covariances(R, z.shape[0], model.k_z)
     b0 = as_array(b0, "b0", (model.k_b,))
 
-    def residuals(b):
-        _, h, V, _ = _smooth_terms(z, b, model, Rn)
-        L = np.linalg.cholesky(V)
-        if cost == "thesis":
-            return np.einsum("nji,nj->ni", L, h).ravel()          # Lᵀh: |Lᵀh|² = hᵀVh
-        return np.linalg.solve(L, h[..., None])[..., 0].ravel()   # L⁻¹h: |L⁻¹h|² = hᵀV⁻¹h
-
     history = []
 
     def jacobian(b):
         history.append(np.array(b, dtype=float))
-        step = 1e-7 * (1.0 + np.abs(b))
-        cols = []
-        for i in range(b.size):
-            e = np.zeros_like(b)
-            e[i] = step[i]
-            cols.append((residuals(b + e) - residuals(b - e)) / (2 * step[i]))
-        return np.stack(cols, axis=-1)
+        return _central_jacobian(lambda v: _whitened_residuals(z, Rn, model, v, cost), b)
 
-    sol = least_squares(residuals, b0, jac=jacobian, method="lm", xtol=xtol, ftol=1e-15, gtol=1e-15)
+    sol = least_squares(lambda v: _whitened_residuals(z, Rn, model, v, cost), b0, jac=jacobian, method="lm",
+                        xtol=xtol, ftol=1e-15, gtol=1e-15)
     b = sol.x
     x, h, V, G = _smooth_terms(z, b, model, Rn)
     Vinv = np.linalg.inv(V)

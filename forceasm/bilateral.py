@@ -21,18 +21,21 @@ force–touch            force wand / datum planes   :func:`force_touch` (Eqs. 3
 touch–touch            touch wand / datum planes   :func:`touch_touch` (strategies 1–3, Eqs. 3.91–3.97)
 =====================  ==========================  =====================================
 
-and the kinematic view of §4.2: :func:`kutzbach` (Eq. 4.38), the pair-type table
-:data:`PAIR_FREEDOMS`, the synthesis bounds (Eq. 4.41), the theorem ``j ≥ 2``
-(Eq. 4.42), and — an extension — :func:`relative_mobility`, the true mobility of two
-bodies joined by pairs from the rank of their constraint wrenches, which catches
-the overclosed and ill-conditioned models of Figs. 4.11b and 4.12.
+plus the thesis' numerical route for force–force, :func:`force_force_numerical`
+(Brown's method from :mod:`forceasm.solvers`), and the kinematic view of §4.2:
+:func:`kutzbach` (Eq. 4.38), the pair-type table :data:`PAIR_FREEDOMS`, the synthesis
+bounds (Eq. 4.41), the theorem ``j ≥ 2`` (Eq. 4.42), and — an extension —
+:func:`relative_mobility`, the true mobility of two bodies joined by pairs from the
+rank of their constraint wrenches, which catches the overclosed and ill-conditioned
+models of Figs. 4.11b and 4.12.
 
 Extensions beyond the thesis (labelled as such): :func:`force_force_lstsq` (many
 noisy pairs, SVD), the nearest-rotation projection used by :func:`force_touch` and
 touch–touch strategy 3 on noisy data, the explicit enumeration of all eight
 solutions of touch–touch strategy 1 (:func:`touch_touch_solutions`), which shows
 the thesis' "unique solution" to be two solutions even after its sign rule in most
-layouts, and the ``inside_corner`` rule.
+layouts (:func:`touch_touch` then raises :class:`AmbiguousPoseError`), and the
+``inside_corner`` rule.
 
 Wrenches here are the thesis' (force, moment-about-the-frame-origin) pairs; in
 forceasm ordering a wrench is ``[f; τ]`` (:mod:`forceasm.conventions`).
@@ -47,6 +50,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from forceasm.conventions import rodrigues_to_matrix, rotvec_to_matrix, skew, unskew
+from forceasm.solvers import brown
 from forceasm.validation import as_array
 
 #: Relative threshold below which a vector, cross product or triple product counts as zero.
@@ -549,10 +553,9 @@ def force_force_numerical(f1, F1, f2, F2, R0, *, solver: str = "brown"):
     include wrong ones (e.g. ``R`` with the remaining components of Eqs. 3.9 and
     3.14–3.15 unmet), so the result is checked against all of Eqs. 3.7–3.15 and
     rejected with ``ValueError`` if it misses them; the closed form of §4.1,
-    :func:`rotation_from_force_pairs`, needs no guess. Returns ``R``.
+    :func:`rotation_from_force_pairs`, needs no guess. Returns ``R``; Brown's failures
+    raise :class:`forceasm.solvers.ConvergenceError`.
     """
-    from forceasm.solvers import brown
-
     f1, F1, f2, F2 = (as_array(v, n, (3,)) for v, n in ((f1, "f1"), (F1, "F1"), (f2, "f2"), (F2, "F2")))
     R0 = as_array(R0, "R0", (3, 3))
     _check_force_inputs(f1, F1)
@@ -758,9 +761,11 @@ def touch_force_collective(points_hand, forces_table, moments_table, *, x0, solv
     wand pressing down on a table) a second root lies close to the true one and the
     problem is ill-conditioned (the touch–force case of Fig. 4.12).
     Returns ``(R, t, contact_points_table)``.
-    """
-    from forceasm.solvers import brown
 
+    Raises :class:`forceasm.solvers.ConvergenceError` when Brown's method fails from
+    ``x0``; ``ValueError`` for a zero force or when the root found is no placement of
+    the triangle (the congruence check of :func:`touch_force`).
+    """
     P1 = as_array(points_hand, "points_hand", (3, 3))
     F = as_array(forces_table, "forces_table", (3, 3))
     M = as_array(moments_table, "moments_table", (3, 3))
@@ -771,14 +776,16 @@ def touch_force_collective(points_hand, forces_table, moments_table, *, x0, solv
     foot = _cross(F, M) / (nF**2)[:, None]
     s0 = as_array(x0, "x0", (3,))
     scale = max(np.abs(P1 - P1.mean(0)).max(), 1.0)
-    fun = lambda s: _collective_residual(np.asarray(s), P1, foot, direction) / scale**2  # noqa: E731
+    # residuals in mm (squared distances over the layout's size): Brown's finite-difference
+    # steps scale with them, and this keeps it converging within NLNEQ's 30 sweeps
+    fun = lambda s: _collective_residual(np.asarray(s), P1, foot, direction) / scale  # noqa: E731
     if solver == "brown":
-        s = brown(fun, s0, residual_tol=1e-14, relative_step_tol=1e-15).x
+        s = brown(fun, s0, residual_tol=1e-12, relative_step_tol=1e-14).x
     elif solver == "scipy":
         from scipy.optimize import root
 
         sol = root(fun, s0, method="hybr", tol=1e-13)
-        if np.abs(fun(sol.x)).max() > 1e-12:  # judge by the residual: 'xtol too small' can follow a root
+        if np.abs(fun(sol.x)).max() > 1e-10:  # judge by the residual: 'xtol too small' can follow a root
             raise ValueError(f"scipy.optimize.root found no contact points: {sol.message}")
         s = sol.x
     else:

@@ -204,7 +204,7 @@ def format_value(value, digits: int = 7) -> str:
         return x
 
     return json.dumps(rounded(np.asarray(value).tolist() if not isinstance(value, (list, int, float)) else value),
-                      separators=(",", ":"))
+                      separators=(",", ":"), ensure_ascii=False)
 
 
 def results_to_json(results: list[Result]) -> list[dict]:

@@ -33,6 +33,28 @@ signs printed; the intersection point I of B-9 lies *behind* the tip, at
 ``x1 = −(λ+1)μr`` (the thesis prints ``+(λ+1)μr``, measuring along the peg away from
 the hole; only the sign of that axis differs).
 
+At a glance
+-----------
+* geometry: :func:`clearance_ratio` (B-6), :func:`two_point_depth` /
+  :func:`two_point_tilt` (exact and small-angle), :func:`small_angle_contacts`,
+  :func:`two_point_contacts`;
+* the statics LP: :func:`contact_forces_lp` (any planar contact set),
+  :func:`equilibrium_lp` (two-point, B-10), :func:`one_point_equilibrium_lp` (B-8),
+  :func:`wedging_lp` (Fig. B-4);
+* wedging: :func:`wedging_ratio`, :func:`wedging_possible` (B-7),
+  :func:`wedging_friction_threshold`, :func:`wedging_possible_exact` (B-5);
+* jamming: :func:`cone_intersection_point` (B-9), :func:`in_sliding_region` and
+  :func:`sliding_boundaries` (B-8, B-10), :func:`axial_force_required` (B-11),
+  :func:`jam_distance` (B-13), :func:`jam_distance_coefficients` /
+  :func:`jam_distance_rate` (B-14, B-15);
+* the compliance: :func:`compliance_about_centre` (B-24), :func:`second_order_wrench`
+  (B-22), :func:`second_order_planar` (B-23), :func:`direct_control_terms` (B-26),
+  :func:`passive_control_terms` (B-27);
+* the chamfer rule: :func:`chamfer_reaction_angle`, :func:`effective_length_ratio`
+  (Pham §6.4);
+* a compliantly supported peg going in: :func:`insertion_force_profile` and
+  :meth:`InsertionProfile.summary` (extension).
+
 Worked example (λ = 2, μ = 0.2): the sliding region of Fig. B-7 is bounded by the
 two-point lines ``m3/(f1 r) = ±λ − μ(λ+1) f2/f1`` and the one-point lines
 ``|f2/f1| = 1/μ``:
@@ -66,11 +88,6 @@ __all__ = [
     "effective_length_ratio", "INSERTION_CONTACTS", "InsertionProfile", "insertion_force_profile",
 ]
 
-#: HiGHS default primal feasibility tolerance; points closer than this to a boundary
-#: of the sliding diagram are classified either way.
-LP_TOLERANCE = 1e-7
-
-
 # --------------------------------------------------------------------------- #
 # argument checks
 # --------------------------------------------------------------------------- #
@@ -86,7 +103,7 @@ def _positive(x, name: str) -> np.ndarray:
 def _nonnegative(x, name: str) -> np.ndarray:
     arr = as_array(x, name)
     if np.any(arr < 0):
-        raise ValueError(f"{name} must be non-negative (a friction coefficient μ ≥ 0), got {x!r}")
+        raise ValueError(f"{name} must be non-negative, got {x!r}")
     return arr
 
 
@@ -148,8 +165,9 @@ def two_point_depth(tilt, hole_radius, peg_radius, *, exact: bool = True):
 def two_point_tilt(depth, hole_radius, peg_radius, *, exact: bool = True) -> float:
     """Tilt ``|θ|`` (rad) at which two-point contact occurs at tip depth ``depth``.
 
-    Inverse of :func:`two_point_depth`; the exact form is solved with Brent's method on
-    the branch ``0 < θ < θ_max`` where the depth decreases monotonically to zero.
+    Inverse of :func:`two_point_depth` (the exact form by Brent's method; ``l(θ)``
+    decreases monotonically). It is also the largest tilt a peg at that depth can
+    take: below it only one point touches, at it two do (Fig. B-3).
 
     >>> round(two_point_tilt(two_point_depth(0.01, 1.0, 0.99), 1.0, 0.99), 12)
     0.01
@@ -158,10 +176,9 @@ def two_point_tilt(depth, hole_radius, peg_radius, *, exact: bool = True) -> flo
     depth = float(_positive(depth, "depth"))
     if not exact:
         return 2 * (R - r) / depth
-    # l(θ) falls from +∞ at θ → 0 to 0 where the tip corner reaches the mouth plane.
-    theta_max = brentq(lambda t: two_point_depth(t, R, r), 1e-12, np.pi / 2 - 1e-12) \
-        if two_point_depth(np.pi / 2 - 1e-9, R, r) < 0 else np.pi / 2 - 1e-9
-    return brentq(lambda t: two_point_depth(t, R, r) - depth, 1e-15, theta_max, xtol=1e-15, rtol=1e-14)
+    # l(θ) falls monotonically from +∞ at θ → 0 to −r at θ → π/2; bracket its zero first.
+    theta_zero = brentq(lambda t: two_point_depth(t, R, r), 1e-12, np.pi / 2 - 1e-12)
+    return brentq(lambda t: two_point_depth(t, R, r) - depth, 1e-15, theta_zero, xtol=1e-15, rtol=1e-14)
 
 
 def _two_point_corner_check(tilt, R, r) -> float:
@@ -176,13 +193,26 @@ def _two_point_corner_check(tilt, R, r) -> float:
 @dataclass(frozen=True)
 class ContactSet:
     """Contact points, unit inward normals (the direction a normal force pushes the
-    peg) and friction coefficients, in the tip frame (rows = contacts A, B …)."""
+    peg) and friction coefficients, in the tip frame (rows = contacts A, B …), with
+    the tip depth and, for an exact configuration, the tilt (rad; ``nan`` for the
+    small-angle one)."""
 
     points: np.ndarray
     normals: np.ndarray
     mu: np.ndarray
     depth: float = float("nan")
     tilt: float = float("nan")
+
+    def __post_init__(self):
+        points = as_array(self.points, "points", (None, 2))
+        normals = as_array(self.normals, "normals", (len(points), 2))
+        mu = as_array(self.mu, "mu", (len(points),))
+        if not np.allclose(np.linalg.norm(normals, axis=1), 1.0):
+            raise ValueError("normals must be unit vectors")
+        if np.any(mu < 0):
+            raise ValueError(f"mu must be non-negative, got {self.mu!r}")
+        for name, value in (("points", points), ("normals", normals), ("mu", mu)):
+            object.__setattr__(self, name, value)
 
 
 def small_angle_contacts(depth, radius, mu, *, tilt_sign: int = 1) -> ContactSet:
@@ -198,7 +228,7 @@ def small_angle_contacts(depth, radius, mu, *, tilt_sign: int = 1) -> ContactSet
     v = _tilt_sign(tilt_sign)
     points = np.array([[0.0, v * radius], [-depth, -v * radius]])
     normals = np.array([[0.0, -v], [0.0, v]], dtype=float)
-    return ContactSet(points, normals, np.array([mu, mu]), depth=depth, tilt=0.0)
+    return ContactSet(points, normals, np.array([mu, mu]), depth=depth)
 
 
 def two_point_contacts(tilt, hole_radius, peg_radius, mu_a, mu_b=None) -> ContactSet:
@@ -265,7 +295,11 @@ def contact_forces_lp(wrench, contacts: ContactSet, *, normalise: bool = False,
     bounds = [(0, None), (None, None)] * n
     res = linprog(np.zeros(2 * n), A_ub=A_ub, b_ub=np.zeros(2 * n), A_eq=A_eq, b_eq=b_eq,
                   bounds=bounds, method="highs")
-    return res.x.reshape(n, 2) if res.status == 0 else None
+    if res.status == 2:  # infeasible: no static solution
+        return None
+    if res.status != 0:
+        raise RuntimeError(f"contact LP did not finish (status {res.status}): {res.message}")
+    return res.x.reshape(n, 2)
 
 
 def equilibrium_lp(f1, f2, m3, radius, depth, mu, *, tilt_sign: int = 1) -> bool:
@@ -502,8 +536,9 @@ def jam_distance_rate(f1, p, lam, mu, radius, stiffness_column, *, tilt_sign: in
 
         dp/dδ = (A1 v k61 + A2 v k21 − A3 k11) / f1
 
-    With ``k21 = k61 = 0`` (Eq. B-15) the rate is ``−A3 k11/f1 < 0``: pushing in drives
-    every jammed point towards the sliding region.
+    With ``k21 = k61 = 0`` (Eq. B-15) the rate is ``−A3 k11/f1``, negative for every
+    jammed point (``p > 0``, so ``A3 > 0``): pushing in drives it towards the sliding
+    region, whatever the tilt.
     """
     f1 = float(_positive(f1, "f1"))
     k11, k21, k61 = as_array(stiffness_column, "stiffness_column", (3,))
@@ -665,8 +700,11 @@ class InsertionProfile:
     :data:`INSERTION_CONTACTS`; ``tilt``: the peg's angle θ (rad); ``lateral``: the
     lateral position of the tip centre; ``contact``: the active contacts, e.g.
     ``"free"``, ``"A+"``, ``"A+B-"`` (two-point, Fig. B-3) or ``"A+B+"`` (flat on the
-    wall); ``jammed``: no sliding state exists at that depth. :meth:`summary` condenses
-    it into the predictions a simulation can be checked against.
+    wall); ``jammed``: no sliding state exists at that depth; ``applied_wrench``:
+    ``(n, 3)`` wrench ``(f1, f2, m3)`` that the compliance applies to the peg at its tip
+    (what a wrist sensor would read, in the tip frame of this module; ``nan`` where
+    jammed). :meth:`summary` condenses it into the predictions a simulation can be
+    checked against.
     """
 
     depth: np.ndarray
@@ -676,6 +714,7 @@ class InsertionProfile:
     lateral: np.ndarray
     contact: np.ndarray
     jammed: np.ndarray
+    applied_wrench: np.ndarray
     peg_radius: float
     mu: float
 
@@ -753,7 +792,12 @@ def insertion_force_profile(depths, *, hole_radius, peg_radius, mu, lateral_stif
         if rows[-1][-1]:
             stuck = (np.inf, np.full(4, np.nan), rows[-1][2], rows[-1][3], rows[-1][4], True)
     f1, normals, tilt, lateral, contact, jammed = (np.array(col) for col in zip(*rows))
-    return InsertionProfile(depths, f1, normals, tilt, lateral, contact, jammed.astype(bool), r, model.mu)
+    jammed = jammed.astype(bool)
+    fy, moment = model.spring(lateral, tilt)
+    with np.errstate(invalid="ignore"):  # jammed rows (f1 = inf) become nan below
+        wrench = np.column_stack([f1, fy, moment + model.L * tilt * f1])
+    wrench[jammed] = np.nan
+    return InsertionProfile(depths, f1, normals, tilt, lateral, contact, jammed, wrench, r, model.mu)
 
 
 @dataclass(frozen=True)
@@ -778,7 +822,7 @@ class _CompliantPeg:
             "B-": (1.0, (g, 1.0, -depth), -(depth + mu * r)),
         }
 
-    def _spring(self, y, theta):
+    def spring(self, y, theta):
         """Lateral force and moment about the tip of the compliance at state (y, θ)."""
         fy = -self.ky * (y - self.L * theta - self.eps)
         return fy, -self.kt * (theta - self.theta0) - self.L * fy
@@ -801,7 +845,7 @@ class _CompliantPeg:
         if geometry is None:
             return []
         y, theta = geometry
-        fy, moment = self._spring(y, theta)
+        fy, moment = self.spring(y, theta)
         # lateral: fy + n1 N1 + n2 N2 = 0;  moment: M + (arm1 + μLθ) N1 + (arm2 + μLθ) N2 = 0.
         # The push μΣN acts through the centre's offset −Lθ: if its μLθ flips the sign of
         # the determinant, no push makes the peg slide: it is jammed (in B-10 terms the

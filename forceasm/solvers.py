@@ -8,12 +8,12 @@ Appendix A, and looks for further roots by the deflation of Brown & Gearhart
 (Numer. Math. 16, 1971, ref. [92]).
 
 :func:`brown` is a line-by-line port of NLNEQ/UPDAX for any system
-``F: R^n -> R^n``. One iteration (a *sweep*) works through the equations in order: equation ``i``
-is linearised (forward differences) in the variables not yet eliminated, with the
-earlier eliminated variables re-expressed through them (UPDAX) during every
-perturbation — the defining feature of Brown's method; the variable with the
-largest partial derivative is then eliminated and the new point is used at once for
-the next equation. The listing's constants are the defaults (Appendix A, NLNEQ):
+``F: R^n -> R^n``. One iteration (a *sweep*) works through the equations in order:
+equation ``i`` is linearised (forward differences) in the variables not yet
+eliminated, with the earlier eliminated variables re-expressed through them (UPDAX)
+during every perturbation — the defining feature of Brown's method; the variable
+with the largest partial derivative is then eliminated and the new point is used at
+once for the next equation. The listing's constants are the defaults (Appendix A, NLNEQ):
 
 =============================  ==========  ==========================================
 argument                       NLNEQ name  meaning
@@ -35,7 +35,8 @@ is written ``|x_last − x| ≤ ERS·|x|`` (the listing divides by ``x_j``, whic
 at ``x_j = 0``); the retry after a too-small pivot recomputes every free derivative
 (the listing does not reset its counter FOUND there, so it would recompute only the
 first); FMAX, PREC and DELTA are undeclared, hence single precision, in the listing
-and are double here.
+and are double here; CONVG and XLAST, uninitialised in the listing, start as "no
+previous iterate", so the first sweep never counts as a small step.
 """
 
 from __future__ import annotations

@@ -91,10 +91,11 @@ def _check_counts(counts) -> np.ndarray:
     low, high = ENCODER_MIN, ENCODER_MIN + ENCODER_COUNTS
     bad = (c < low) | (c > high)
     if np.any(bad):
-        idx = sorted(set(np.nonzero(bad)[-1].tolist()))
-        raise ValueError(
-            "counts outside the encoder ranges of Fig. E-1 for IE(" + ", ".join(str(i + 1) for i in idx)
-            + f"): each IE(k) must lie in [{low}, {low} + counts_k] with counts = {ENCODER_COUNTS.tolist()}")
+        flat, bad_flat = c.reshape(-1, 7), bad.reshape(-1, 7)
+        row = int(np.nonzero(bad_flat.any(axis=1))[0][0])
+        items = [f"IE({k + 1}) = {flat[row, k]:.6g} not in [{low}, {high[k]}]" for k in np.nonzero(bad_flat[row])[0]]
+        where = "" if c.ndim == 1 else f" (reading {row} of {flat.shape[0]}; {int(bad_flat.any(axis=1).sum())} bad)"
+        raise ValueError("counts outside the encoder ranges of Fig. E-1" + where + ": " + "; ".join(items))
     return c
 
 
@@ -451,12 +452,25 @@ def drwde(counts, *, s6_mm: float = S6_DRWDE_MM) -> np.ndarray:
 # --------------------------------------------------------------------------- #
 
 
+#: joint axes at q = 0 in shoulder coordinates (lift, waist, shoulder, boom, boom roll, wrist pitch, wrist roll)
+JOINT_AXES = np.array([[0, 0, 1], [0, 0, 1], [0, -1, 0], [0, 0, 1], [0, 0, 1], [0, -1, 0], [0, 0, 1]], dtype=float)
+JOINT_AXES.setflags(write=False)
+
+
+def joint_points(*, s6_mm: float = S6_SB07_MM) -> np.ndarray:
+    """A point on each joint axis at q = 0 (mm, shoulder coordinates); for the prismatic joints, the previous one's.
+
+    Consecutive differences are the link-frame offsets of a model whose link frames
+    all line up with the shoulder frame at q = 0 (:mod:`sims.unimate` builds Drake and
+    Pinocchio models from them).
+    """
+    return np.array([[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0],
+                     [A3_MM, 0, 0], [A3_MM, 0, 0], [A3_MM, -float(s6_mm), 0]], dtype=float)
+
+
 @lru_cache(maxsize=8)
 def _poe(s6_mm: float) -> tuple[np.ndarray, np.ndarray]:
-    points = np.array([[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0],
-                       [A3_MM, 0, 0], [A3_MM, 0, 0], [A3_MM, -s6_mm, 0]], dtype=float)
-    axes = np.array([[0, 0, 1], [0, 0, 1], [0, -1, 0], [0, 0, 1],
-                     [0, 0, 1], [0, -1, 0], [0, 0, 1]], dtype=float)
+    points, axes = joint_points(s6_mm=s6_mm), JOINT_AXES
     screws = np.zeros((7, 6))
     screws[PRISMATIC, :3] = axes[PRISMATIC]
     revolute = ~PRISMATIC

@@ -24,9 +24,12 @@ What is here, each a port of the listing it names:
   from the program's guess.
 - :func:`motor_steps` — NSTEP of NULEG (screw turns plus the universal-joint
   correction of Fig. 5.6); :func:`speed_numbers` — OPER1's NMEGA and its checks;
-  :func:`trajectory_points` — INTRA's input limits.
+  :func:`trajectory_points` — INTRA's input limits; :func:`run_trajectory` — OPER1's
+  numeric path from start legs and a trajectory to position and speed numbers.
 - :func:`micro_movements` — path synthesis of §5.3: ``[r] = [R]^(1/N)`` and ``t_k``.
-- :func:`pure_z_range`, :func:`reachable` — the workspace.
+- :func:`reachable`, :func:`pure_z_range`, :func:`pure_z_step_register_limit`,
+  :func:`tilt_limit` — the workspace, by the jack range and by OPER1's 3000-step register.
+- :func:`connectivity` — the connectivity theorem of §5.2.1, ``C = min(F, S)``.
 
 Frames: base frame with origin at the centroid of the base joints, z up; the
 platform frame has its origin at the platform centroid, x from E3 to E2, z the
@@ -44,7 +47,7 @@ import numpy as np
 from scipy import optimize
 
 from forceasm import data
-from forceasm.conventions import check_rotation, rodrigues_to_matrix
+from forceasm.conventions import check_rotation, matrix_to_rotvec, rodrigues_to_matrix, rotvec_to_matrix
 from forceasm.solvers import BrownResult, ConvergenceError, brown, deflation_roots
 from forceasm.validation import as_array, positive
 
@@ -132,7 +135,8 @@ def platform_corners(sides) -> np.ndarray:
     cosine = (0.75 * t2 + 0.25 * t1 * t1 / t2 - 0.25 * t3 * t3 / t2) / median
     e2 = np.array([2 / 3 * median * cosine, 2 / 3 * median * math.sqrt(1 - cosine**2), 0.0])
     e3 = np.array([e2[0] - t2, e2[1], 0.0])
-    return np.array([-e2 - e3, e2, e3])
+    e1 = np.array([-e2[0] - e3[0], -e2[1] - e3[1], 0.0])
+    return np.array([e1, e2, e3])
 
 
 @lru_cache(maxsize=1)
@@ -383,23 +387,15 @@ class _Funct:
         self.cg, self.sg = np.cos(g.pair_direction).tolist(), np.sin(g.pair_direction).tolist()
         self.sides2 = (g.platform_sides**2).tolist()
         self.scale = pairs.normal_scale
-        self._last = [(None, None, None)] * 3  # Brown perturbs one pair at a time: reuse the others
 
-    def point(self, x, k):
+    def point(self, x, k, cos=math.cos, sin=math.sin):
         """D_k in base coordinates (listing 0774–0783)."""
         phi, psi = x[k], x[k + 3]
-        last_phi, last_psi, last_point = self._last[k]
-        if phi == last_phi and psi == last_psi:
-            return last_point
-        cf, sf = math.cos(phi), math.sin(phi)
-        cs, ss = math.cos(psi), math.sin(psi)
-        dx = self.foot[k] - self.u[k] * cs
-        reach = self.height[k] + self.u[k] * ss
-        dy = reach * cf
+        reach = self.height[k] + self.u[k] * sin(psi)
+        dx = self.foot[k] - self.u[k] * cos(psi)
+        dy = reach * cos(phi)
         cg, sg = self.cg[k], self.sg[k]
-        point = (cg * dx - sg * dy + self.px[k], sg * dx + cg * dy + self.py[k], reach * sf)
-        self._last[k] = (phi, psi, point)
-        return point
+        return (cg * dx - sg * dy + self.px[k], sg * dx + cg * dy + self.py[k], reach * sin(phi))
 
     def normal(self, d1, d2, d3):
         """``D1D2 × D1D3 / MOD`` (listing 0806–0808)."""
@@ -425,14 +421,17 @@ class ForwardKinematicsInfo:
     """What :func:`forward_kinematics` found besides the pose.
 
     ``angles``: (6,) ``(Φ1, Φ2, Φ3, Ψ1, Ψ2, Ψ3)`` in rad; ``rodrigues``: ρ as CORD4
-    computes it (:func:`rodrigues_cord4`); ``iterations``: NLNEQ's iteration count
-    (Brown) or scipy's function-evaluation count; ``residual``: max |f| of Eqs.
-    5.13–5.14 (thesis normal); ``method``; ``converged_by`` (Brown: "residual"/"step").
+    computes it (:func:`rodrigues_cord4`); ``iterations``: passes of NLNEQ's iteration
+    loop (Brown) or scipy's function-evaluation count; ``printed_iterations``: the
+    count NLNEQ prints, ITNO (Brown; see :class:`forceasm.solvers.BrownResult`);
+    ``residual``: max |f| of Eqs. 5.13–5.14 (thesis normal); ``method``;
+    ``converged_by`` (Brown: "residual"/"step").
     """
 
     angles: np.ndarray
     rodrigues: np.ndarray
     iterations: int
+    printed_iterations: int
     residual: float
     method: str
     converged_by: str
@@ -473,8 +472,8 @@ def forward_kinematics(legs, method: str = "brown", *, x0=None, geometry: TableG
     Examples
     --------
     >>> R, T, info = forward_kinematics([300.0] * 6)
-    >>> T.round(6), info.iterations
-    (array([  0.      ,   0.      , 276.845807]), 5)
+    >>> round(float(T[2]), 6), np.allclose(T[:2], 0.0, atol=1e-6), info.iterations
+    (276.845807, True, 5)
     """
     g = geometry or dtabl()
     legs = check_legs(as_array(legs, "legs", (6,)), geometry=g)
@@ -483,6 +482,7 @@ def forward_kinematics(legs, method: str = "brown", *, x0=None, geometry: TableG
     if method == "brown":
         result = brown(None, start, component=funct)
         angles, iterations, how = result.x, result.iterations, result.converged_by
+        printed = result.printed_iterations
     elif method == "scipy":
         sol = optimize.root(lambda x: fk_residuals(x, legs, geometry=g), start, method="hybr", options={"xtol": 1e-13})
         residual = float(np.max(np.abs(fk_residuals(sol.x, legs, geometry=g))))
@@ -490,6 +490,7 @@ def forward_kinematics(legs, method: str = "brown", *, x0=None, geometry: TableG
             raise ConvergenceError(f"scipy.optimize.root failed: {sol.message}", iterations=int(sol.nfev),
                                    residual=residual, x=sol.x, reason="max_iterations")
         angles, iterations, how = sol.x, int(sol.nfev), "scipy"
+        printed = iterations
     else:
         raise ValueError(f"method must be 'brown' or 'scipy', got {method!r}")
     x = [float(v) for v in angles]
@@ -502,7 +503,8 @@ def forward_kinematics(legs, method: str = "brown", *, x0=None, geometry: TableG
                                "assembled table", iterations=iterations, residual=residual, x=angles,
                                reason="infeasible_root")
     info = ForwardKinematicsInfo(angles=np.asarray(angles, dtype=float), rodrigues=rodrigues_cord4(R_cord4),
-                                 iterations=iterations, residual=residual, method=method, converged_by=how)
+                                 iterations=iterations, printed_iterations=printed, residual=residual,
+                                 method=method, converged_by=how)
     return _orthonormal_frame(R_cord4), T, info
 
 
@@ -734,7 +736,7 @@ def motor_steps(R, T, *, geometry: TableGeometry | None = None) -> MotorSteps:
     g = geometry or dtabl()
     d = data.load(DATA_FILE)
     pi_listing = float(d["listing_pi"])
-    two_pi_listing = 6.2831852  # NULEG listing 0551, 0596
+    two_pi_listing = 2.0 * pi_listing  # 6.2831852 as written at NULEG listing 0551, 0596
     threshold = float(d["screw_angle_threshold"])
     build = leg_construction(R, T, geometry=g)
     legs = build.legs
@@ -747,7 +749,9 @@ def motor_steps(R, T, *, geometry: TableGeometry | None = None) -> MotorSteps:
     pins = np.repeat(build.pins, 2, axis=-2)  # jack I uses the pin of pair (I+1)//2
     amot = g.motor_axes
     uint = _unit(np.cross(pins, amot))
-    angle_1 = np.arctan(_about(g.motor_reference_axes, uint, amot) / np.einsum("kj,...kj->...k", g.motor_reference_axes, uint))
+    # ANGL1 = atan(SINAN/COSAN), in (−90°, 90°]: atan2 folded by a half-turn (no division by a zero COSAN)
+    angle_1 = np.arctan2(_about(g.motor_reference_axes, uint, amot), np.einsum("kj,...kj->...k", g.motor_reference_axes, uint))
+    angle_1 = np.where(angle_1 > np.pi / 2, angle_1 - np.pi, np.where(angle_1 <= -np.pi / 2, angle_1 + np.pi, angle_1))
     remainder = np.fmod(extension, g.pitch)
     turns = np.rint((extension - remainder) / g.pitch).astype(int)  # an integer by construction
     screw = -two_pi_listing * remainder / g.pitch
@@ -835,6 +839,51 @@ def trajectory_points(points) -> tuple[np.ndarray, np.ndarray]:
     return p[:, :3].copy(), p[:, 3:] / 1000.0
 
 
+@dataclass(frozen=True)
+class TrajectoryNumbers:
+    """What OPER1 sends to the table for a trajectory (rows = trajectory points).
+
+    ``reference_steps``: (6,) ISTEP, NULEG's steps at the start pose; ``legs``: (n, 6)
+    mm; ``positions``: (n, 6) position numbers NSTEP − ISTEP; ``speeds``: (n, 6) NMEGA;
+    ``accepted``: (n,) False where OPER1 stops with ERROR 5 (too fast or a position
+    number outside 0…3000). OPER1 stops at the first such point; later rows show what
+    it would have computed.
+    """
+
+    reference_steps: np.ndarray
+    legs: np.ndarray
+    positions: np.ndarray
+    speeds: np.ndarray
+    accepted: np.ndarray
+
+
+def run_trajectory(start_legs, points, time_s: float, *, geometry: TableGeometry | None = None) -> TrajectoryNumbers:
+    """OPER1's numeric path (Appendix A, listing 0077–0138) for a start leg set and a trajectory.
+
+    CORD4 turns the operator's six start legs into generalised coordinates, TR and
+    NULEG give the reference steps ISTEP; INTRA validates the points
+    ``(x, y, z, 1000λ, 1000μ, 1000ν)`` (:func:`trajectory_points`); for each point TR and
+    NULEG give the legs and NSTEP, the position number is NSTEP − ISTEP and the speed
+    number follows from the change since the previous point over ``time_s`` seconds
+    (:func:`speed_numbers`; the first move starts from position 0).
+
+    >>> numbers = run_trajectory([300.0] * 6, [[0.0, 0.0, 290.0, 0.0, 0.0, 0.0]], 5.0)
+    >>> numbers.positions[0], numbers.speeds[0], numbers.accepted
+    (array([893, 893, 893, 893, 893, 893]), array([-118, -118, -118, -118, -118, -118]), array([ True]))
+    """
+    g = geometry or dtabl()
+    _, T0, info = forward_kinematics(start_legs, geometry=g)
+    reference = motor_steps(rodrigues_to_matrix(info.rodrigues), T0, geometry=g).nstep
+    T, rho = trajectory_points(points)
+    R = rodrigues_to_matrix(rho)
+    legs = inverse_kinematics(R, T, geometry=g)
+    positions = motor_steps(R, T, geometry=g).nstep - reference
+    previous = np.vstack([np.zeros((1, 6), dtype=int), positions[:-1]])
+    moves = [speed_numbers(new, old, time_s) for new, old in zip(positions, previous)]
+    return TrajectoryNumbers(reference_steps=reference, legs=legs, positions=positions,
+                             speeds=np.array([m.nmega for m in moves]), accepted=np.array([m.accepted for m in moves]))
+
+
 # --------------------------------------------------------------------------- #
 # path synthesis (§5.3)
 # --------------------------------------------------------------------------- #
@@ -858,8 +907,6 @@ def micro_movements(R_i, T_i, R_j, T_j, n: int):
         raise ValueError(f"n must be a positive integer, got {n!r}")
     n = int(n)
     R_ij = R_j @ R_i.T
-    from forceasm.conventions import matrix_to_rotvec, rotvec_to_matrix
-
     r = rotvec_to_matrix(matrix_to_rotvec(R_ij) / n)
     k = np.arange(n + 1)[:, None]
     a = T_i + k / n * (T_j - T_i)
@@ -941,8 +988,6 @@ def tilt_limit(z, axis, *, geometry: TableGeometry | None = None) -> tuple[np.nd
     1e-9 rad. Returns ``(negative, positive)`` limits shaped like ``z``; ``nan`` where
     ``(I, (0, 0, z))`` itself is unreachable.
     """
-    from forceasm.conventions import rotvec_to_matrix
-
     g = geometry or dtabl()
     a = as_array(axis, "axis", (3,))
     if np.linalg.norm(a) == 0:
@@ -981,6 +1026,6 @@ __all__ = [
     "WorkspaceError", "TableGeometry", "dtabl", "connectivity", "platform_corners", "leg_construction", "inverse_kinematics",
     "check_legs", "forward_kinematics", "fk_residuals", "pair_triangles", "platform_pose", "rodrigues_cord4",
     "is_feasible", "root_census", "deflation_census", "motor_steps", "speed_numbers", "step_rate_limit",
-    "trajectory_points", "micro_movements", "pose_from_generalised", "reachable", "pure_z_range",
+    "trajectory_points", "run_trajectory", "micro_movements", "pose_from_generalised", "reachable", "pure_z_range",
     "pure_z_step_register_limit", "tilt_limit", "stiffness_deflection", "ConvergenceError",
 ]

@@ -35,6 +35,7 @@ import math
 
 import numpy as np
 
+from forceasm.conventions import rotvec_to_matrix
 from forceasm.validation import as_array, positive
 
 SQRT3 = math.sqrt(3.0)
@@ -162,8 +163,6 @@ def ram_lengths(b: float, h: float, displacement) -> np.ndarray:
     The platform turns by the rotation vector ``θ`` about O and then translates; the
     linearisation of this about ``0`` is ``ℓ0 + [a] Δd``. Vectorised over ``(..., 6)``.
     """
-    from forceasm.conventions import rotvec_to_matrix
-
     d = as_array(displacement, "displacement", (..., 6))
     base, top = ram_endpoints(b, h)
     R = rotvec_to_matrix(d[..., 3:])

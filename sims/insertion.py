@@ -147,7 +147,11 @@ class Trial:
 
 @dataclass
 class TrialResult:
-    """Outcome of one :class:`Trial` (SI units)."""
+    """Outcome of one :class:`Trial` (SI units).
+
+    ``deepest_contact`` is ``(kind, time_s, z_m)`` of the deepest penetration
+    (``kind`` "bore" or "chamfer"), to locate what limits a run's validity.
+    """
 
     trial: Trial
     outcome: str
@@ -160,6 +164,7 @@ class TrialResult:
     max_penetration_m: float
     max_penetration_bore_m: float
     max_penetration_chamfer_m: float
+    deepest_contact: tuple
     final_tilt_rad: float
     simulated_s: float
     wall_seconds: float
@@ -417,7 +422,7 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
     peg_index = peg.index()
     blend = min(1.0, settings.time_step_s / settings.force_filter_time_s)
     state = dict(outcome=None, first_contact=None, reached=None, peak=0.0, impact=0.0, filtered=0.0, depth=-np.inf,
-                 pen_bore=0.0, pen_chamfer=0.0, last_trace=-np.inf, stuck_pair=False)
+                 pen_bore=0.0, pen_chamfer=0.0, worst=(0.0, "", math.nan, math.nan), last_trace=-np.inf, stuck_pair=False)
     trace = {k: [] for k in ("t_s", "depth_m", "axial_force_N", "lateral_force_N",
                              "tip_lateral_m", "tilt_rad", "flange_travel_m")}
 
@@ -433,8 +438,11 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
             kind, azimuth = model.geometry_kind.get(pair.id_A) or model.geometry_kind[pair.id_B]
             sign = 1.0 if info.bodyB_index() == peg_index else -1.0
             force += sign * info.contact_force()
-            state["pen_" + kind] = max(state["pen_" + kind], pair.depth)
             point = info.contact_point()
+            if pair.depth > state["pen_" + kind]:
+                state["pen_" + kind] = pair.depth
+                if pair.depth >= state["worst"][0]:
+                    state["worst"] = (pair.depth, kind, t, float(point[2]))
             if kind == "bore":
                 bore_contacts.append((azimuth, point[2]))
             elif point[2] > settings.chamfer_width_m:  # on the slant beyond the chamfer's top edge
@@ -485,6 +493,7 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
         peak_impact_force_N=float(state["impact"]),
         insertion_time_s=float(insertion_time), max_penetration_m=float(pen_counted),
         max_penetration_bore_m=float(state["pen_bore"]), max_penetration_chamfer_m=float(state["pen_chamfer"]),
+        deepest_contact=state["worst"][1:],
         final_tilt_rad=state["tilt"], simulated_s=float(simulator.get_context().get_time()),
         wall_seconds=time.perf_counter() - started,
         trace={k: np.asarray(v) for k, v in trace.items()} if keep_trace else {})
@@ -813,7 +822,8 @@ def sweep_cells() -> list[Cell]:
                 keys=(("ld", ratio), ("mu", friction))))
     lateral = d["design_lateral_stiffness"]
     for tilt_stiffness in (4.0, 16.0, 64.0, 256.0):
-        design = wrist_for_stiffness(lateral, tilt_stiffness, d["wrist_b"], d["ram_damping"] / d["ram_stiffness"])
+        damping_ratio = min(d["ram_damping"] / d["ram_stiffness"], d["max_tilt_damping"] / tilt_stiffness)
+        design = wrist_for_stiffness(lateral, tilt_stiffness, d["wrist_b"], damping_ratio)
         for ratio in (0.25, 0.5, 1.0):
             reduced = 1 if tilt_stiffness in (4.0, 64.0) else 0
             cells.append(Cell(f"stiffness_{tilt_stiffness:g}_{ratio}", TrialSpace(
@@ -836,15 +846,24 @@ def cell_trials(cell: Cell, *, full: bool) -> list[Trial]:
 
 @lru_cache(maxsize=1)
 def _code_fingerprint() -> str:
+    """Hash of what a trial's result depends on besides the trial and settings.
+
+    The source of this module and :mod:`sims.wrist`, the data file, the Drake version
+    and the numbers this model takes from :mod:`forceasm.wrist` (ram geometry and
+    stiffness of a unit design), so that editing that module's docs does not
+    invalidate the cache but changing its geometry does.
+    """
     import hashlib
 
     import pydrake
 
-    from forceasm import ROOT
+    from forceasm import ROOT, wrist
 
     digest = hashlib.sha256(getattr(pydrake, "__version__", "drake").encode())
-    for rel in ("sims/insertion.py", "sims/wrist.py", "forceasm/wrist.py", f"data/{DATA_FILE}"):
+    for rel in ("sims/insertion.py", "sims/wrist.py", f"data/{DATA_FILE}"):
         digest.update((ROOT / rel).read_bytes())
+    for array in (*wrist.ram_endpoints(1.0, 2.0), wrist.stiffness_matrix(1.0, 2.0, 3.0)):
+        digest.update(np.ascontiguousarray(array, dtype=float).tobytes())
     return digest.hexdigest()[:16]
 
 
@@ -861,10 +880,10 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
                       executor: Executor | None = None, keep_trace: bool = False) -> list[TrialResult]:
     """:func:`run_trials` with a result cache under ``build/sims/insertion/``.
 
-    A result is reused only if the trial, the settings and the source of the model
-    (this module, :mod:`sims.wrist`, :mod:`forceasm.wrist`, the data file, the Drake
-    version) are unchanged — the key hashes all of them — so a cached result is
-    the result the code would compute now. ``build/`` is never committed.
+    A result is reused only if the trial, the settings and the model (see
+    :func:`_code_fingerprint`) are unchanged — the key hashes all of them — so a
+    cached result is the result the code would compute now. ``build/`` is never
+    committed.
     """
     import pickle
 

@@ -23,15 +23,14 @@ from forceasm.conventions import from_drake
 
 DATA_FILE = um.DATA_FILE
 MM = 1e-3
-#: link-frame origins relative to their parent at q = 0 (the URDF layout of the POE model), mm
-_JOINT_ORIGINS_MM = ((0, 0, 0), (0, 0, 0), (0, 0, 0), (0, 0, 0), (um.A3_MM, 0, 0), (0, 0, 0), None)
-_JOINT_AXES = ((0, 0, 1), (0, 0, 1), (0, -1, 0), (0, 0, 1), (0, 0, 1), (0, -1, 0), (0, 0, 1))
 JOINT_NAMES = ("lift", "waist", "shoulder", "boom", "boom_roll", "wrist_pitch", "wrist_roll")
+_JOINT_AXES = um.JOINT_AXES
 
 
-def _joint_origins_m(s6_mm: float) -> list[np.ndarray]:
-    origins = [np.array(o if o is not None else (0.0, -s6_mm, 0.0), dtype=float) * MM for o in _JOINT_ORIGINS_MM]
-    return origins
+def _joint_origins_m(s6_mm: float) -> np.ndarray:
+    """Origin of each link frame in its parent's (m): every link frame lines up with the shoulder at q = 0."""
+    points = um.joint_points(s6_mm=s6_mm)
+    return np.diff(points, axis=0, prepend=np.zeros((1, 3))) * MM
 
 
 def joints_to_si(q_mm_rad) -> np.ndarray:
@@ -153,8 +152,8 @@ def add_arm(plant, *, s6_mm: float = um.S6_SB07_MM, servos: bool = True, model_i
         bodies.append(body)
         joints.append(joint)
         parent = body
-    peg = plant.AddFrame(FixedOffsetFrame("peg", bodies[-1].body_frame(),
-                                          RigidTransform(RotationMatrix(um.R_7_P), [0.0, 0.0, um.S7_MM * MM]), instance))
+    X_hand_peg = RigidTransform(RotationMatrix(um.R_7_P), [0.0, 0.0, um.S7_MM * MM])
+    peg = plant.AddFrame(FixedOffsetFrame("peg", bodies[-1].body_frame(), X_hand_peg, instance))
     return DrakeArm(bodies, joints, peg)
 
 
@@ -223,19 +222,19 @@ def hole_geometry() -> tuple[float, float]:
     return R, (R - r) / R
 
 
-def contact_pose_in_hole(tilt, azimuth, *, pivot_mm: float | None = None) -> np.ndarray:
+def contact_pose_in_hole(tilt, azimuth) -> np.ndarray:
     """``T_H_P``: the peg in two-point contact at the hole mouth (mm), the C-26 family extended to 3-D.
 
     The peg turns about the chord through its two contact points, a line in the
     mouth plane at distance ``q = √(c(2 − c) R² + ρ²)`` from the hole axis (``ρ`` the
-    pivot distance, C-26): its tip centre is ``P = ρ sinθ e1 + (q − ρ cosθ) u`` and
+    ``pivot_distance``, C-26): its tip centre is ``P = ρ sinθ e1 + (q − ρ cosθ) u`` and
     its axis ``e1ᴾ = cosθ e1 + sinθ u``, with ``u = cosψ e2 + sinψ e3`` the direction
     of the offset at azimuth ψ. ``e3ᴾ = e1 × u`` is normal to the tilt plane. Such a
     pose satisfies TPC6D's ``h = 0`` on its contact branch (test).
     Vectorised over ``tilt``/``azimuth`` (rad).
     """
     R, c = hole_geometry()
-    rho = float(_param("pivot_distance")) if pivot_mm is None else float(pivot_mm)
+    rho = float(_param("pivot_distance"))
     tilt, azimuth = np.broadcast_arrays(np.asarray(tilt, float), np.asarray(azimuth, float))
     q = np.sqrt(c * (2 - c) * R**2 + rho**2)
     e1 = np.array([1.0, 0.0, 0.0])
@@ -258,7 +257,7 @@ class ExperimentLayout:
 
     T_0_hole_nominal: np.ndarray   #: the robot's belief of the hole frame H (e1 down the hole axis)
     T_0_hole_true: np.ndarray      #: the hole as built: nominal composed with ``true_bias``
-    q_start: np.ndarray            #: joints (mm/rad) at the first nominal contact pose, before the approach gap
+    q_start: np.ndarray            #: joints (mm/rad) at the start: the first nominal contact pose backed off
     T_0_peg_start: np.ndarray      #: the peg pose commanded at the start (backed off by ``approach_gap``)
 
 
@@ -305,7 +304,8 @@ def _ik_step(q, T_target, q_posture, *, posture_gain: float = 0.1) -> np.ndarray
     return q + S * (J_pinv @ err - posture_gain * null @ ((q - q_posture) / S))
 
 
-def inverse_kinematics(T_target, q_guess, *, tol_mm: float = 1e-9, max_iter: int = 50) -> np.ndarray:
+def inverse_kinematics(T_target, q_guess, *, tol_mm: float = 1e-9, tol_rad: float = 1e-12,
+                       max_iter: int = 50) -> np.ndarray:
     """Joints (mm/rad) putting the peg frame at ``T_target`` (mm), starting from ``q_guess``.
 
     Newton steps with a weighted pseudo-inverse; the redundant seventh direction is
@@ -315,10 +315,11 @@ def inverse_kinematics(T_target, q_guess, *, tol_mm: float = 1e-9, max_iter: int
     q = np.asarray(q_guess, dtype=float).copy()
     for _ in range(max_iter):
         q = _ik_step(q, T_target, q_guess, posture_gain=0.0)
-        if np.abs(_pose_error(um.peg_pose(q), T_target)).max() < tol_mm * 1e-3 + tol_mm:
+        err = _pose_error(um.peg_pose(q), T_target)
+        if np.abs(err[:3]).max() < tol_mm and np.abs(err[3:]).max() < tol_rad:
             um.check_joints(q)
             return q
-    raise ValueError(f"inverse_kinematics did not converge to {tol_mm} mm in {max_iter} steps")
+    raise ValueError(f"inverse_kinematics did not converge to {tol_mm} mm / {tol_rad} rad in {max_iter} steps")
 
 
 def _smooth_ramp(tau):
@@ -530,7 +531,8 @@ def run_experiment(*, progress: bool = True, strict: bool = True, sweep_seconds:
         R_0_C = X_0_C.rotation().matrix()
         f_H = -F_C.translational() - R_0_C.T @ g    # the peg's push on the block, tared for its weight
         tau_H = -F_C.rotational()
-        wrench = np.concatenate([_quantise(R_S_H @ f_H, bit, full), _quantise(R_S_H @ tau_H, bit * arm_m, full * arm_m)])
+        wrench = np.concatenate([_quantise(R_S_H @ f_H, bit, full),
+                                 _quantise(R_S_H @ tau_H, bit * arm_m, full * arm_m)])
         if k % steps_per_sample == 0:
             contacts = plant.get_contact_results_output_port().Eval(ctx)
             n = contacts.num_point_pair_contacts()

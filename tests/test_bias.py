@@ -3,7 +3,7 @@ Appendix F estimators of Simunovic (1979)."""
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -107,6 +107,25 @@ def test_tpc6d_vanishes_on_a_two_point_contact(roll):
     assert branch == B.TPC6D_CONTACT
     assert np.allclose(h, 0.0, atol=1e-12)
     assert dh.shape == (2, 6)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.floats(-1.0, 1.0), min_size=6, max_size=6), st.floats(-np.pi, np.pi))
+def test_tpc6d_is_invariant_to_turning_the_peg_about_the_hole_axis(raw, roll):
+    """Round peg, round hole: turning the whole configuration about e_1^H changes no h (the invisible bias direction)."""
+    radius = 95.25
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_rotvec(0.4 * np.array(raw[3:])).as_matrix()
+    T[:3, 3] = 0.3 * radius * np.array(raw[:3])
+    a, b = T[:3, 0], T[:3, 3] / radius
+    assume(abs(a[1] * b[1] + a[2] * b[2]) > 1e-9)                         # not on a branch boundary
+    assume(abs(np.hypot(b[1], b[2]) - 1 + (1 - C) * a[0]) > 1e-9)
+    turn = np.eye(4)
+    turn[:3, :3] = Rotation.from_rotvec([roll, 0.0, 0.0]).as_matrix()
+    h0, _, b0 = B.tpc6d(K.btox(T), radius, C, full_output=True)
+    h1, _, b1 = B.tpc6d(K.btox(turn @ T), radius, C, full_output=True)
+    assert b0 == b1
+    assert np.allclose(h0, h1, atol=1e-9)
 
 
 def test_tpc6d_matches_the_corrected_d2():

@@ -9,7 +9,7 @@ from scipy.spatial.transform import Rotation
 from forceasm import bilateral as bl
 from forceasm.solvers import ConvergenceError
 
-SETTINGS = settings(max_examples=200, deadline=None)
+SETTINGS = settings(max_examples=200, deadline=None, derandomize=True)
 seeds = st.integers(0, 2**32 - 1)
 
 
@@ -374,6 +374,32 @@ def test_touch_force_collective_has_other_roots():
     assert len({tuple(p) for p in poses}) >= 2
 
 
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(seeds)
+def test_touch_force_collective_returns_a_true_placement(seed):
+    """From a start within a few mm the result is the true pose or another exact root — never garbage."""
+    rng = np.random.default_rng(seed)
+    R, t = random_pose(rng)
+    P1, P2 = table_contacts(rng, R, t)
+    if np.linalg.norm(np.cross(P2[0] - P2[1], P2[0] - P2[2])) < 2000.0:
+        return
+    tilt, azimuth = rng.uniform(0.3, 1.0, 3), rng.uniform(0, 2 * np.pi, 3)  # pressing in, 17°–57° off the normal
+    forces = np.stack([np.sin(tilt) * np.cos(azimuth), np.sin(tilt) * np.sin(azimuth), -np.cos(tilt)], -1)
+    forces *= rng.uniform(2.0, 10.0, (3, 1))
+    moments = np.cross(P2, forces)
+    unit = forces / np.linalg.norm(forces, axis=1)[:, None]
+    foot = np.cross(forces, moments) / (np.linalg.norm(forces, axis=1) ** 2)[:, None]
+    s_true = np.sum((P2 - foot) * unit, axis=1)
+    try:
+        R_est, t_est, P2_est = bl.touch_force_collective(P1, forces, moments, x0=s_true + rng.normal(size=3) * 2.0)
+    except ConvergenceError:
+        return  # refusing is fine; a wrong answer is not
+    on_lines = P2_est - foot - np.sum((P2_est - foot) * unit, axis=1)[:, None] * unit
+    assert np.abs(on_lines).max() < 1e-9
+    np.testing.assert_allclose(P2_est @ R_est.T + t_est, P1, atol=1e-8)
+    np.testing.assert_allclose(R_est.T @ R_est, np.eye(3), atol=1e-12)
+
+
 def test_touch_force_rejects_collinear_contacts():
     P2 = np.array([[0.0, 0, 0], [10.0, 0, 0], [30.0, 0, 0]])
     with pytest.raises(ValueError, match="points_hand: the contact points U, V, W are collinear"):
@@ -434,7 +460,7 @@ def test_touch_touch_strategies_2_and_3_round_trip(seed, strategy):
     assert e_R < 1e-9 and e_t < 1e-9
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100, deadline=None, derandomize=True)
 @given(seeds)
 def test_touch_touch_strategy_1_solutions(seed):
     """All 8 solutions satisfy the nine equations; the true pose obeys the sign rule."""
@@ -609,6 +635,19 @@ def test_pair_freedom_table_matches_the_screw_systems():
         assert T.shape == (f, 6) and np.linalg.matrix_rank(T) == f
         alone = bl.relative_mobility([bl.KinematicPair(kind, (10.0, -20.0, 5.0), (0.3, 0.4, 0.5))])
         assert alone == f
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(seeds)
+def test_rank_mobility_is_frame_invariant(seed):
+    """Moving every pair by one rigid motion cannot change the mobility."""
+    rng = np.random.default_rng(seed)
+    kinds = rng.choice(sorted(bl.PAIR_FREEDOMS), size=rng.integers(1, 4))
+    points, axes = rng.uniform(-50, 50, (len(kinds), 3)), rng.normal(size=(len(kinds), 3))
+    R, t = random_pose(rng, 100.0)
+    pairs = [bl.KinematicPair(k, tuple(p), tuple(a)) for k, p, a in zip(kinds, points, axes)]
+    moved = [bl.KinematicPair(k, tuple(R @ p + t), tuple(R @ a)) for k, p, a in zip(kinds, points, axes)]
+    assert bl.relative_mobility(pairs) == bl.relative_mobility(moved)
 
 
 def test_rank_mobility_catches_special_geometry():

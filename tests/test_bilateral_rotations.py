@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation
 
 from forceasm import conventions as cv
 
-SETTINGS = settings(max_examples=150, deadline=None)
+SETTINGS = settings(max_examples=150, deadline=None, derandomize=True)
 angle = st.floats(-np.pi, np.pi, allow_nan=False)
 angles3 = st.tuples(angle, angle, angle)
 unit_axis = st.tuples(*[st.floats(-1, 1, allow_nan=False)] * 3).filter(lambda v: np.linalg.norm(v) > 0.1)

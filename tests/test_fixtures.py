@@ -6,7 +6,7 @@ tests here check the functions themselves, independently of the ledger.
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from forceasm import fixtures as fx
@@ -290,23 +290,26 @@ def test_spatial_fixture_design_and_check():
 # --------------------------------------------------------------------------- #
 
 
-def _random_design(dim, seed):
+def _random_design(dim, seed, cross):
+    """A random fixture, rates ν > 0 and coefficients α ≥ 0 with cross terms up to ``2·cross/N``."""
     rng = np.random.default_rng(seed)
     W = fx.random_fixture(dim, seed=seed)
     nu = rng.uniform(0.1, 3.0, dim)
-    # a positive diagonal plus small non-negative cross coefficients (α* a PD Z-matrix)
-    alpha_star = np.diag(rng.uniform(0.5, 2.0, dim)) - rng.uniform(0, 0.4 / dim, (dim, dim)) * (1 - np.eye(dim))
-    alpha = fx.design_coefficients(alpha_star)
-    return W, nu, alpha
+    # cross terms scaled by 2/N so that most draws keep α* positive definite
+    alpha_star = np.diag(rng.uniform(0.5, 2.0, dim)) - rng.uniform(0, 2 * cross / dim, (dim, dim)) * (1 - np.eye(dim))
+    return W, nu, fx.design_coefficients(alpha_star)
 
 
 @SETTINGS
-@given(seed=st.integers(0, 10**6), dim=st.sampled_from([3, 6]))
-def test_property_designed_admittance_assembles(seed, dim):
-    W, nu, alpha = _random_design(dim, seed)
+@given(seed=st.integers(0, 10**6), dim=st.sampled_from([3, 6]), cross=st.floats(0.0, 1.0))
+def test_property_designed_admittance_assembles(seed, dim, cross):
+    # §VI.D: every α ≥ 0 whose α* is positive definite gives a force-assembling (v0, A)
+    W, nu, alpha = _random_design(dim, seed, cross)
+    alpha_star = fx.design_matrix(alpha)
+    assume(np.linalg.eigvalsh(0.5 * (alpha_star + alpha_star.T))[0] > 1e-3)
     v0, A = fx.design_admittance(W, nu=nu, alpha=alpha)
     assert np.allclose(-W.T @ v0, nu, atol=1e-9)
-    assert np.allclose(W.T @ A @ W, fx.design_matrix(alpha), atol=1e-8)
+    assert np.allclose(W.T @ A @ W, alpha_star, atol=1e-8)
     assert fx.check_sufficient(W, v0, A).ok
     result = fx.check_force_assembly(W, v0, A)
     assert result.ok, (result.worst_margin, result.worst_subset)
@@ -369,7 +372,7 @@ def test_non_square_W_raises_not_deterministic():
 
 @pytest.mark.parametrize("bad, message", [
     (np.ones((2, 3)), r"shape \(3, m\)"),
-    (np.ones(3), r"shape \(n, n\)"),
+    (np.ones(3), r"shape \(3, m\)"),
     (np.full((3, 3), np.nan), "finite"),
     (np.array([[np.inf, 0, 0], [0, 1, 0], [0, 0, 1]]), "finite"),
 ])

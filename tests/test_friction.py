@@ -10,12 +10,12 @@ from hypothesis import strategies as st
 from scipy.optimize import nnls
 from scipy.spatial import ConvexHull
 
-from forceasm import fixtures
+from forceasm import data, fixtures
 from forceasm import friction as fr
 from papers.schimmels1994 import recipes
 
 ROT90 = np.array([[0.0, -1.0], [1.0, 0.0]])
-PROPERTY = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+PROPERTY = settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 
 
 def planar_fixture(seed: int):
@@ -67,7 +67,7 @@ def test_erratum_table2_is_subspace_2():
     """The matrix printed in Table 2 (headed {1}L) is {2}L; {1}L differs from it in every row."""
     W, W_hat, mu = recipes.example1()
     L1, L2 = (fr.subspace_conditions(W, W_hat, mu, i) for i in range(2))
-    printed = np.array([[1.0, -0.25], [0.25, -1.0], [1.0, 0.25], [-0.25, -1.0]])
+    printed = np.array(data.value(recipes.EX1, "table2_L"))
     np.testing.assert_array_equal(L2, printed)
     assert np.all(np.any(L1 != printed, axis=1))
 
@@ -457,7 +457,7 @@ def test_cross_section_rejects_bad_arguments():
 
 def test_reconstructed_geometry_is_unique():
     """Of the 3! labellings × 2³ normal signs of the three contacts, only the data file's reproduces Eqs. (27)–(29)."""
-    from forceasm import data, ledger
+    from forceasm import ledger
 
     printed = {c.id: np.array(c.value).T for c in ledger.load_claims("schimmels1994") if c.id.startswith("E2-Ba")}
     printed = [printed[f"E2-Ba{i}"] for i in (1, 2, 3)]
@@ -513,3 +513,28 @@ def test_finite_motion_friction_extends_the_1992_simulation():
     assert set(fr.simulate_insertion_friction(fixture, 0.3, poses, dt=1e-3, max_time=0.3)) == {"assembled"}
     wedged = fr.simulate_insertion_friction(fixture, 0.45, poses, dt=1e-3, max_time=0.3)
     assert "assembled" in wedged and set(wedged) - {"assembled"}
+
+
+@PROPERTY
+@given(seed=st.integers(0, 10_000), fraction=st.floats(0.0, 0.999))
+def test_result1_every_subcone_has_edges_below_mu_star(seed, fraction):
+    """§4 result 1: when Eq. (4) holds (μ < μ*), every sub-cone has a non-trivial edge."""
+    W, W_hat, mu = random_case(seed, fraction)
+    assert min(len(e) for e in fr.subspace_edges(W, W_hat, mu)) > 0
+
+
+def test_above_mu_star_cones_can_persist_but_assembly_fails():
+    """Result 1 is only 'if': above μ* the sub-cones (and a PD combination) may survive, yet the
+    full-contact conditions of App. A fail — Eq. (4) itself is the limit, hence FrictionTooHighError."""
+    W, W_hat = planar_fixture(3)
+    mu = 1.05 * fr.max_characteristic_friction(W, W_hat)
+    edges = fr.subspace_edges(W, W_hat, mu)
+    assert min(len(e) for e in edges) > 0
+    Bv = fixtures.nominal_velocity_basis(W)
+    basis = [fr.lift_edge(Bv[:, i], b) for i, rays in enumerate(edges) for b in rays]
+    design = fr.max_min_eigenvalue_design(W, basis)
+    assert design.margin > 0.1
+    check = fr.check_force_assembly_friction(W, W_hat, Bv @ np.ones(3), design.A, mu)
+    assert not check.ok and check.worst_subset == (0, 1, 2)
+    with pytest.raises(fr.FrictionTooHighError):
+        fr.accommodation_basis_friction(W, W_hat, mu)

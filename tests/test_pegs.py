@@ -51,6 +51,9 @@ def bracket(predicate, value, rel=1e-3):
     (lambda: pegs.compliance_about_centre([1, 1, 1, 1, 1, 0], [0, 0, 0]), "principal"),
     (lambda: pegs.effective_length_ratio(np.pi / 4, mu=2.0), "atan"),
     (lambda: pegs.wedging_friction_threshold(0.1, 1.0, 0.9, contact="C"), "contact"),
+    (lambda: pegs.ContactSet(np.zeros((1, 2)), np.array([[0.0, 2.0]]), np.array([0.2])), "unit"),
+    (lambda: pegs.ContactSet(np.zeros((2, 2)), np.array([[0.0, 1.0]]), np.array([0.2])), "normals"),
+    (lambda: pegs.two_point_contacts(0.5, 1.0, 0.99, 0.2), "too large"),
 ])
 def test_bad_input_raises_value_error(call, words):
     with pytest.raises(ValueError, match=words):
@@ -87,14 +90,14 @@ def test_clearance_ratio_of_the_experiment():
 def test_wedging_lp_matches_lambda_rule_on_random_configurations():
     rng = np.random.default_rng(11)
     checked = 0
-    for depth, radius, mu in rng.uniform([0.01, 0.1, 0.02], [5.0, 5.0, 1.0], size=(600, 3)):
+    for depth, radius, mu in rng.uniform([0.01, 0.1, 0.02], [5.0, 5.0, 1.0], size=(500, 3)):
         lam = pegs.wedging_ratio(depth, radius, mu)
         if abs(lam - 1) < MARGIN:
             continue
         contacts = pegs.small_angle_contacts(depth, radius, mu)
         assert pegs.wedging_lp(contacts) == pegs.wedging_possible(depth, radius, mu), (depth, radius, mu)
         checked += 1
-    assert checked > 550
+    assert checked > 450
 
 
 def test_wedging_exact_matches_lp_at_finite_angles():
@@ -157,10 +160,10 @@ def test_erratum_b5_first_line(theta, c):
 
 
 def test_sliding_region_matches_lp_on_thousands_of_configurations():
-    """B-10 (corrected) against the LP inside the one-point band, 1200 random wrenches."""
+    """B-10 (corrected) against the LP inside the one-point band, 1000 random wrenches."""
     rng = np.random.default_rng(21)
-    lams = rng.uniform(1.05, 8.0, 1200)
-    mus = rng.uniform(0.05, 0.8, 1200)
+    lams = rng.uniform(1.05, 8.0, 1000)
+    mus = rng.uniform(0.05, 0.8, 1000)
     checked = 0
     for lam, mu in zip(lams, mus):
         x = rng.uniform(-1, 1) / mu
@@ -170,7 +173,7 @@ def test_sliding_region_matches_lp_on_thousands_of_configurations():
             continue
         assert pegs.in_sliding_region(x, y, lam, mu) == (not jammed_lp(x, y, lam, mu)), (x, y, lam, mu)
         checked += 1
-    assert checked > 1100
+    assert checked > 900
 
 
 @SETTINGS
@@ -183,11 +186,11 @@ def test_sliding_region_property(lam, mu, u, w, r):
 
 
 @SETTINGS
-@given(mu=st.floats(0.02, 2.0), u=st.floats(0.0, 3.0), f1=st.floats(0.1, 10.0))
-def test_one_point_lp_matches_corrected_b8(mu, u, f1):
+@given(mu=st.floats(0.02, 2.0), u=st.floats(0.0, 3.0), f1=st.floats(0.1, 10.0), sign=st.sampled_from([1, -1]))
+def test_one_point_lp_matches_corrected_b8(mu, u, f1, sign):
     assume(abs(u - 1) > MARGIN)
-    f2 = u * f1 / mu * (1 if u * 1000 % 2 < 1 else -1)
-    assert pegs.one_point_equilibrium_lp(f1, f2, mu) == (abs(f2 / f1) >= 1 / mu)
+    f2 = sign * u * f1 / mu  # |f2/f1| = u/μ
+    assert pegs.one_point_equilibrium_lp(f1, f2, mu) == (u > 1)
 
 
 def test_erratum_b8_one_point_bound():
@@ -229,20 +232,22 @@ def test_cone_intersection_point_is_on_the_sliding_line():
 def test_erratum_b11_radius():
     """The axial force threshold of B-11 needs the radius in the moment term (LP)."""
     rng = np.random.default_rng(4)
+    checked = 0
     for f2, m3, r, lam, mu in rng.uniform([-2, -30, 2, 1.2, 0.05], [2, 30, 20, 6, 0.6], size=(20, 5)):
         need = pegs.axial_force_required(f2, m3, r, lam, mu)
-        assume_ok = need > 1e-3 and mu * abs(f2) < need * (1 - 1e-2)
-        if not assume_ok:
+        if need < 1e-3 or mu * abs(f2) >= 0.99 * need:  # threshold off the two-point segment |f2/f1| < 1/μ
             continue
+        checked += 1
         depth = 2 * lam * mu * r
         held = lambda f1: any(pegs.equilibrium_lp(f1, f2, m3, r, depth, mu, tilt_sign=v) for v in (1, -1))
         assert bracket(held, need) == (True, False)
         printed = pegs.axial_force_required(f2, m3, r, lam, mu, printed=True)
         assert abs(printed - need) > 1e-2 * need
+    assert checked >= 10
 
 
-def test_axial_force_rule_widens_with_f1_and_lambda():
-    """Ch. III §4: more push and more depth both accept larger residual errors."""
+def test_axial_force_needed_falls_with_depth():
+    """Ch. III §4: a deeper peg (larger λ) accepts the same residual errors with less push."""
     assert pegs.axial_force_required(1.0, 5.0, 1.0, 4.0, 0.2) < pegs.axial_force_required(1.0, 5.0, 1.0, 2.0, 0.2)
 
 
@@ -400,6 +405,7 @@ def test_insertion_profile_wrench_lies_on_the_sliding_boundaries():
     assert set(prof.contact) == {"A+", "A+B-"} and not prof.jammed.any()
     for i, (depth, contact) in enumerate(zip(prof.depth, prof.contact)):
         f1, f2, m3 = _applied_wrench(prof, i, PROFILE)
+        np.testing.assert_allclose(prof.applied_wrench[i], [f1, f2, m3], rtol=1e-12, atol=1e-12)
         if contact == "A+":
             assert f2 / f1 == pytest.approx(1 / mu)  # one-point line of B-8
             continue

@@ -114,7 +114,7 @@ def test_sample_trials_is_deterministic_and_respects_ranges():
 
 def test_success_rate_counts_valid_runs_with_wilson_interval():
     def fake(outcome, valid):
-        return ins.TrialResult(small_trial(), outcome, valid, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
+        return ins.TrialResult(small_trial(), outcome, valid, 0, 0, 0, 0, 0, 0, 0, 0, (), 0, 0, 0)
 
     runs = [fake("inserted", True)] * 8 + [fake("wedged", True)] * 2 + [fake("inserted", False)]
     rate = ins.success_rate(runs)

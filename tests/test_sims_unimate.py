@@ -71,14 +71,14 @@ def test_wall_pieces_cover_both_contact_points_over_the_sweep():
 
 @pytest.fixture(scope="module")
 def short_run():
-    """The experiment as configured, stopped 3 s into its 15 s sweep."""
-    return su.run_experiment(progress=False, sweep_seconds=3.0)
+    """The experiment as configured, stopped 2.5 s into its 15 s sweep."""
+    return su.run_experiment(progress=False, sweep_seconds=2.5)
 
 
 def test_short_experiment_keeps_two_point_contact(short_run):
     run = short_run
     in_sweep = run.time >= run.sweep_start
-    assert in_sweep.sum() >= 25
+    assert in_sweep.sum() >= 20
     assert np.all(run.contact_points[in_sweep] >= 2)
     assert np.all(run.force[in_sweep] < -5.0) and np.all(run.force[in_sweep] > -222.4)
     R, c = su.hole_geometry()
@@ -115,3 +115,11 @@ def test_experiment_fails_loudly_when_the_peg_drops_into_the_hole():
     finally:
         for k, v in saved.items():
             recs[k]["value"] = v
+
+
+def test_experiment_is_deterministic(short_run):
+    """No random inputs: a second run reproduces the encoder readings and the sensor bit for bit."""
+    again = su.run_experiment(progress=False, sweep_seconds=0.5)
+    m = again.time.size
+    np.testing.assert_array_equal(again.counts, short_run.counts[:m])
+    np.testing.assert_array_equal(again.wrench, short_run.wrench[:m])

@@ -130,6 +130,7 @@ def test_fk_at_home_takes_five_brown_iterations():
     assert np.allclose(T, [0.0, 0.0, 276.845807], atol=1e-6)
     assert np.allclose(R, np.eye(3), atol=1e-9)
     assert info.iterations == 5 and info.converged_by == "residual"
+    assert info.printed_iterations == 2  # NLNEQ's "CONVERGED IN 2 ITERATIONS": two passes had small steps
     assert info.residual < 1e-5
     assert np.allclose(np.degrees(info.angles), [89.494682] * 3 + [90.0] * 3, atol=1e-6)
 
@@ -221,6 +222,17 @@ def test_every_census_root_solves_the_equations_and_one_is_the_fk_pose():
     assert census.platform_z[census.feasible][0] == pytest.approx(T[2], abs=1e-7)
 
 
+@settings(max_examples=5, deadline=None)
+@given(st.lists(st.floats(300.0, 350.0), min_size=6, max_size=6))
+def test_random_leg_sets_have_exactly_one_feasible_root(legs):
+    """The thesis' 'only one of these roots is feasible for any ℓ_i' (§5.2.3), on random leg sets."""
+    census = wt.root_census(legs, starts=1500, seed=3)
+    assert census.n_feasible == 1
+    assert len(census.roots) in (64, 96, 128)
+    _, T, _ = wt.forward_kinematics(legs)
+    assert census.platform_z[census.feasible][0] == pytest.approx(T[2], abs=1e-6)
+
+
 def test_deflation_from_the_program_guess_finds_distinct_roots_one_feasible():
     roots = wt.deflation_census([300.0] * 6)
     assert len(roots) >= 2
@@ -285,6 +297,18 @@ def test_trajectory_input_limits_are_strict():
             wt.trajectory_points([bad])
     with pytest.raises(ValueError, match="1 to 100 points"):
         wt.trajectory_points([[0.0, 0.0, 290.0, 0.0, 0.0, 0.0]] * 101)
+
+
+def test_run_trajectory_counts_positions_from_the_start_pose():
+    start = wt.inverse_kinematics(np.eye(3), [0.0, 0.0, 290.0])
+    numbers = wt.run_trajectory(start, [[0.0, 0.0, 290.0, 0.0, 0.0, 0.0], [10.0, 0.0, 290.0, 0.0, 0.0, 0.0]], 10.0)
+    assert np.array_equal(numbers.reference_steps, [893] * 6)
+    assert np.array_equal(numbers.positions[0], [0] * 6)  # the start pose itself
+    assert np.array_equal(numbers.positions[1], np.array([1294, 509, 702, 1095, 711, 1104]) - 893)
+    assert np.array_equal(numbers.speeds[0], [-21150] * 6)  # no motion: the 1 step/s floor
+    assert numbers.accepted.tolist() == [True, False]  # jacks 2, 3, 5 run below the start: negative positions
+    with pytest.raises(ValueError, match="z = 250"):
+        wt.run_trajectory(start, [[0.0, 0.0, 250.0, 0.0, 0.0, 0.0]], 1.0)
 
 
 # --------------------------------------------------------------------------- path synthesis

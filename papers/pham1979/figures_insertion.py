@@ -19,8 +19,8 @@ from papers.pham1979.recipes_insertion import reduced_sweep, trace_pair
 from sims.wrist import stiffness_matrix_si
 
 DATA = ["pham1979/insertion.toml"]
-_REDUCED_NOTE = ("Reduced sweep of `make reproduce` (one trial per filled cell; blank = not run); "
-                 "`python -m sims.insertion --sweep` runs 10 per cell.")
+_REDUCED_NOTE = ("Reduced sweep of `make reproduce` (one trial per cell; blank = not run or its run flagged "
+                 "invalid by the penetration bound); `python -m sims.insertion --sweep` runs 10 per cell.")
 
 
 def _map(ax, cells: pd.DataFrame, x: str, y: str, xlabel: str, ylabel: str):
@@ -41,8 +41,11 @@ def _map(ax, cells: pd.DataFrame, x: str, y: str, xlabel: str, ylabel: str):
 
 
 def _short(row) -> str:
-    failures = [(o, row[o]) for o in ("jammed", "wedged", "missed") if row[o]]
-    return " ".join(f"{n}{o[0]}" for o, n in failures)
+    """Failure counts: j(ammed), w(edged), m(issed), and runs flagged invalid (not counted)."""
+    failures = [f"{row[o]}{o[0]}" for o in ("jammed", "wedged", "missed") if row[o]]
+    if row["invalid"]:
+        failures.append(f"{row['invalid']} invalid")
+    return " ".join(failures)
 
 
 def _group(name: str) -> pd.DataFrame:
@@ -52,7 +55,7 @@ def _group(name: str) -> pd.DataFrame:
 
 @figure("ins-1", title="Success against clearance and initial tilt (Drake, 12 mm peg)",
         caption="Simulated success of a 12 mm peg (1.5 mm lateral error, μ = 0.1) through the chosen wrist "
-                "against diametral clearance and initial tilt; j = jammed, w = wedged. White line: the "
+                "against diametral clearance and initial tilt; j = jammed, w = wedged. Dashed line: the "
                 "quasi-static tilt above which two-point contact comes at a depth l < μD, where Whitney's "
                 "wedging is possible (forceasm.pegs.two_point_depth). " + _REDUCED_NOTE, data=DATA)
 def ins_clearance_tilt():
@@ -62,7 +65,7 @@ def ins_clearance_tilt():
     # Whitney's boundary: tilt at which two-point contact happens at depth μ·D.
     radius, mu = 0.006, 0.1
     boundary = [math.degrees(pegs.two_point_tilt(2 * radius * mu, radius + 0.5 * c * 1e-6, radius)) for c in ys]
-    ax.plot(np.interp(boundary, xs, range(len(xs))), range(len(ys)), "w-", lw=2, label="wedging possible beyond")
+    ax.plot(np.interp(boundary, xs, range(len(xs))), range(len(ys)), "k--", lw=2, label="wedging possible beyond")
     ax.legend(loc="upper right", fontsize=7)
     fig.colorbar(image, ax=ax, label="success rate")
     return fig, {"cells": cells, "wedging_boundary": pd.DataFrame({"clearance_um": ys, "tilt_deg": boundary})}
@@ -70,7 +73,7 @@ def ins_clearance_tilt():
 
 @figure("ins-2", title="Success against compliance-centre height L/D and friction (Drake, 12 mm peg)",
         caption="Simulated success of an untilted 12 mm peg (1–2 mm lateral error, 20 µm clearance) against "
-                "the compliance centre's height above the tip over D and the friction coefficient. White "
+                "the compliance centre's height above the tip over D and the friction coefficient. Dashed "
                 "line: L/D = tan(45° + atan μ)/2, where the chamfer reaction passes through the compliance "
                 "centre (§6.4's rule, 0.5 for μ → 0). " + _REDUCED_NOTE, data=DATA)
 def ins_ld_mu():
@@ -78,7 +81,7 @@ def ins_ld_mu():
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     image, xs, ys = _map(ax, cells, "mu", "ld", "friction μ", "compliance-centre height L/D")
     rule = [float(pegs.effective_length_ratio(math.pi / 4, mu)) for mu in xs]
-    ax.plot(range(len(xs)), np.interp(rule, ys, range(len(ys))), "w-", lw=2, label="reaction through O")
+    ax.plot(range(len(xs)), np.interp(rule, ys, range(len(ys))), "k--", lw=2, label="reaction through O")
     ax.legend(loc="upper right", fontsize=7)
     fig.colorbar(image, ax=ax, label="success rate")
     return fig, {"cells": cells, "rule": pd.DataFrame({"mu": xs, "ld": rule})}
@@ -177,7 +180,9 @@ def ins_compliant_vs_rigid():
     ax.barh(y, shown["rate"], color=colours)
     ax.errorbar(shown["rate"], y, xerr=[shown["rate"] - shown["low"], shown["high"] - shown["rate"]],
                 fmt="none", ecolor="k", capsize=3)
-    ax.set_yticks(y, [f"{c} (n={n})" for c, n in zip(shown["cell"], shown["n"])], fontsize=7)
+    ax.set_yticks(y, [f"{c}: {k}/{n}" + (f" ({bad} invalid)" if bad else "")
+                      for c, k, n, bad in zip(shown["cell"], shown["inserted"], shown["n"], shown["invalid"])],
+                  fontsize=7)
     ax.set_xlim(0, 1)
     ax.set_xlabel("success rate")
     return fig, {"cells": shown}

@@ -11,6 +11,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.patches import Patch
 
 from forceasm import data, worktable
 from forceasm.registry import figure
@@ -69,15 +70,18 @@ def table_poses():
     fig = plt.figure(figsize=(9.0, 4.4))
     frames = []
     for i, (R, T, name) in enumerate(((R0, T0, "home"), (R1, T1, "tilted"))):
-        ax = fig.add_subplot(1, 2, i + 1, projection="3d")
+        ax = fig.add_subplot(1, 2, i + 1, projection="3d", proj_type="ortho")
         build = _draw_table(ax, R, T, labels=(i == 0))
         legs = ", ".join(f"{v:.2f}" for v in build.legs)
         ax.set_title(f"({'ab'[i]}) {name}\nlegs {legs} mm", fontsize=8)
         ax.set_xlabel("x")
         ax.set_ylabel("y")
         ax.set_zlabel("z")
-        ax.set_box_aspect((1, 1, 0.75))
-        ax.view_init(elev=18, azim=-60)
+        ax.set_xlim(-230, 230)
+        ax.set_ylim(-230, 230)
+        ax.set_zlim(0, 340)
+        ax.set_box_aspect((460, 460, 340))  # equal scales: the level platform looks level
+        ax.view_init(elev=14, azim=-70)
         frames.append(_frame(build, R, T, name))
     return fig, {"points": pd.concat(frames, ignore_index=True)}
 
@@ -130,7 +134,7 @@ def path_synthesis():
     rows = []
     for i, n in enumerate((2, 10)):
         (R_i, T_i, R_j, T_j), (r, t, poses_R, poses_T) = rw._path(n)
-        ax = fig.add_subplot(1, 3, i + 1, projection="3d")
+        ax = fig.add_subplot(1, 3, i + 1, projection="3d", proj_type="ortho")
         ax.plot(*np.array([T_i, T_j]).T, color="black", lw=0.8, ls=":")
         for k, (R, T) in enumerate(zip(poses_R, poses_T)):
             for axis, colour in zip(R.T, ("#D55E00", "#009E73", "#0072B2")):
@@ -188,8 +192,6 @@ def workspace_xy():
         rows.append({"z_mm": z, "reachable_area_mm2": legs_ok.sum() * area,
                      "register_limited_area_mm2": steps_ok.sum() * area})
     axes[0].set_ylabel("y (mm)")
-    from matplotlib.patches import Patch
-
     fig.legend(handles=[Patch(color="#A6CEE3", label="jacks within 300–350 mm"),
                         Patch(color="#1F78B4", label="… and NSTEP within 0–3000"),
                         plt.Line2D([], [], color="black", lw=0.7, ls="--", label="INTRA input box")],

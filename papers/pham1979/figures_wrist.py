@@ -24,7 +24,7 @@ def wrist_geometry():
     points = wrist.wrist_points(b, h)
     base, top = wrist.ram_endpoints(b, h)
     fig = plt.figure(figsize=(10.5, 4.2))
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    ax = fig.add_subplot(1, 2, 1, projection="3d", proj_type="ortho")
     plan = fig.add_subplot(1, 2, 2)
     for triangle, colour in (("ABC", "#555555"), ("DEF", "#009E73")):
         loop = np.array([points[p] for p in triangle + triangle[0]])

@@ -59,6 +59,18 @@ kutzbach_fig4_9d = _kutzbach("model_fig4_9d")
 kutzbach_fig4_11a = _kutzbach("model_fig4_11a")
 
 
+MODELS = ("model_fig4_6b", "model_fig4_7c", "model_fig4_7e", "model_fig4_8b", "model_fig4_9bc", "model_fig4_9d")
+
+
+def observation_range() -> list[int]:
+    """[fewest, most] observations over the family of §3.3.2: each observation is one pair of its model (§4.2.2)."""
+    counts = [len(_d(m)["pairs"]) for m in MODELS]
+    for m in MODELS:  # every model must lock the arrays, else it would need more observations
+        if _kutzbach(m)() > 0:
+            raise AssertionError(f"{m} is not a structure")
+    return [min(counts), max(counts)]
+
+
 def synthesis_bounds_example() -> list[int]:
     """§4.2.2.1 steps (i)–(ii): the range of Σf for j = 2."""
     return list(bl.synthesis_bounds(_d("synthesis_example_pairs")))

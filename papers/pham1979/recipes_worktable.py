@@ -15,6 +15,7 @@ import numpy as np
 from scipy import optimize
 
 from forceasm import data, worktable
+from forceasm.bilateral import kutzbach
 from forceasm.conventions import rodrigues_to_matrix
 
 TABLE = worktable.DATA_FILE
@@ -46,16 +47,12 @@ def _count(links, joints, locked: int = 0):
 
 def table_mobility_active() -> list[int]:
     """``[n, j, Σf, F]`` of the table with its motors free (Fig. 5.2, Eq. 5.1)."""
-    from forceasm.bilateral import kutzbach
-
     n, j, sum_f = _count(TABLE_LINKS, TABLE_JOINTS)
     return [n, j, sum_f, kutzbach(n, j, sum_f)]
 
 
 def table_mobility_locked() -> list[int]:
     """``[Σf, F]`` with the six motors locked: the table becomes a structure."""
-    from forceasm.bilateral import kutzbach
-
     n, j, sum_f = _count(TABLE_LINKS, TABLE_JOINTS, locked=MOTOR_JOINTS)
     return [sum_f, kutzbach(n, j, sum_f)]
 
@@ -67,8 +64,6 @@ def connectivity_examples() -> list[int]:
 
 def platform_base_connectivity() -> list[int]:
     """``[C_PB by Eq. 5.3, C_PB by Voinea–Atanasiu]``: min(F, S), and F minus F with the platform welded to the base."""
-    from forceasm.bilateral import kutzbach
-
     n, j, sum_f = _count(TABLE_LINKS, TABLE_JOINTS)
     free = kutzbach(n, j, sum_f)
     welded = kutzbach(n - 1, j, sum_f)  # platform merged with the base: one link fewer
@@ -387,10 +382,10 @@ def pure_z_range() -> list[float]:
     return worktable.pure_z_range().tolist()
 
 
-def register_limited_z() -> list[float]:
-    """Highest pure-z centroid height with NSTEP ≤ 3000, and its (equal) leg length (mm)."""
+def register_limited_leg() -> float:
+    """Leg length (mm) at the highest pure-z centroid height whose NSTEP all stay ≤ 3000."""
     z = worktable.pure_z_step_register_limit()
-    return [z, float(worktable.inverse_kinematics(np.eye(3), [0.0, 0.0, z]).max())]
+    return float(worktable.inverse_kinematics(np.eye(3), [0.0, 0.0, z]).max())
 
 
 def speed_and_travel() -> list[float]:
@@ -398,6 +393,19 @@ def speed_and_travel() -> list[float]:
     g = worktable.dtabl()
     rate = step_rate_limit_probed()
     return [rate, rate * g.step_length, data.value(TABLE, "position_number_range")[1] * g.step_length]
+
+
+def oper1_first_move() -> list[list[int]]:
+    """OPER1 from the home legs to (0, 0, 290) mm, level, in 5 s: [position numbers, speed numbers]."""
+    numbers = worktable.run_trajectory([300.0] * 6, [[0.0, 0.0, 290.0, 0.0, 0.0, 0.0]], 5.0)
+    return [numbers.positions[0].tolist(), numbers.speeds[0].tolist()]
+
+
+def oper1_accepts() -> list[bool]:
+    """OPER1's ERROR 5 check along home → (0, 0, 290) → the D11 pose, 5 s per move."""
+    d11 = mixed_legs_pose()
+    numbers = worktable.run_trajectory([300.0] * 6, [[0.0, 0.0, 290.0, 0.0, 0.0, 0.0], d11], 5.0)
+    return numbers.accepted.tolist()
 
 
 # --------------------------------------------------------------------------- #

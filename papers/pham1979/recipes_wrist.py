@@ -14,6 +14,8 @@ import numpy as np
 from scipy import optimize
 
 from forceasm import data, wrist
+from forceasm.bilateral import kutzbach
+from forceasm.worktable import connectivity
 
 WRIST = "pham1979/wrist.toml"
 
@@ -36,9 +38,6 @@ def _reference():
 
 def wrist_mobility() -> list[int]:
     """``[n, j, Σf, F, redundant, F_active, C_PB]`` of the device (§6.2.1)."""
-    from forceasm.bilateral import kutzbach
-    from forceasm.worktable import connectivity
-
     n = sum(c for _, c in WRIST_LINKS)
     j = sum(c for _, c, _ in WRIST_JOINTS)
     sum_f = sum(c * f for _, c, f in WRIST_JOINTS)

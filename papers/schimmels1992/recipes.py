@@ -313,3 +313,8 @@ def simulated_final_forces() -> np.ndarray:
     if result.status[0] != "inserted":
         raise RuntimeError(f"the example insertion ended with status {result.status[0]!r}")
     return result.final_forces[0]
+
+
+def fig2_singular_values() -> np.ndarray:
+    """Singular values of the Fig. 2 W; the smallest measures how far it is from non-deterministic."""
+    return fixtures.singular_values(_caption_W(FIG2, "fig2_wrenches"))

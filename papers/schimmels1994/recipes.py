@@ -209,10 +209,12 @@ def ex1_table2_L():
 
 
 def ex1_table2_subspace():
-    """Which subspace ``{i}L`` the matrix printed in Table 2 is (1-based): Table 2's header says {1}."""
+    """Which subspace ``{i}L`` (1-based) the matrix transcribed from Table 2 is; its header says {1}."""
     W, W_hat, mu = example1()
-    printed_table2_L = np.array([t.M[0] for t in _ex1_tables()[1]])   # the first rows of the four M are L's rows
-    matches = [i + 1 for i in range(2) if np.allclose(fr.subspace_conditions(W, W_hat, mu, i), printed_table2_L)]
+    printed = np.array(data.value(EX1, "table2_L"))
+    matches = [i + 1 for i in range(2) if np.allclose(fr.subspace_conditions(W, W_hat, mu, i), printed, atol=5e-4)]
+    if len(matches) != 1:
+        raise ValueError(f"Table 2's matrix matches subspaces {matches}, expected exactly one")
     return matches[0]
 
 
@@ -231,14 +233,14 @@ def ex1_Ba2():
 
 def ex1_Bv():
     W, _, _ = example1()
-    return -np.linalg.inv(W.T)
+    return -np.linalg.inv(W.T) + 0.0          # + 0.0: print −0 as 0
 
 
 def ex1_BA():
     """Eq. (18): ``B_A(0.25)``, the lifted edges ``−b_vi ⊗ {i}b_aj`` (Eq. 15) of both subspaces."""
     Bv = ex1_Bv()
     cols = [fixtures.string_out(fr.lift_edge(Bv[:, i], b)) for i in range(2) for b in ex1_Ba(i).T]
-    return np.column_stack(cols)
+    return np.column_stack(cols) + 0.0
 
 
 def ex1_bA1():
@@ -256,7 +258,7 @@ def ex1_GB_max():
 def _ex1_integer_basis():
     """A1…A4 scaled so that the largest entry of each has magnitude 4, as printed after Eq. (18)."""
     mats = [fixtures.unstring(b) for b in ex1_BA().T]
-    return [4.0 * A / np.max(np.abs(A)) for A in mats]
+    return [4.0 * A / np.max(np.abs(A)) + 0.0 for A in mats]
 
 
 def ex1_basis_matrices():
@@ -264,7 +266,7 @@ def ex1_basis_matrices():
 
 
 def ex1_symmetric_parts():
-    return [fr.symmetric_part(A) for A in _ex1_integer_basis()]
+    return [fr.symmetric_part(A) + 0.0 for A in _ex1_integer_basis()]
 
 
 def ex1_dominant_row_counts():
@@ -420,7 +422,7 @@ def example2_printed_edges(i: int) -> np.ndarray:
             raise ValueError(f"subspace {i + 1}: {len(match)} edges lie on the faces {pair}")
         ordered.append(match[0])
     preferred = [row_index(label, n) for label in data.value(EX2, "printed_scale_rows")]
-    return fr.rescale_edges(L, np.array(ordered), preferred).T
+    return fr.rescale_edges(L, np.array(ordered), preferred).T + 0.0
 
 
 def ex2_Ba1():

@@ -214,8 +214,9 @@ def fig_ii11():
 @figure("II-12", title="Fig. II-12 — time history of the filtered (normalised) log-likelihood",
         caption=("Cumulative mean of the normalised innovation νᵀWν of the recursive estimator (W: the innovation "
                  "covariance inverse with the free pose directions projected out; the thesis' own definition is "
-                 "lost) for the three noise levels, one run each. It converges to the number of constraint "
-                 "dimensions, k_h = 1, as Ch. II §5 requires."),
+                 "lost) for the three noise levels, one run each (the same normal draws, scaled, so the curves "
+                 "nearly coincide: the statistic does not depend on √r). It converges to the number of "
+                 "constraint dimensions, k_h = 1, as Ch. II §5 requires."),
         data=[SIM])
 def fig_ii12():
     fig, ax = plt.subplots(figsize=(6.0, 3.8))
@@ -242,9 +243,11 @@ def fig_ii12():
                  "noise falls and as N grows; re-linearising all past points after each update (light blue, our "
                  "extension, shown at the smallest noise) removes most of it; the smooth cost as coded in the "
                  "thesis (L″ multiplies h² by its variance) is biased. Above √r/R ≈ 0.01 ratios below 1 only mean "
-                 "that the prior (recursive) or the search range (smooth) bounds the error. Grey (a): "
-                 "the App. C bound divided by this bound — App. C also knows the pivot, so its bound is lower "
-                 "and cannot be reached by these estimators (not strict for their model)."),
+                 "that the bound no longer applies: the recursive estimate is held by its prior and the smooth "
+                 "one is biased (the bound is for unbiased estimators). Grey (a): "
+                 "the App. C bound of b1 divided by this bound (≈ 0.17; equal for b2) — App. C also knows the "
+                 "pivot, so its bound is lower and cannot be reached by these estimators (not strict for "
+                 "their model)."),
         data=[SIM])
 def fig_efficiency():
     sweep = _noise_sweep()
@@ -264,8 +267,8 @@ def fig_efficiency():
         for k, ls in zip(range(3), ("-", "--", ":")):
             ax.loglog(part.sqrt_r, part[f"ratio_b{(1, 2, 6)[k]}"], marker=marker, ls=ls, color=color, ms=4,
                       label=label if k == 0 else None)
-    c_ratio = [rc.appendix_c_bound(s)[1] / rc.surface_bound(s)[1] for s in _p("degradation_levels")]
-    ax.loglog(_p("degradation_levels"), c_ratio, color="0.6", lw=2, label="App. C bound / this bound (b2)")
+    c_ratio = [rc.appendix_c_bound(s)[0] / rc.surface_bound(s)[0] for s in _p("degradation_levels")]
+    ax.loglog(_p("degradation_levels"), c_ratio, color="0.6", lw=2, label="App. C bound / this bound (b1)")
     ax.axhline(1.0, color="k", lw=0.8)
     ax.set(xlabel="√r / R", ylabel="RMS error / bound", title="(a) N = 100;  — b1, -- b2, ··· b6")
     ax.legend(loc="upper left")
@@ -284,6 +287,8 @@ def fig_efficiency():
             bx.semilogx(part.N, part[f"ratio_b{k}"], marker=marker, ls=ls, color=color, ms=4,
                         label=label if k == 1 else None)
     bx.axhline(1.0, color="k", lw=0.8)
+    bx.set_xticks([25, 50, 100, 200], labels=["25", "50", "100", "200"])
+    bx.minorticks_off()
     bx.set(xlabel="number of measurements N", ylabel="RMS error / bound", title=f"(b) √r/R = {noise:g}")
     bx.legend()
     return fig, {"by_noise": table, "by_points": by_n}

@@ -26,7 +26,7 @@ def _p(name):
     return data.value(DATA, name)
 
 
-def _sliding_lines(ax, lam, mu, x_lim, *, printed):
+def _sliding_lines(ax, lam, mu, *, printed):
     b = pegs.sliding_boundaries(lam, mu, printed=printed)
     x = np.linspace(-b["one_point"], b["one_point"], 2)
     style = dict(color=PRINTED, ls="--", lw=1.1) if printed else dict(color=CORRECTED, lw=1.4)
@@ -72,8 +72,8 @@ def fig_b7():
                                  "corrected_sliding": bool(pegs.in_sliding_region(x, y, lam, mu)),
                                  "printed_sliding": bool(pegs.in_sliding_region(x, y, lam, mu, printed=True))})
             ax.pcolormesh(xs, ys, verdict, cmap=VERDICT_COLORS, vmin=-0.5, vmax=2.5, shading="nearest")
-            _sliding_lines(ax, lam, mu, x_lim, printed=False)
-            _sliding_lines(ax, lam, mu, x_lim, printed=True)
+            _sliding_lines(ax, lam, mu, printed=False)
+            _sliding_lines(ax, lam, mu, printed=True)
             ax.set_xlim(-x_lim, x_lim)
             ax.set_ylim(-y_lim, y_lim)
             ax.set_title(f"λ = {lam:g}, μ = {mu:g}")
@@ -194,7 +194,9 @@ def fig_b27():
                  "error, against the two-point couple, so f1 falls as 1/l; with the centre behind the tip the "
                  "wall force also turns the peg and two-point contact comes later, but the push then acts off "
                  "the contact line and jams the peg where l² < 4μL(R − r) (the push passes outside point I of "
-                 "B-9), which a centre at the tip rules out."),
+                 "B-9), which a centre at the tip rules out. Here all three enter two-point contact at "
+                 "λ < 1, where B-7 also allows a wedge (InsertionProfile.summary()); the model follows the "
+                 "sliding branch."),
         data=[DATA])
 def fig_insertion():
     params = dict(_p("insertion_example"))
@@ -206,13 +208,12 @@ def fig_insertion():
         prof = pegs.insertion_force_profile(depths, mu=mu, centre_distance=L, **params)
         force = np.where(prof.jammed, np.nan, prof.axial_force)
         ax.plot(prof.depth, force, color=color, label=f"L = {L:g} mm")
-        for i in np.flatnonzero(np.char.count(prof.contact.astype(str), "B") > 0)[::40]:
-            if prof.contact[i] != "A+B-" or prof.depth[i] <= 2 * params["peg_radius"] * mu:
-                continue
-            y, th = prof.lateral[i], prof.tilt[i]
-            fy = -params["lateral_stiffness"] * (y - L * th - params["lateral_error"])
-            m = -params["angular_stiffness"] * (th - params["angular_error"]) - L * fy
-            held = lambda s: pegs.equilibrium_lp(s * force[i], fy, m + L * th * s * force[i],
+        # Two-point depths beyond λ = 1 (below it the LP holds any wedge), every 40th.
+        beyond_wedging = (prof.contact == "A+B-") & (prof.depth > 2 * params["peg_radius"] * mu)
+        for i in np.flatnonzero(beyond_wedging)[::40]:
+            f1, f2, m3 = prof.applied_wrench[i]
+            push_moment = L * prof.tilt[i] * f1  # the part of m3 that scales with the push
+            held = lambda s: pegs.equilibrium_lp(s * f1, f2, m3 + (s - 1) * push_moment,
                                                  params["peg_radius"], prof.depth[i], mu)
             if held(0.999) and not held(1.001):
                 ax.plot(prof.depth[i], force[i], "o", ms=4, color=color, mfc="white")

@@ -112,6 +112,20 @@ def bias_information(model, x_true, b_true, R) -> np.ndarray:
     return np.cumsum(per_point, axis=0)
 
 
+def _significant(frame: pd.DataFrame, digits: int = 7) -> pd.DataFrame:
+    """Round the float columns to ``digits`` significant digits for the CSV.
+
+    The thesis cost L'' is flat near its minimum (values ~1e-14), so the smooth
+    estimate moves in the ninth digit between otherwise identical runs (floating-point
+    summation order). Seven digits are far beyond the µm and µrad that matter.
+    """
+    out = frame.copy()
+    for name in out.columns:
+        if out[name].dtype.kind == "f":
+            out[name] = [float(f"{v:.{digits}g}") for v in out[name]]
+    return out
+
+
 def _component_axes(n_axes, title=None):
     fig, axes = plt.subplots(n_axes, 1, figsize=(7.0, 2.3 * n_axes), sharex=True, constrained_layout=True)
     if title:
@@ -149,7 +163,7 @@ def fig_ii13():
     table = pd.DataFrame({"n": n, "smooth_x2": est[:, 1], "smooth_x3": est[:, 2], "smooth_ml_x2": est_ml[:, 1],
                           "smooth_ml_x3": est_ml[:, 2], "measured_x2": measured[:, 1],
                           "measured_x3": measured[:, 2], "true_x2": truth[:, 1], "true_x3": truth[:, 2]})
-    return fig, {"positions": table}
+    return fig, {"positions": _significant(table)}
 
 
 @figure("II-14", title="Fig. II-14 — position computed by the recursive estimator on (simulated) experimental data",
@@ -173,7 +187,7 @@ def fig_ii14():
     axes[-1].set_xlabel("measurement n")
     table = pd.DataFrame({"n": n, "recursive_x1": est[:, 0], "recursive_x2": est[:, 1], "measured_x1": measured[:, 0],
                           "measured_x2": measured[:, 1], "true_x1": truth[:, 0], "true_x2": truth[:, 1]})
-    return fig, {"positions": table}
+    return fig, {"positions": _significant(table)}
 
 
 def smooth_residuals(e: Processed) -> np.ndarray:
@@ -215,14 +229,15 @@ def fig_ii15():
     lag1 = float(np.corrcoef(rec[1:], rec[:-1])[0, 1])
     table = pd.DataFrame({"n": n, "recursive": rec, "smooth": smo, "sigma": sigma})
     summary = pd.DataFrame({"quantity": ["lag-1 autocorrelation of the recursive residue"], "value": [lag1]})
-    return fig, {"residues": table, "whiteness": summary}
+    return fig, {"residues": _significant(table), "whiteness": _significant(summary)}
 
 
 @figure("II-16", title="Fig. II-16 — normalised log-likelihood from (simulated) experimental data",
         caption="Cumulative mean of the normalised innovation of the recursive estimator against n; for a "
                 "correct model it tends to the number of constraint equations k_h = 2 (the thesis' 'degrees of "
                 "freedom'). With LISTING's 1 count^2 per encoder the covariance is 12 times the variance of a "
-                "rounding error and the statistic settles near 2/12; with 1/12 count^2 it settles near 2.",
+                "rounding error and the statistic settles near 2/12; with 1/12 count^2 it settles near 2 (about "
+                "2.4: the 256-gon mouth and the sensor's deflection are not in the model).",
         data=DATA)
 def fig_ii16():
     e = experiment()
@@ -241,7 +256,7 @@ def fig_ii16():
     ax.set_ylabel("filtered normalised log-likelihood")
     ax.legend(fontsize=8)
     table = pd.DataFrame({"n": n, "listing_1count2": thesis, "uniform_1_12count2": uniform})
-    return fig, {"nis": table}
+    return fig, {"nis": _significant(table)}
 
 
 @figure("unimate-bias", title="Estimated hole pose against the true one, with the Cramér–Rao band (new)",
@@ -288,9 +303,10 @@ def fig_unimate_bias():
     fig.legend(handles, names_, loc="outside upper center", ncol=3, fontsize=7)
     axes[-1].set_xlabel("measurement n")
     labels = ["centre_1_mm", "centre_2_mm", "centre_3_mm", "axis_2_rad", "axis_3_rad"]
-    final = pd.DataFrame({"component": labels, "true": truth, "nominal_error": nominal, "smooth_error": smooth, "smooth_ml_error": smooth_ml,
+    final = pd.DataFrame({"component": labels, "true": truth, "nominal_error": nominal, "smooth_error": smooth,
+                          "smooth_ml_error": smooth_ml,
                           "recursive_error": rec[-1], "recursive_1_12_error": rec12[-1], "crb_sigma": sigma[-1]})
-    return fig, {"final_errors": final}
+    return fig, {"final_errors": _significant(final)}
 
 
 @figure("unimate-contact", title="Contact maintained: sensed force, contact points and penetration (new)",
@@ -332,4 +348,4 @@ def fig_unimate_contact():
         "value": [run.simulated_seconds, red.z.shape[0],
                   run.max_depth[red.sample].max() * 1e3, run.contact_points[red.sample].min(),
                   red.force.min(), red.force.max()]})
-    return fig, {"run": summary}
+    return fig, {"run": _significant(summary)}
