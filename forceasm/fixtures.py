@@ -138,8 +138,9 @@ def _unit(v: np.ndarray, name: str) -> np.ndarray:
 
 def _wrench_matrix(W, name: str = "W") -> np.ndarray:
     W = as_array(W, name)
-    if W.ndim != 2 or W.shape[0] not in (3, 6):
-        raise ValueError(f"{name} must have shape (3, m) (planar) or (6, m) (spatial), got {W.shape}")
+    if W.ndim != 2 or W.shape[0] not in (2, 3, 6):
+        raise ValueError(f"{name} must have shape (3, m) (planar), (6, m) (spatial) or (2, m) "
+                         f"(a translating body, as Schimmels & Peshkin 1994 Example 1), got {W.shape}")
     if W.shape[1] == 0:
         raise ValueError(f"{name} must have at least one fixel (column), got shape {W.shape}")
     return W

@@ -106,17 +106,8 @@ _FORCE_COMPONENTS = {2: 2, 3: 2, 6: 3}
 def _require_fixture(W) -> np.ndarray:
     """A square, deterministic ``W`` with N ∈ {2, 3, 6}, else ``ValueError``/``NotDeterministicError``."""
     W = as_array(W, "W", (None, None))
-    n, m = W.shape
-    if n not in _FORCE_COMPONENTS:
-        raise ValueError(f"W must have N = 2 (translating corner), 3 (planar) or 6 (spatial) rows, got {n}")
-    if n != m:
-        raise fixtures.NotDeterministicError(
-            f"friction design needs a minimum deterministic fixture with m = N = {n} fixels; W has shape {W.shape}")
-    if n == 2:  # fixtures handles only N = 3 and 6; same rank test
-        s = np.linalg.svd(W, compute_uv=False)
-        if s[-1] <= fixtures.RANK_RTOL * max(s[0], 1.0):
-            raise fixtures.NotDeterministicError("W has rank 1 < N = 2: the fixture is not deterministic", rank=1)
-        return W
+    if W.shape[0] not in _FORCE_COMPONENTS:
+        raise ValueError(f"W must have N = 2 (translating corner), 3 (planar) or 6 (spatial) rows, got {W.shape[0]}")
     return fixtures.require_deterministic(W)
 
 
@@ -602,7 +593,7 @@ def accommodation_basis_friction(W, W_tangent, mu) -> list[np.ndarray]:
     mu_star = _mu_star(W, T)
     if mu >= mu_star:
         raise FrictionTooHighError(mu, mu_star)
-    Bv = _nominal_velocity_basis(W)
+    Bv = fixtures.nominal_velocity_basis(W)
     edges = _subspace_edge_lists(W, T, mu)
     return [lift_edge(Bv[:, i], b) for i, rays in enumerate(edges) for b in rays]
 
@@ -610,13 +601,6 @@ def accommodation_basis_friction(W, W_tangent, mu) -> list[np.ndarray]:
 def basis_labels(W, W_tangent, mu) -> list[tuple[int, int]]:
     """``(subspace i, edge j)`` (0-based) of each matrix of :func:`accommodation_basis_friction`, same order."""
     return [(i, j) for i, rays in enumerate(subspace_edges(W, W_tangent, mu)) for j in range(len(rays))]
-
-
-def _nominal_velocity_basis(W: np.ndarray) -> np.ndarray:
-    """Eq. (5), ``B_v = −(Wᵀ)⁻¹``: :func:`forceasm.fixtures.nominal_velocity_basis`, which handles N = 3, 6 only."""
-    if W.shape[0] == 2:
-        return -np.linalg.inv(W.T)
-    return fixtures.nominal_velocity_basis(W)
 
 
 # --------------------------------------------------------------------------- #

@@ -40,6 +40,7 @@ At a glance
   :func:`two_point_contacts`;
 * the statics LP: :func:`contact_forces_lp` (any planar contact set),
   :func:`equilibrium_lp` (two-point, B-10), :func:`one_point_equilibrium_lp` (B-8),
+  :func:`one_point_bound` (B-8 at a finite tilt),
   :func:`wedging_lp` (Fig. B-4);
 * wedging: :func:`wedging_ratio`, :func:`wedging_possible` (B-7),
   :func:`wedging_friction_threshold`, :func:`wedging_possible_exact` (B-5);
@@ -78,7 +79,7 @@ from forceasm.validation import as_array
 __all__ = [
     "clearance_ratio", "two_point_depth", "two_point_tilt", "ContactSet",
     "small_angle_contacts", "two_point_contacts", "contact_forces_lp",
-    "equilibrium_lp", "one_point_equilibrium_lp", "wedging_lp",
+    "equilibrium_lp", "one_point_equilibrium_lp", "one_point_bound", "wedging_lp",
     "wedging_ratio", "wedging_possible", "wedging_friction_threshold",
     "wedging_possible_exact", "cone_intersection_point", "in_sliding_region",
     "sliding_boundaries", "axial_force_required", "jam_distance",
@@ -330,6 +331,28 @@ def one_point_equilibrium_lp(f1, f2, mu) -> bool:
         if contact_forces_lp([f1, f2, 0.0], contact, balance_moment=False) is not None:
             return True
     return False
+
+
+def one_point_bound(tilt, mu, *, contact: str = "A") -> float:
+    """Exact |f2/f1| beyond which a single contact holds the applied force (B-8 at a
+    finite tilt θ): at the tip corner A the cone opens about the *wall* normal, tilted
+    by θ from the tip frame's lateral axis, so the bound is ``cot(atan μ + |θ|)``; at
+    the mouth edge B it opens about the peg side's normal, and the bound stays ``1/μ``.
+    Both tend to ``1/μ`` (corrected B-8) as θ → 0.
+
+    >>> round(one_point_bound(0.0, 0.2), 12), round(one_point_bound(0.05, 0.2), 6)
+    (5.0, 3.959306)
+    """
+    if contact not in ("A", "B"):
+        raise ValueError(f"contact must be 'A' or 'B', got {contact!r}")
+    theta = abs(float(as_array(tilt, "tilt")))
+    mu = float(_positive(mu, "mu"))
+    if contact == "B":
+        return 1 / mu
+    angle = np.arctan(mu) + theta
+    if angle >= np.pi / 2:
+        raise ValueError(f"atan(mu) + |tilt| must be below π/2, got {angle!r} rad")
+    return float(1 / np.tan(angle))
 
 
 def wedging_lp(contacts: ContactSet) -> bool:

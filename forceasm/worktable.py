@@ -593,25 +593,30 @@ class RootCensus:
         return int(np.count_nonzero(self.feasible))
 
 
-def is_feasible(angles, legs, *, geometry: TableGeometry | None = None) -> np.ndarray:
+def is_feasible(angles, legs, *, max_rotation_deg: float = 90.0, geometry: TableGeometry | None = None) -> np.ndarray:
     """Physical feasibility of FK roots ``(..., 6)``: the assembled table, not a mirror image.
 
     All of: jacks above the base (``sin Φ_k > 0``); link CD pointing up (``sin Φ_k
     sin Ψ_k > 0``, the α > 0 of step d); platform normal up (``n̂_z > 0``); platform
-    rotation δ < 90° (CORD4's assumption; without it the symmetric 350×6 leg set has
-    half-turned roots at z ≈ 100–143 mm).
+    rotation δ below ``max_rotation_deg`` — by default CORD4's assumption δ < 90°
+    (without it the symmetric 350×6 leg set has half-turned roots at z ≈ 100–143 mm).
+    Some extreme leg sets also have a root standing on edge (δ ≈ 83–90°, one jack pair
+    within 12° of the base): a bound below 80° removes it (see the paper README).
     """
     g = geometry or dtabl()
     x = as_array(angles, "angles", (..., 6))
     R, _ = platform_pose(x, legs, geometry=g)
-    return _feasible(x, R)
+    return _feasible(x, R, max_rotation_deg)
 
 
-def _feasible(x: np.ndarray, R: np.ndarray) -> np.ndarray:
+def _feasible(x: np.ndarray, R: np.ndarray, max_rotation_deg: float = 90.0) -> np.ndarray:
     """:func:`is_feasible` from the angles and CORD4's platform frame."""
+    if not 0.0 < max_rotation_deg <= 90.0:
+        raise ValueError(f"max_rotation_deg must be in (0, 90], got {max_rotation_deg!r}")
     sin_phi, sin_psi = np.sin(x[..., :3]), np.sin(x[..., 3:])
     cos_delta = (np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0
-    return (np.all(sin_phi > 0, -1) & np.all(sin_phi * sin_psi > 0, -1) & (R[..., 2, 2] > 0) & (cos_delta > 0))
+    return (np.all(sin_phi > 0, -1) & np.all(sin_phi * sin_psi > 0, -1) & (R[..., 2, 2] > 0)
+            & (cos_delta > math.cos(math.radians(max_rotation_deg))))
 
 
 #: Scales that put the mm² closure residuals and the unit dot products on a par in the census.
@@ -645,27 +650,31 @@ def _newton_batch(legs, starts: np.ndarray, g: TableGeometry, iterations: int = 
     return x
 
 
-def root_census(legs, *, starts: int | None = None, seed: int | None = None,
+def root_census(legs, *, starts: int | None = None, seed: int | None = None, max_rotation_deg: float | None = None,
                 geometry: TableGeometry | None = None) -> RootCensus:
     """Every real root of Eqs. 5.13–5.14 reached by multistart Newton, with the feasibility filter.
 
-    Starts are uniform on ``[0, 2π)^6`` (count and seed from the data file unless
-    given); converged iterates (max |f| < 1e-8 in scaled units) are reduced mod 2π and
-    merged within 1e-6 rad. The thesis says "up to nine roots … only one of these is
-    feasible" (§5.2.3); the count found depends on the search, the feasible count
-    should not.
+    Starts are uniform on ``[0, 2π)^6``; converged iterates (max |f| < 1e-10 in scaled
+    units) are reduced mod 2π and merged within 1e-6 rad. ``feasible`` is
+    :func:`is_feasible` with the rotation bound ``max_rotation_deg``. The start count,
+    seed and bound default to the choices in the data file (3000, 19790, 45°: any
+    bound between the 20.2° of the most tilted assembled pose of the extreme leg sets
+    and the 82.5° of the on-edge roots gives the same census). The thesis says "up to
+    nine roots … only one of these is feasible" (§5.2.3); the count found depends on
+    the search, the feasible count should not.
     """
     g = geometry or dtabl()
     legs = check_legs(as_array(legs, "legs", (6,)), geometry=g)
     n = int(data.value(DATA_FILE, "census_starts") if starts is None else starts)
     rng = np.random.default_rng(data.value(DATA_FILE, "census_seed") if seed is None else seed)
+    bound = float(data.value(DATA_FILE, "census_max_rotation") if max_rotation_deg is None else max_rotation_deg)
     x = _newton_batch(legs, rng.uniform(0.0, 2 * np.pi, size=(n, 6)), g)
     f = fk_residuals(x, legs, normal="exact", geometry=g)
     good = np.all(np.isfinite(f), -1) & (np.max(np.abs(f) * _CENSUS_SCALE, -1) < _CENSUS_TOL)
     roots = _distinct_mod_2pi(x[good])
     R, T = platform_pose(roots, legs, geometry=g)
     cos_delta = np.clip((np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
-    return RootCensus(legs=legs, roots=roots, feasible=is_feasible(roots, legs, geometry=g), platform_z=T[:, 2],
+    return RootCensus(legs=legs, roots=roots, feasible=_feasible(roots, R, bound), platform_z=T[:, 2],
                       normal_z=R[:, 2, 2], rotation_deg=np.degrees(np.arccos(cos_delta)), starts=n)
 
 

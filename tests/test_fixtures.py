@@ -371,7 +371,7 @@ def test_non_square_W_raises_not_deterministic():
 
 
 @pytest.mark.parametrize("bad, message", [
-    (np.ones((2, 3)), r"shape \(3, m\)"),
+    (np.ones((4, 3)), r"shape \(3, m\)"),
     (np.ones(3), r"shape \(3, m\)"),
     (np.full((3, 3), np.nan), "finite"),
     (np.array([[np.inf, 0, 0], [0, 1, 0], [0, 0, 1]]), "finite"),

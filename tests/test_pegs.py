@@ -13,7 +13,7 @@ from forceasm import pegs
 from forceasm.conventions import twist_adjoint, wrench_adjoint
 from forceasm.kinematics import compliance_center
 from papers.pham1979.recipes_pegs import reaction_axis_crossing
-from papers.simunovic1979.recipes_pegs import frame_change_rate
+from papers.simunovic1979.recipes_pegs import frame_change_rate, wedging_threshold_lp
 
 #: Relative distance from a boundary inside which the LP (tolerance 1e-7) may go either way.
 MARGIN = 1e-4
@@ -127,20 +127,11 @@ def test_exact_wedging_reduces_to_b7_for_small_angle_and_clearance():
             depth / (2 * R), rel=1e-3)
 
 
-def _lp_threshold(theta, R, r, contact):
-    lo, hi = 0.0, 20.0
-    for _ in range(40):
-        mid = (lo + hi) / 2
-        mus = (mid, 50.0) if contact == "A" else (50.0, mid)
-        lo, hi = (lo, mid) if pegs.wedging_lp(pegs.two_point_contacts(theta, R, r, *mus)) else (mid, hi)
-    return (lo + hi) / 2
-
-
 @pytest.mark.parametrize("theta, c", [(0.05, 0.02), (0.1, 0.05), (0.2, 0.1)])
 def test_erratum_b5_second_line(theta, c):
     """B-5 line 2 (cone at A): the LP threshold is the restored form, not the printed one."""
     R, r = 1.0, 1.0 - c
-    lp = _lp_threshold(theta, R, r, "A")
+    lp = wedging_threshold_lp(theta, R, r, "A")
     assert lp == pytest.approx(pegs.wedging_friction_threshold(theta, R, r, contact="A"), abs=1e-6)
     printed = pegs.wedging_friction_threshold(theta, R, r, contact="A", printed=True)
     assert abs(lp - printed) > 100 * 1e-6
@@ -150,7 +141,7 @@ def test_erratum_b5_second_line(theta, c):
 def test_erratum_b5_first_line(theta, c):
     """B-5 line 1 (cone at B): the LP threshold is tan(θ + atan(d/2R)), not the printed one."""
     R, r = 1.0, 1.0 - c
-    lp = _lp_threshold(theta, R, r, "B")
+    lp = wedging_threshold_lp(theta, R, r, "B")
     assert lp == pytest.approx(pegs.wedging_friction_threshold(theta, R, r, contact="B"), abs=1e-6)
     printed = pegs.wedging_friction_threshold(theta, R, r, contact="B", printed=True)
     assert abs(lp - printed) > 100 * 1e-6
@@ -191,6 +182,20 @@ def test_one_point_lp_matches_corrected_b8(mu, u, f1, sign):
     assume(abs(u - 1) > MARGIN)
     f2 = sign * u * f1 / mu  # |f2/f1| = u/μ
     assert pegs.one_point_equilibrium_lp(f1, f2, mu) == (u > 1)
+
+
+@pytest.mark.parametrize("theta", [0.01, 0.05, 0.2])
+def test_one_point_bound_at_finite_tilt_matches_lp(theta):
+    """A single exact contact (the A or B row of the tilted two-point geometry), force
+    balance only: the LP boundary is cot(atan μ + θ) at A and 1/μ at B."""
+    mu = 0.2
+    full = pegs.two_point_contacts(theta, 1.0, 0.97, mu)
+    for row, contact in ((0, "A"), (1, "B")):
+        single = pegs.ContactSet(full.points[row:row + 1], full.normals[row:row + 1], full.mu[row:row + 1])
+        sign = 1 if contact == "A" else -1  # A pushes the peg towards −2, so it resists f2 > 0
+        held = lambda x: pegs.contact_forces_lp([1.0, sign * x, 0.0], single, balance_moment=False) is not None
+        assert bracket(held, pegs.one_point_bound(theta, mu, contact=contact)) == (False, True)
+    assert pegs.one_point_bound(theta, mu) < 1 / mu
 
 
 def test_erratum_b8_one_point_bound():
@@ -454,3 +459,18 @@ def test_docstring_examples():
 
     failures, tried = doctest.testmod(pegs, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert tried > 15 and failures == 0
+
+
+def test_insertion_profile_is_mirror_symmetric():
+    """Errors of the opposite signs give the mirror-image insertion: same forces, contacts
+    on the other walls."""
+    depths = np.linspace(0.2, 60.0, 60)
+    for L, kt in ((0.0, 5e4), (100.0, 5e3)):
+        params = dict(PROFILE, centre_distance=L, angular_stiffness=kt)
+        prof = pegs.insertion_force_profile(depths, **params)
+        mirror = pegs.insertion_force_profile(depths, **dict(params, lateral_error=-params["lateral_error"],
+                                                             angular_error=-params["angular_error"]))
+        np.testing.assert_allclose(mirror.axial_force, prof.axial_force, rtol=1e-9)
+        np.testing.assert_allclose(mirror.tilt, -prof.tilt, atol=1e-12)
+        flip = str.maketrans("+-", "-+")
+        assert [str(c).translate(flip) for c in prof.contact] == [str(c) for c in mirror.contact]

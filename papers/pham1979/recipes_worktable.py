@@ -265,6 +265,12 @@ def real_root_counts() -> list[int]:
     return [len(c.roots) for c in censuses()]
 
 
+def on_edge_root_counts() -> list[int]:
+    """For legs (300, 300, 300, 300, 300, 350): roots passing the filter with δ < 90° and with δ < 45°."""
+    census = next(c for c in censuses() if np.array_equal(c.legs, [300.0] * 5 + [350.0]))
+    return [int(worktable.is_feasible(census.roots, census.legs, max_rotation_deg=bound).sum()) for bound in (90.0, 45.0)]
+
+
 def half_turn_roots_350() -> list[float]:
     """Platform z (mm, sorted) of the roots of the 350×6 set that pass every filter but δ < 90°."""
     census = next(c for c in censuses() if np.all(c.legs == 350.0))

@@ -15,7 +15,7 @@ from matplotlib.colors import ListedColormap
 
 from forceasm import data, pegs
 from forceasm.registry import figure
-from papers.simunovic1979.recipes_pegs import DATA, bisect
+from papers.simunovic1979.recipes_pegs import DATA, wedging_threshold_lp
 
 #: LP verdicts drawn in Fig. B-7: slides, held by one contact only, held in two-point contact.
 VERDICT_COLORS = ListedColormap(["#FFFFFF", "#F3D9A4", "#A9C8E8"])
@@ -127,9 +127,7 @@ def fig_b5():
         right.plot(thetas, exact, color=color, label=f"{contact}: exact")
         right.plot(thetas, printed, color=color, ls="--", label=f"{contact}: printed B-5")
         for t in np.linspace(0.03, 0.29, 7):
-            mus_ab = (lambda m: (m, 50.0)) if contact == "A" else (lambda m: (50.0, m))
-            lp = bisect(lambda m: pegs.wedging_lp(pegs.two_point_contacts(t, R, rp, *mus_ab(m))), 0.0, 20.0,
-                        steps=30)
+            lp = wedging_threshold_lp(t, R, rp, contact, steps=30)
             right.plot(t, lp, "o", ms=4, color=color, mfc="white")
             rows.append({"panel": "finite-angle", "contact": contact, "tilt": t, "lp_threshold": lp,
                          "exact_threshold": pegs.wedging_friction_threshold(t, R, rp, contact=contact),

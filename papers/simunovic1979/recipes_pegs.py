@@ -69,16 +69,22 @@ def _wedge_geometry():
     return _p("wedge_tilt"), 1.0, 1.0 - c
 
 
+def wedging_threshold_lp(tilt, hole_radius, peg_radius, contact: str, steps: int = BISECTION_STEPS) -> float:
+    """Least μ at ``contact`` ("A" or "B") for which the LP finds a wedge of the peg in
+    exact two-point contact at ``tilt``, the other contact given unlimited friction."""
+    mus = (lambda m: (m, 50.0)) if contact == "A" else (lambda m: (50.0, m))
+    return bisect(lambda m: pegs.wedging_lp(pegs.two_point_contacts(tilt, hole_radius, peg_radius, *mus(m))),
+                  0.0, 20.0, steps)
+
+
 def wedging_threshold_a_lp():
-    """Least μ at A for wedging at the chosen tilt, with B never limiting (B-5, line 2)."""
-    tilt, R, r = _wedge_geometry()
-    return bisect(lambda m: pegs.wedging_lp(pegs.two_point_contacts(tilt, R, r, m, 50.0)), 0.0, 20.0)
+    """Least μ at A for wedging at the chosen tilt (B-5, line 2)."""
+    return wedging_threshold_lp(*_wedge_geometry(), "A")
 
 
 def wedging_threshold_b_lp():
-    """Least μ at B for wedging at the chosen tilt, with A never limiting (B-5, line 1)."""
-    tilt, R, r = _wedge_geometry()
-    return bisect(lambda m: pegs.wedging_lp(pegs.two_point_contacts(tilt, R, r, 50.0, m)), 0.0, 20.0)
+    """Least μ at B for wedging at the chosen tilt (B-5, line 1)."""
+    return wedging_threshold_lp(*_wedge_geometry(), "B")
 
 
 # ----------------------------------------------------------------------------- sliding diagram
@@ -244,8 +250,8 @@ def compliance_b24_residual():
 def _symmetric_case():
     c = np.array(_p("second_order_principal"), float)
     h1, r = _p("symmetric_centre_h1"), _p("b11_radius")
-    f1, f2, m3 = 1.0, *_p("second_order_force")[1:2], _p("second_order_moment")[2]
-    return c, h1, r, f1, f2, m3
+    f2, m3 = _p("second_order_force")[1], _p("second_order_moment")[2]
+    return c, h1, r, 1.0, f2, m3
 
 
 def second_order_ratios_exact():
