@@ -36,6 +36,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from forceasm import kinematics as kin
+from forceasm.conventions import skew
 from forceasm.validation import as_array, positive
 
 
@@ -178,8 +179,8 @@ def _dB_dx(x) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     p = -np.einsum("...ij,...j->...i", A, x[..., :3])
     a1 = A[..., :, 0]
     Jr = kin.right_jacobian(x[..., 3:])
-    dp = np.concatenate([-A, kin.skew(p) @ Jr], axis=-1)
-    da1 = np.concatenate([np.zeros(A.shape), kin.skew(a1) @ Jr], axis=-1)
+    dp = np.concatenate([-A, skew(p) @ Jr], axis=-1)
+    da1 = np.concatenate([np.zeros(A.shape), skew(a1) @ Jr], axis=-1)
     return p, a1, dp, da1
 
 

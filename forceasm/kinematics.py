@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from forceasm.conventions import matrix_to_rotvec, rotvec_to_matrix, skew, unskew
+from forceasm.conventions import matrix_to_rotvec, rotvec_to_matrix, skew, unskew, wrench_adjoint
 from forceasm.validation import as_array
 
 #: below this angle (rad) the trigonometric coefficients use their Taylor series
@@ -313,11 +313,8 @@ def wrench_transform(x_ba) -> np.ndarray:
     """
     x_ba = as_array(x_ba, "x_ba", (6,))
     A = rotvec_to_dcm(x_ba[3:])
-    P = np.zeros((6, 6))
-    P[:3, :3] = A
-    P[3:, :3] = A @ eps_matrix(x_ba[:3])
-    P[3:, 3:] = A
-    return P
+    # the same map as forceasm's wrench adjoint, with α's origin at −A r in β coordinates
+    return wrench_adjoint(A, -A @ x_ba[:3])
 
 
 def transform_compliance(C_alpha, x_ba) -> np.ndarray:

@@ -6,7 +6,7 @@ welded to the platform with its tip a distance ``compliance_offset_m`` below the
 platform centroid O (the compliance centre, §6.3); the flange moves down the nominal
 hole axis at a constant speed with a pose error drawn per trial; the hole is a rigid
 bore with a 45° chamfer. The thesis prints no success rates, forces or times — every
-outcome here is a new, simulated result (extension E12 of the inventory).
+outcome here is a new, simulated result, an extension beyond the thesis.
 
 Model (world frame: z up, hole axis = z axis, bore top edge at z = 0):
 
@@ -29,7 +29,8 @@ maximum penetration; a run whose penetration exceeds ``penetration_fraction`` of
 the radial clearance is flagged ``valid = False`` and is not counted.
 
 Run the reduced sweep with ``python -m sims.insertion`` and the full one with
-``python -m sims.insertion --sweep`` (writes ``data/pham1979/insertion_sweep.csv``).
+``python -m sims.insertion --sweep`` (writes ``data/pham1979/insertion_sweep_trials.csv``
+and ``insertion_sweep_cells.csv``).
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ import os
 import sys
 import time
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from typing import Callable
 

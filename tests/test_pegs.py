@@ -474,3 +474,21 @@ def test_insertion_profile_is_mirror_symmetric():
         np.testing.assert_allclose(mirror.tilt, -prof.tilt, atol=1e-12)
         flip = str.maketrans("+-", "-+")
         assert [str(c).translate(flip) for c in prof.contact] == [str(c) for c in mirror.contact]
+
+
+def test_exact_two_point_lp_tends_to_b10_at_small_tilt():
+    """The LP on the exact tilted contacts agrees with the small-angle B-10 as θ → 0."""
+    rng = np.random.default_rng(15)
+    R, r, mu, theta = 1.0, 0.9999, 0.2, 2e-4
+    contacts = pegs.two_point_contacts(theta, R, r, mu)
+    lam = contacts.depth / (2 * r * mu)
+    checked = 0
+    for x, w in rng.uniform([-0.95 / mu, -3.0], [0.95 / mu, 3.0], size=(200, 2)):
+        y = w * lam
+        if abs(pegs.jam_distance(x, y, lam, mu, tilt_sign=1)) < 1e-2:
+            continue
+        held = pegs.contact_forces_lp([1.0, x, y * r], contacts) is not None
+        # Tilt +1 alone: held exactly beyond line 1 (p > 0).
+        assert held == (pegs.jam_distance(x, y, lam, mu, tilt_sign=1) > 0), (x, y)
+        checked += 1
+    assert checked > 150

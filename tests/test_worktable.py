@@ -382,6 +382,27 @@ def test_connectivity():
 # --------------------------------------------------------------------------- errata
 
 
+def test_erratum_second_feasible_root():
+    """'Only one feasible root for any ℓ_i' (§5.2.3) fails: a second, on-edge configuration passes every condition."""
+    legs = np.array([300.0] * 5 + [350.0])
+    census = wt.root_census(legs, max_rotation_deg=90.0)
+    roots = census.roots[census.feasible]
+    assert len(roots) == 2
+    R_all, T_all = wt.platform_pose(roots, legs)
+    heights = []
+    for x, R, T in zip(roots, R_all, T_all):
+        assert np.abs(wt.fk_residuals(x, legs)).max() < 1e-7
+        assert np.all(np.sin(x[:3]) > 0) and np.all(np.sin(x[:3]) * np.sin(x[3:]) > 0) and R[2, 2] > 0
+        assert np.allclose(wt.inverse_kinematics(wt._orthonormal_frame(R), T), legs, atol=1e-7)  # a real configuration
+        heights.append(T[2])
+    assert sorted(np.round(heights, 1)) == [193.3, 283.9]
+    assert wt.is_feasible(roots, legs, max_rotation_deg=45.0).tolist().count(True) == 1
+    _, T_fk, _ = wt.forward_kinematics(legs)  # Brown from π/2 finds the assembled one
+    assert T_fk[2] == pytest.approx(283.883146, abs=1e-5)
+    with pytest.raises(ValueError, match="max_rotation_deg"):
+        wt.is_feasible(roots, legs, max_rotation_deg=120.0)
+
+
 def test_erratum_tr_coefficient():
     """TR as printed ('1.+25*') is not a rotation; with .25 it is, and it equals the Ch. 3 / axis–angle form."""
     rng = np.random.default_rng(11)

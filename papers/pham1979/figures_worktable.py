@@ -21,11 +21,6 @@ DATA = [worktable.DATA_FILE]
 JACK, LINK, PLATFORM, BASE = "#0072B2", "#D55E00", "#009E73", "#555555"
 
 
-def _pose_of(name: str):
-    coords = np.array(data.value(worktable.DATA_FILE, name), dtype=float) * [1, 1, 1, 1e-3, 1e-3, 1e-3]
-    return worktable.pose_from_generalised(coords)
-
-
 def _draw_table(ax, R, T, *, labels: bool = False, alpha: float = 1.0):
     """The mechanism at pose (R, T): base triangle, jacks A–C and B–C, links C–D–E, platform."""
     g = worktable.dtabl()
@@ -66,7 +61,7 @@ def _frame(build, R, T, pose: str) -> pd.DataFrame:
         data=DATA)
 def table_poses():
     R0, T0, _ = worktable.forward_kinematics([300.0] * 6)
-    R1, T1 = _pose_of("tilted_pose")
+    R1, T1 = rw.chosen_pose("tilted_pose")
     fig = plt.figure(figsize=(9.0, 4.4))
     frames = []
     for i, (R, T, name) in enumerate(((R0, T0, "home"), (R1, T1, "tilted"))):
@@ -88,19 +83,20 @@ def table_poses():
 
 @figure("fk-roots", title="Every real root of the forward-kinematics equations 5.13–5.14, feasible and not (§5.2.3)",
         caption="Multistart census (3000 random starts per leg set, Newton on the exact-normal equations) for the "
-                "eight chosen leg sets: each dot is one distinct real root (Φ, Ψ mod 2π), placed by the height of "
+                "nine chosen leg sets: each dot is one distinct real root (Φ, Ψ mod 2π), placed by the height of "
                 "the platform centroid it gives and by its normal's z component. Filled circles: the one feasible "
-                "root per set (jacks above the base, link CD up, normal up, rotation below 90°); crosses: the "
-                "roots found from CORD4's guess π/2 by Brown's method with Brown–Gearhart deflation (all legs "
-                "300 mm). The thesis says 'up to nine roots … only one feasible'; we find 64 real roots (128 for "
-                "350×6) and exactly one feasible for every set.",
+                "root per set (jacks above the base, link CD up, normal up, rotation below 45°); the open square "
+                "is the on-edge root of (300, 300, 300, 300, 300, 350), which passes the same tests with CORD4's "
+                "90° bound (erratum T-E-one-feasible); crosses: the roots found from CORD4's guess π/2 by Brown's "
+                "method with Brown–Gearhart deflation (all legs 300 mm). The thesis says 'up to nine roots … only "
+                "one feasible'; we find 64 real roots (128 for 350×6) and exactly one feasible for every set.",
         data=DATA)
 def fk_roots():
     fig, ax = plt.subplots(figsize=(9.0, 4.4))
     rows = []
     for i, census in enumerate(rw.censuses()):
         label = "(" + ", ".join(f"{v:.5g}" for v in census.legs) + ")"
-        colour = f"C{i}"
+        colour = plt.cm.tab10(i)
         ax.scatter(census.platform_z[~census.feasible], census.normal_z[~census.feasible], s=8, color=colour,
                    alpha=0.45, linewidths=0)
         ax.scatter(census.platform_z[census.feasible], census.normal_z[census.feasible], s=60, color=colour,
@@ -109,6 +105,10 @@ def fk_roots():
                                           census.rotation_deg):
             rows.append({"legs": label, "feasible": bool(ok), "platform_z_mm": z, "normal_z": nz,
                          "rotation_deg": delta, **{f"x{j + 1}": v for j, v in enumerate(root)}})
+    edge = next(c for c in rw.censuses() if np.array_equal(c.legs, [300.0] * 5 + [350.0]))
+    on_edge = worktable.is_feasible(edge.roots, edge.legs, max_rotation_deg=90.0) & ~edge.feasible
+    ax.scatter(edge.platform_z[on_edge], edge.normal_z[on_edge], marker="s", s=70, facecolors="none",
+               edgecolors="black", label="on-edge root of (300, …, 300, 350), δ = 89.5°")
     deflated = worktable.deflation_census([300.0] * 6)
     angles = np.mod(np.array([r.x for r in deflated]), 2 * np.pi)
     R, T = worktable.platform_pose(angles, [300.0] * 6)
@@ -133,7 +133,7 @@ def path_synthesis():
     fig = plt.figure(figsize=(12.0, 3.9))
     rows = []
     for i, n in enumerate((2, 10)):
-        (R_i, T_i, R_j, T_j), (r, t, poses_R, poses_T) = rw._path(n)
+        (R_i, T_i, R_j, T_j), (r, t, poses_R, poses_T) = rw.path_example(n)
         ax = fig.add_subplot(1, 3, i + 1, projection="3d", proj_type="ortho")
         ax.plot(*np.array([T_i, T_j]).T, color="black", lw=0.8, ls=":")
         for k, (R, T) in enumerate(zip(poses_R, poses_T)):

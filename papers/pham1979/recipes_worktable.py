@@ -265,10 +265,10 @@ def real_root_counts() -> list[int]:
     return [len(c.roots) for c in censuses()]
 
 
-def on_edge_root_counts() -> list[int]:
-    """For legs (300, 300, 300, 300, 300, 350): roots passing the filter with δ < 90° and with δ < 45°."""
+def second_feasible_root_count() -> int:
+    """Roots of the legs (300, 300, 300, 300, 300, 350) passing the four conditions with CORD4's δ < 90°."""
     census = next(c for c in censuses() if np.array_equal(c.legs, [300.0] * 5 + [350.0]))
-    return [int(worktable.is_feasible(census.roots, census.legs, max_rotation_deg=bound).sum()) for bound in (90.0, 45.0)]
+    return int(worktable.is_feasible(census.roots, census.legs, max_rotation_deg=90.0).sum())
 
 
 def half_turn_roots_350() -> list[float]:
@@ -419,9 +419,15 @@ def oper1_accepts() -> list[bool]:
 # --------------------------------------------------------------------------- #
 
 
-def _path(n: int):
-    R_i, T_i = worktable.pose_from_generalised(np.array(data.value(TABLE, "path_start_pose")) * [1, 1, 1, 1e-3, 1e-3, 1e-3])
-    R_j, T_j = worktable.pose_from_generalised(np.array(data.value(TABLE, "path_end_pose")) * [1, 1, 1, 1e-3, 1e-3, 1e-3])
+def chosen_pose(name: str):
+    """``(R, T)`` of a pose of the data file, given as the operator types it: ``(x, y, z [mm], 1000λ, 1000μ, 1000ν)``."""
+    coordinates = np.array(data.value(TABLE, name), dtype=float) * [1, 1, 1, 1e-3, 1e-3, 1e-3]
+    return worktable.pose_from_generalised(coordinates)
+
+
+def path_example(n: int):
+    """The chosen macro-move of Fig. 5.8 and its ``n`` micro-movements: ``((R_i, T_i, R_j, T_j), micro_movements)``."""
+    (R_i, T_i), (R_j, T_j) = chosen_pose("path_start_pose"), chosen_pose("path_end_pose")
     return (R_i, T_i, R_j, T_j), worktable.micro_movements(R_i, T_i, R_j, T_j, n)
 
 
@@ -429,7 +435,7 @@ def path_synthesis_errors() -> list[float]:
     """For N = 2, 10: max error of ∏[r t] against the macro move, and max distance of the origin from the segment (mm)."""
     out = []
     for n in (2, 10):
-        (R_i, T_i, R_j, T_j), (r, t, _, a) = _path(n)
+        (R_i, T_i, R_j, T_j), (r, t, _, a) = path_example(n)
         product = np.eye(4)
         for tk in t:
             step = np.eye(4)

@@ -265,8 +265,10 @@ def fig_efficiency():
     table = pd.concat([sweep, pd.DataFrame(extra)], ignore_index=True)
     for est, (label, color, marker) in ESTIMATORS.items():
         part = table[table.estimator == est].sort_values("sqrt_r")
+        single = est == "recursive-relinearized"   # one noise level: a large open marker, drawn on top
         for k, ls in zip(range(3), ("-", "--", ":")):
-            ax.loglog(part.sqrt_r, part[f"ratio_b{(1, 2, 6)[k]}"], marker=marker, ls=ls, color=color, ms=4,
+            ax.loglog(part.sqrt_r, part[f"ratio_b{(1, 2, 6)[k]}"], marker=marker, ls=ls, color=color,
+                      ms=9 if single else 4, mfc="none" if single else color, zorder=5 if single else 2,
                       label=label if k == 0 else None)
     c_ratio = [rc.appendix_c_bound(s)[0] / rc.surface_bound(s)[0] for s in _p("degradation_levels")]
     ax.loglog(_p("degradation_levels"), c_ratio, color="0.6", lw=2, label="App. C bound / this bound (b1)")
