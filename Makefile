@@ -2,6 +2,7 @@
 #   make test       unit, property and golden-value tests
 #   make reproduce  every claim, figure and the report under build/
 #   make bench      speed targets of the issues -> build/bench.csv
+#   make sweep      the long Monte-Carlo sweeps (not part of reproduce)
 SHELL := /bin/bash
 PYTHON3 ?= python3
 VENV    := .venv
@@ -10,7 +11,7 @@ STAMP   := $(VENV)/.installed
 PAPERS  := schimmels1992 schimmels1994 simunovic1979 pham1979
 LIB     := $(shell find forceasm sims -name '*.py' -o -name '*.mplstyle')
 
-.PHONY: all test reproduce bench claims clean lock
+.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion unimate-experiment
 .DELETE_ON_ERROR:
 .SECONDEXPANSION:
 
@@ -41,6 +42,21 @@ claims: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) -m forceasm bench
+
+# Long sweeps, outside `make reproduce` (minutes to hours; progress on the terminal).
+sweep: sweep-fixtures sweep-friction sweep-insertion
+
+sweep-fixtures: $(STAMP)
+	$(PY) -m forceasm.quasistatic --sweep
+
+sweep-friction: $(STAMP)
+	$(PY) -m papers.schimmels1994.recipes --sweep
+
+sweep-insertion: $(STAMP)
+	$(PY) -m sims.insertion --sweep
+
+unimate-experiment: $(STAMP)
+	$(PY) -m sims.unimate
 
 lock:
 	rm -rf build/lockvenv && $(PYTHON3) -m venv build/lockvenv

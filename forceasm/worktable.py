@@ -1031,10 +1031,37 @@ def stiffness_deflection(force_n: float) -> float:
     return positive(force_n, "force_n") / (data.value(DATA_FILE, "table_stiffness") * 1000.0)
 
 
+def extreme_leg_census(*, starts: int | None = None, seed: int | None = None) -> list[dict]:
+    """Root census of the 64 leg sets with every jack at 300 or 350 mm (a sweep of some 15 s).
+
+    One row per set: the legs, the number of real roots, and the feasible roots with
+    CORD4's 90° rotation bound and with the census bound of the data file.
+    ``python -m forceasm.worktable`` prints it.
+    """
+    g = dtabl()
+    rows = []
+    for choice in np.ndindex(*(2,) * 6):
+        legs = np.where(np.array(choice) == 0, g.leg_min, g.leg_max)
+        census = root_census(legs, starts=starts, seed=seed)
+        rows.append({"legs": legs.tolist(), "roots": len(census.roots),
+                     "feasible_90deg": int(is_feasible(census.roots, legs, max_rotation_deg=90.0).sum()),
+                     "feasible": census.n_feasible})
+    return rows
+
+
 __all__ = [
     "WorkspaceError", "TableGeometry", "dtabl", "connectivity", "platform_corners", "leg_construction", "inverse_kinematics",
     "check_legs", "forward_kinematics", "fk_residuals", "pair_triangles", "platform_pose", "rodrigues_cord4",
     "is_feasible", "root_census", "deflation_census", "motor_steps", "speed_numbers", "step_rate_limit",
     "trajectory_points", "run_trajectory", "micro_movements", "pose_from_generalised", "reachable", "pure_z_range",
-    "pure_z_step_register_limit", "tilt_limit", "stiffness_deflection", "ConvergenceError",
+    "pure_z_step_register_limit", "tilt_limit", "extreme_leg_census", "stiffness_deflection", "ConvergenceError",
 ]
+
+
+if __name__ == "__main__":
+    rows = extreme_leg_census()
+    for row in rows:
+        print(f"{row['legs']}  roots {row['roots']:3d}  feasible with δ < 90°: {row['feasible_90deg']}  "
+              f"with the census bound: {row['feasible']}")
+    print(f"{sum(r['feasible_90deg'] > 1 for r in rows)} of {len(rows)} sets have a second root below 90°; "
+          f"{sum(r['feasible'] == 1 for r in rows)} have exactly one within the census bound")

@@ -446,14 +446,15 @@ def drake_platform_pose(table: DrakeTable, context) -> tuple[np.ndarray, np.ndar
     return X.rotation().matrix().copy(), X.translation() / MM
 
 
-def _plant_config():
+def _plant_config(time_step_s: float | None = None):
     from sims.common import plant_config
 
     d = data.load(SIM_DATA)
-    return plant_config(time_step=d["time_step"], sap_near_rigid_threshold=d["sap_near_rigid_threshold"])
+    return plant_config(time_step=d["time_step"] if time_step_s is None else time_step_s,
+                        sap_near_rigid_threshold=d["sap_near_rigid_threshold"])
 
 
-def _build_diagram(desired_legs_source=None, platform_force_N=None):
+def _build_diagram(desired_legs_source, platform_force_N=None, time_step_s=None):
     """Diagram with the table; jacks commanded by a ``(times, legs_mm)`` ramp or held, optional centroid load."""
     from pydrake.multibody.plant import AddMultibodyPlant, ExternallyAppliedSpatialForce
     from pydrake.multibody.math import SpatialForce
@@ -463,7 +464,7 @@ def _build_diagram(desired_legs_source=None, platform_force_N=None):
     from pydrake.common.value import AbstractValue
 
     builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(_plant_config(), builder)
+    plant, _ = AddMultibodyPlant(_plant_config(time_step_s), builder)
     table = add_worktable(plant)
     plant.Finalize()
     instance = plant.GetModelInstanceByName("pham1979_worktable")
@@ -643,12 +644,14 @@ def reference_pose() -> tuple[np.ndarray, np.ndarray]:
     return np.eye(3), np.array([0.0, 0.0, data.value(SIM_DATA, "reference_height")])
 
 
-@lru_cache(maxsize=1)
-def drake_static_deflection() -> np.ndarray:
+@lru_cache(maxsize=4)
+def drake_static_deflection(time_step_s: float | None = None, duration_s: float = 0.3) -> np.ndarray:
     """Centroid displacement (mm) of the Drake table under the chosen assembly force, downward at the centroid.
 
-    Two runs of 0.3 s with the jacks held at the reference pose, with and without the
-    load; the difference removes the sag under gravity. Returns the (3,) displacement.
+    Two runs of ``duration_s`` with the jacks held at the reference pose, with and without
+    the load; the difference removes the sag under gravity. ``time_step_s`` overrides
+    the chosen step (SAP's closures are compliant in proportion to the step squared).
+    Returns the (3,) displacement.
     """
     from pydrake.systems.analysis import Simulator
 
@@ -657,11 +660,11 @@ def drake_static_deflection() -> np.ndarray:
     force = np.array([0.0, 0.0, -data.value(SIM_DATA, "assembly_force")])
     positions = []
     for load in (None, force):
-        diagram, table = _build_diagram(([0.0], legs[None, :]), platform_force_N=load)
+        diagram, table = _build_diagram(([0.0], legs[None, :]), platform_force_N=load, time_step_s=time_step_s)
         simulator = Simulator(diagram)
         context = table.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
         table.plant.SetPositions(context, drake_positions(table, joint_coordinates(R, T)))
-        simulator.AdvanceTo(0.3)
+        simulator.AdvanceTo(duration_s)
         positions.append(drake_platform_pose(table, context)[1])
     return positions[1] - positions[0]
 
