@@ -9,9 +9,13 @@ Modules (numpy/scipy only; none imports Drake):
 - :mod:`forceasm.quasistatic` — quasi-static LCP insertion of a workpiece into a
   frictionless fixture under a damper law (extension of Schimmels & Peshkin 1992).
 - :mod:`forceasm.friction` — Schimmels & Peshkin (1994), force assembly with friction.
-- :mod:`forceasm.bias` — Simunovic (1979), bias estimation from contact.
+- :mod:`forceasm.kinematics` — Simunovic (1979) App. A rigid-body kinematics in the
+  thesis' own semantics (pose vectors, B matrices, incremental Jacobians, compliance centre).
+- :mod:`forceasm.bias` — Simunovic (1979), bias estimation from contact and its Cramér–Rao bound.
 - :mod:`forceasm.pegs` — quasi-static peg-in-hole mechanics (Simunovic App. B, Pham §6.4).
 - :mod:`forceasm.bilateral`, :mod:`forceasm.worktable`, :mod:`forceasm.wrist` — Pham (1979).
+- :mod:`forceasm.solvers` — Brown's Newton-like method and Brown–Gearhart deflation
+  (Pham's NLNEQ), shared by the work table and bilateral sensing.
 - :mod:`forceasm.unimate` — the Unimate 5000 kinematics of Simunovic App. E.
 
 The reproduction machinery (claim ledger, figure registry, report) lives in

@@ -479,3 +479,144 @@ def run_trials(trials: list[Trial], settings: DrakeSettings, *, executor: Execut
 
     with default_executor(min(len(jobs), os.cpu_count() or 1)) as pool:
         return drain(pool)
+
+
+# --------------------------------------------------------------------------- #
+# sweeps: the 1992 §VII design against misalignment, the 1994 design against μ
+# --------------------------------------------------------------------------- #
+
+
+def _order_text(order) -> str:
+    """Contact order as 1-based fixel numbers, e.g. ``"231"``."""
+    return "".join(str(int(i) + 1) for i in order if i >= 0)
+
+
+def misalignment_sweep(*, full: bool = False, executor: Executor | None = None) -> "pd.DataFrame":
+    """The 1992 §VII design from random Eq. (7) misalignments of each size in ``magnitudes``, Drake vs quasi-static.
+
+    Poses come from :func:`forceasm.quasistatic.sample_cone_poses` (``seed + k`` for
+    magnitude ``k``); each runs in Drake and through :func:`forceasm.quasistatic.simulate_insertion`
+    (same ``time_step``). One row per trial: Drake outcome, validity, contact order and
+    times, final forces, penetration; the quasi-static status, order, times and forces;
+    and ``agrees`` — both inserted, the same order, every contact time within
+    ``contact_time_tolerance`` and every final force within ``final_force_tolerance`` of
+    the quasi-static one.
+    """
+    import pandas as pd
+
+    d = fdata.load(DATA_1992)
+    settings = settings_from_data(DATA_1992)
+    fixture = quasistatic.example_fixture()
+    n = int(d["sweep_trials"] if full else d["trials"])
+    trials, meta = [], []
+    for k, magnitude in enumerate(d["magnitudes"]):
+        poses, _ = quasistatic.sample_cone_poses(fixture, n, magnitude, int(d["seed"]) + k)
+        for j, pose in enumerate(poses):
+            trials.append(Trial(fixture, tuple(float(v) for v in pose), 0.0, f"m{magnitude:g}-{j}"))
+            meta.append((magnitude, j))
+    results = run_trials(trials, settings, executor=executor)
+    reference = quasistatic.simulate_insertion(fixture, np.array([t.initial_pose for t in trials]),
+                                               dt=settings.time_step_s, max_time=settings.max_time_s)
+    rows = []
+    for i, ((magnitude, j), trial, res) in enumerate(zip(meta, trials, results)):
+        qs_status = str(reference.status[i])
+        dt_contact = np.abs(res.contact_times_s - reference.contact_times[i])
+        df = np.abs(res.final_forces_N - reference.final_forces[i])
+        agrees = bool(res.outcome == "inserted" and qs_status == "inserted"
+                      and _order_text(res.contact_order) == _order_text(reference.contact_order[i])
+                      and np.all(dt_contact <= d["contact_time_tolerance"])
+                      and np.all(df <= d["final_force_tolerance"]))
+        rows.append({
+            "magnitude": magnitude, "trial": j, "x": trial.initial_pose[0], "y": trial.initial_pose[1],
+            "theta": trial.initial_pose[2], "outcome": res.outcome, "valid": res.valid,
+            "order": _order_text(res.contact_order), "qs_status": qs_status,
+            "qs_order": _order_text(reference.contact_order[i]),
+            "max_contact_time_diff_s": float(np.nanmax(dt_contact)) if np.isfinite(dt_contact).any() else math.nan,
+            "max_final_force_diff_N": float(df.max()), "agrees": agrees,
+            "insertion_time_s": res.insertion_time_s, "qs_insertion_time_s": float(reference.insertion_time[i]),
+            "max_penetration_m": res.max_penetration_m, "peak_force_N": res.peak_force_N,
+            "lost_contacts": res.lost_contacts, "wall_seconds": res.wall_seconds,
+            **{f"t{m + 1}_s": res.contact_times_s[m] for m in range(len(res.contact_times_s))},
+            **{f"qs_t{m + 1}_s": reference.contact_times[i, m] for m in range(len(res.contact_times_s))},
+            **{f"f{m + 1}_N": res.final_forces_N[m] for m in range(len(res.final_forces_N))},
+        })
+    return pd.DataFrame(rows)
+
+
+def friction_sweep(*, full: bool = False, executor: Executor | None = None) -> "pd.DataFrame":
+    """The 1994 §4.1 design (made at μ = 0.25) simulated at each μ of ``mu``, Drake vs the quasi-static friction model.
+
+    The poses are those of the quasi-static finite-motion sweep
+    (``papers.schimmels1994.recipes.finite_motion_sweep``: magnitude ``finite_misalignment``,
+    its ``seed``); each runs in Drake and through
+    :func:`forceasm.friction.simulate_insertion_friction`. One row per (μ, pose).
+    """
+    import pandas as pd
+
+    from forceasm import friction
+    from papers.schimmels1994 import recipes as r94
+
+    d = fdata.load(DATA_1994)
+    sim = fdata.load("schimmels1994/simulation.toml")
+    settings = settings_from_data(DATA_1994)
+    fixture = r94.example2_planar_fixture()
+    n = int(d["sweep_trials"] if full else d["trials"])
+    poses, _ = quasistatic.sample_cone_poses(fixture, n, sim["finite_misalignment"], int(sim["seed"]))
+    trials = [Trial(fixture, tuple(float(v) for v in pose), float(mu), f"mu{mu:g}-{j}")
+              for mu in d["mu"] for j, pose in enumerate(poses)]
+    results = run_trials(trials, settings, executor=executor)
+    reference = {mu: friction.simulate_insertion_friction(fixture, mu, poses, dt=sim["finite_dt"],
+                                                          max_time=sim["finite_max_time"]) for mu in d["mu"]}
+    rows = []
+    for trial, res in zip(trials, results):
+        j = int(trial.label.rsplit("-", 1)[1])
+        rows.append({
+            "mu": trial.friction, "trial": j, "outcome": res.outcome, "valid": res.valid,
+            "qs_status": str(reference[trial.friction][j]), "order": _order_text(res.contact_order),
+            "insertion_time_s": res.insertion_time_s, "max_penetration_m": res.max_penetration_m,
+            "peak_force_N": res.peak_force_N, "simulated_s": res.simulated_s, "wall_seconds": res.wall_seconds,
+            **{f"f{m + 1}_N": res.final_forces_N[m] for m in range(len(res.final_forces_N))},
+            **{f"friction{m + 1}_N": res.final_friction_N[m] for m in range(len(res.final_friction_N))},
+        })
+    return pd.DataFrame(rows)
+
+
+def success_table(frame, by: str, qs_success: str) -> "pd.DataFrame":
+    """Per value of ``by``: valid runs, Drake success rate over them, quasi-static success rate."""
+    import pandas as pd
+
+    rows = []
+    for value, group in frame.groupby(by, sort=True):
+        valid = group[group["valid"]]
+        rows.append({by: value, "runs": len(group), "valid": len(valid),
+                     "drake_success": float(np.mean(valid["outcome"] == "inserted")) if len(valid) else math.nan,
+                     "quasistatic_success": float(np.mean(group["qs_status"] == qs_success)),
+                     **{k: int(np.sum(valid["outcome"] == k)) for k in OUTCOMES}})
+    return pd.DataFrame(rows)
+
+
+def main(argv=None) -> None:
+    """``python -m sims.fixture [--sweep]``: the Drake fixture sweeps (reduced, or long with ``--sweep``)."""
+    from forceasm import BUILD
+
+    parser = argparse.ArgumentParser(description=main.__doc__)
+    parser.add_argument("--sweep", action="store_true", help="sweep_trials poses per cell (long)")
+    parser.add_argument("--only", choices=("1992", "1994"), help="run one of the two sweeps")
+    args = parser.parse_args(argv)
+    out = BUILD / "sims" / "fixture"
+    out.mkdir(parents=True, exist_ok=True)
+    suffix = "sweep" if args.sweep else "reduced"
+    if args.only in (None, "1992"):
+        frame = misalignment_sweep(full=args.sweep)
+        frame.to_csv(out / f"misalignment_{suffix}.csv", index=False)
+        print(success_table(frame, "magnitude", "inserted").to_string(index=False))
+        print(f"agreement with the quasi-static model: {frame['agrees'].mean():.3f}", flush=True)
+    if args.only in (None, "1994"):
+        frame = friction_sweep(full=args.sweep)
+        frame.to_csv(out / f"friction_{suffix}.csv", index=False)
+        print(success_table(frame, "mu", "assembled").to_string(index=False))
+    print(f"wrote CSV files under {out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -505,24 +505,29 @@ class PathSimulation:
     points: np.ndarray
 
 
-def path_schedule(n: int | None = None):
-    """The commanded path: micro-movement poses (§5.3) between the chosen start and end poses, and node times.
+def path_schedule():
+    """The commanded path: the N micro-movements of §5.3 between the chosen start and end poses, timed.
 
-    Each micro-movement lasts as long as its fastest jack needs at the chosen jack speed
-    (OPER1 sets one speed number per jack per move, so the legs ramp linearly between
-    nodes); the table first holds the start pose for ``settle_time``. Returns
-    ``(node_times s, node_legs (N+1, 6) mm, poses_R, poses_T)``.
+    OPER1 sends one position and one speed number per jack per trajectory point, so
+    the jacks ramp linearly from point to point and stop there. Each ramp lasts as
+    long as its fastest jack needs at the chosen jack speed; the table holds the start
+    for ``settle_time`` and dwells ``node_dwell`` at every node. Returns
+    ``(arrivals, departures, node_legs, poses_R, poses_T)``: the (N+1,) times (s) the
+    table reaches and leaves node k (departure of the last node: end of its dwell),
+    the (N+1, 6) jack lengths (mm) and the commanded poses at k = 0..N.
     """
     d = data.load(SIM_DATA)
     geo = data.load(GEOMETRY_DATA)
-    n = int(d["path_micro_movements"] if n is None else n)
-    R_i, T_i = wt.pose_from_generalised(np.array(geo["path_start_pose"], dtype=float) * [1, 1, 1, 1e-3, 1e-3, 1e-3])
-    R_j, T_j = wt.pose_from_generalised(np.array(geo["path_end_pose"], dtype=float) * [1, 1, 1, 1e-3, 1e-3, 1e-3])
-    _, _, poses_R, poses_T = wt.micro_movements(R_i, T_i, R_j, T_j, n)
+    scale = np.array([1, 1, 1, 1e-3, 1e-3, 1e-3])  # INTRA's input (x, y, z, 1000ρ) -> (T, ρ)
+    R_i, T_i = wt.pose_from_generalised(np.array(geo["path_start_pose"], dtype=float) * scale)
+    R_j, T_j = wt.pose_from_generalised(np.array(geo["path_end_pose"], dtype=float) * scale)
+    _, _, poses_R, poses_T = wt.micro_movements(R_i, T_i, R_j, T_j, int(d["path_micro_movements"]))
     legs = wt.inverse_kinematics(poses_R, poses_T)
-    durations = np.abs(np.diff(legs, axis=0)).max(axis=1) / d["jack_speed"]
-    times = d["settle_time"] + np.concatenate([[0.0], np.cumsum(durations)])
-    return times, legs, poses_R, poses_T
+    ramps = np.abs(np.diff(legs, axis=0)).max(axis=1) / d["jack_speed"]
+    dwell = d["node_dwell"]
+    departures = d["settle_time"] + np.concatenate([[0.0], np.cumsum(ramps + dwell)])
+    arrivals = np.concatenate([[0.0], departures[:-1] + ramps])
+    return arrivals, departures, legs, poses_R, poses_T
 
 
 def _points(table: DrakeTable, context) -> np.ndarray:
@@ -544,35 +549,35 @@ def _points(table: DrakeTable, context) -> np.ndarray:
     return out
 
 
-@lru_cache(maxsize=2)
+@lru_cache(maxsize=1)
 def simulate_path(samples_per_move: int = 4, progress: bool = True) -> PathSimulation:
     """Drive the Drake table along :func:`path_schedule` and record the platform pose (the kinematic validation).
 
-    The jack servos follow the linear leg ramps; the state starts exactly closed at
-    the start pose (:func:`joint_coordinates`). Samples: every node of §5.3 (at the end of
-    each ramp, once the servo has caught up to within its time constant) and
-    ``samples_per_move − 1`` points inside each move; a progress line goes to stderr.
+    The jack servos follow the leg ramps (a first-order hold of the node legs, with
+    their rates as desired velocities); the state starts exactly closed at the start
+    pose (:func:`joint_coordinates`). Samples: the end of each node's dwell (marked
+    with its node index; the commanded pose is exact there) and ``samples_per_move``
+    points along each ramp, the last at the arrival (marked −1). A progress line goes
+    to stderr.
     """
     from pydrake.systems.analysis import Simulator
 
-    node_times, node_legs, poses_R, poses_T = path_schedule()
-    hold = data.value(SIM_DATA, "settle_time")
-    diagram, table = _build_diagram((np.concatenate([[0.0], node_times]), np.vstack([node_legs[:1], node_legs])))
+    arrivals, departures, node_legs, poses_R, poses_T = path_schedule()
+    breaks = np.concatenate([[0.0], np.column_stack([arrivals, departures]).ravel()[1:]])
+    diagram, table = _build_diagram((breaks, np.repeat(node_legs, 2, axis=0)))
     simulator = Simulator(diagram)
-    root = simulator.get_mutable_context()
-    context = table.plant.GetMyMutableContextFromRoot(root)
+    context = table.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
     table.plant.SetPositions(context, drake_positions(table, joint_coordinates(poses_R[0], poses_T[0])))
     simulator.Initialize()
+    times, node = [departures[0]], [0]
     fractions = np.arange(1, samples_per_move + 1) / samples_per_move
-    times = [node_times[0]] + [float(a + f * (b - a)) for a, b in zip(node_times[:-1], node_times[1:]) for f in fractions]
-    times.append(node_times[-1] + hold)
-    nodes = [0] + [k + 1 if f == 1.0 else -1 for k in range(len(node_times) - 1) for f in fractions] + [-2]
-    commanded = np.array([[np.interp(t, node_times, node_legs[:, i]) for i in range(6)] for t in times])
+    for k in range(1, len(arrivals)):
+        times += list(departures[k - 1] + fractions * (arrivals[k] - departures[k - 1])) + [departures[k]]
+        node += [-1] * samples_per_move + [k]
     legs, Rs, Ts, points = [], [], [], []
     for i, t in enumerate(times):
         simulator.AdvanceTo(t)
-        q27 = coordinates_from_drake(table, table.plant.GetPositions(context))
-        legs.append(q27[LENGTH_COORDINATES] / MM)
+        legs.append(coordinates_from_drake(table, table.plant.GetPositions(context))[LENGTH_COORDINATES] / MM)
         R, T = drake_platform_pose(table, context)
         Rs.append(R)
         Ts.append(T)
@@ -581,13 +586,10 @@ def simulate_path(samples_per_move: int = 4, progress: bool = True) -> PathSimul
             print(f"\rworktable path: t = {t:6.2f} / {times[-1]:.2f} s ({i + 1}/{len(times)})", end="", file=sys.stderr)
     if progress:
         print(file=sys.stderr)
-    node = np.array(nodes)
-    node[node == -2] = len(node_times) - 1  # the final hold sample is the settled end node
-    is_node = np.zeros(len(times), bool)
-    is_node[[0] + [i for i, n_ in enumerate(nodes) if n_ >= 0]] = True
-    node[~is_node & (np.array(nodes) != -2)] = -1
+    commanded = np.column_stack([np.interp(times, breaks, np.repeat(node_legs[:, i], 2)) for i in range(6)])
     return PathSimulation(times=np.array(times), commanded_legs=commanded, legs=np.array(legs), R=np.array(Rs),
-                          T=np.array(Ts), node=node, node_R=poses_R, node_T=poses_T, points=np.array(points))
+                          T=np.array(Ts), node=np.array(node), node_R=poses_R, node_T=poses_T,
+                          points=np.array(points))
 
 
 def pose_error(R_a, T_a, R_b, T_b) -> tuple[np.ndarray, np.ndarray]:
