@@ -399,6 +399,8 @@ def angle_sums(phi) -> tuple[float, float]:
     """``L1 = Σ_ij [1 − cos(φi − φj)]`` (C‑39) and ``L2 = (N/2) Σ_ijk [sin²(φi − φj) + cos(2φi − φj − φk) − cos(φi − φj)]`` (C‑40)."""
     phi = as_array(phi, "phi", (None,))
     n = phi.size
+    if n < 2:
+        raise ValueError(f"phi needs at least 2 angles for the sums of C-39/C-40, got {n}")
     dij = phi[:, None] - phi[None, :]
     L1 = float(np.sum(1 - np.cos(dij)))
     triple = (np.sin(dij) ** 2)[:, :, None] + np.cos(2 * phi[:, None, None] - phi[None, :, None] - phi[None, None, :]) \
@@ -408,6 +410,8 @@ def angle_sums(phi) -> tuple[float, float]:
 
 def c46_polynomial_sum(n: int) -> int:
     """``Σ_{i,j,k=1..N} (i⁴j² − i³j³ − i⁴jk + 2i³j²k − i²j²k²)`` evaluated exactly through power sums (C‑46)."""
+    if isinstance(n, bool) or int(n) != n or n < 1:
+        raise ValueError(f"n must be a positive integer (the N of C-46), got {n!r}")
     i = np.arange(1, int(n) + 1, dtype=object)
     s1, s2, s3, s4 = (sum(i**p) for p in (1, 2, 3, 4))
     N = int(n)

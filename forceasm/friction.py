@@ -629,6 +629,8 @@ def power_matrix(W, A) -> np.ndarray:
 def dominance_margins(S) -> np.ndarray:
     """Row margins ``S_jj − Σ_{k≠j} |S_jk|`` (§3.3): S is strictly dominant iff all are > 0 (then PD)."""
     S = as_array(S, "S", (..., None, None))
+    if S.shape[-1] != S.shape[-2]:
+        raise ValueError(f"S must be square (shape (..., n, n)), got shape {S.shape}")
     diag = np.diagonal(S, axis1=-2, axis2=-1)
     return diag - (np.sum(np.abs(S), axis=-1) - np.abs(diag))
 

@@ -909,6 +909,11 @@ def micro_movements(R_i, T_i, R_j, T_j, n: int):
 
     Returns ``(r, t, poses_R, poses_T)``: the (3, 3) micro rotation, the (N, 3)
     translations ``t_1..t_N`` and the (N+1, 3, 3), (N+1, 3) poses at k = 0..N.
+
+    >>> R_j = rotvec_to_matrix([0.0, 0.0, 0.2])
+    >>> r, t, poses_R, poses_T = micro_movements(np.eye(3), [0, 0, 290.0], R_j, [20.0, 0, 300.0], 2)
+    >>> np.allclose(r @ r, R_j), poses_T[1].tolist()
+    (True, [10.0, 0.0, 295.0])
     """
     R_i, R_j = check_rotation(R_i, "R_i"), check_rotation(R_j, "R_j")
     T_i, T_j = as_array(T_i, "T_i", (3,)), as_array(T_j, "T_j", (3,))

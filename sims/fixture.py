@@ -32,8 +32,8 @@ Model (units: the fixtures' length unit is taken as 1 m, their force unit as 1 N
 - Initial state: the pose of a trial, moving at the free-space velocity ``t = v0``.
 
 A trial ends ``inserted`` (every fixel pushes with more than ``contact_force_N`` and the
-body has come to rest, ``‖t‖ ≤ rest_speed_fraction·‖v0‖``), ``jammed`` (at rest with a
-fixel not touching), ``slid_off`` (a fixel left its face segment) or ``timeout``.
+body has stayed at rest, ``‖t‖ ≤ rest_speed_fraction·‖v0‖``, for ``settle_time_s``),
+``jammed`` (at rest so long with a fixel not touching), ``slid_off`` (a fixel left its face segment) or ``timeout``.
 Every run records its largest contact penetration; a run deeper than
 ``penetration_bound_m`` is flagged ``valid = False`` and not counted.
 
@@ -85,6 +85,7 @@ class DrakeSettings:
     face_height_m: float
     contact_force_N: float
     rest_speed_fraction: float
+    settle_time_s: float
     max_time_s: float
     penetration_bound_m: float
     trace_period_s: float
@@ -92,7 +93,8 @@ class DrakeSettings:
     def __post_init__(self):
         for name in ("time_step_s", "lag_time_s", "contact_stiffness_N_per_m", "stiction_tolerance_m_per_s",
                      "fixel_radius_m", "face_thickness_m", "face_height_m", "contact_force_N",
-                     "rest_speed_fraction", "max_time_s", "penetration_bound_m", "trace_period_s"):
+                     "rest_speed_fraction", "settle_time_s", "max_time_s", "penetration_bound_m",
+                     "trace_period_s"):
             positive(getattr(self, name), name)
         nonnegative(self.hunt_crossley_dissipation_s_per_m, "hunt_crossley_dissipation_s_per_m")
         if self.time_step_s > 0.5 * self.lag_time_s:
@@ -110,6 +112,7 @@ def settings_from_data(key: str = DATA_1992) -> DrakeSettings:
         stiction_tolerance_m_per_s=d["stiction_tolerance"], fixel_radius_m=d["fixel_radius"],
         face_thickness_m=d["face_thickness"], face_height_m=d["face_height"],
         contact_force_N=d["contact_force_threshold"], rest_speed_fraction=d["rest_speed_fraction"],
+        settle_time_s=d["settle_time"],
         max_time_s=d["max_time"], penetration_bound_m=d["penetration_bound"],
         trace_period_s=d["trace_period"])
 
@@ -137,7 +140,7 @@ class TrialResult:
     never); ``final_forces_N`` (m,): normal force of each fixel at the end;
     ``final_friction_N`` (m,): its tangential force; ``max_penetration_m`` the deepest
     contact of the run; ``trace`` (``keep_trace``): ``time_s``, ``pose`` (k, 3),
-    ``normal_N`` and ``tangential_N`` (k, m) every ``trace_period_s``.
+    ``twist`` (k, 3, world-origin), ``normal_N`` and ``tangential_N`` (k, m) every ``trace_period_s``.
     """
 
     outcome: str
@@ -361,7 +364,10 @@ def run_trial(trial: Trial, settings: DrakeSettings, *, keep_trace: bool = False
     q0 = np.asarray(trial.initial_pose, dtype=float)
     g0 = quasistatic.gaps(fixture, q0)[0]
     if np.any(g0 < 0):
-        raise ValueError(f"initial_pose {q0} penetrates the fixture (first-order gaps {g0})")
+        raise ValueError(f"initial_pose {q0} penetrates the fixture (gaps {g0})")
+    u0 = face_parameters(fixture, q0)[0]
+    if np.any((u0 < 0) | (u0 > 1)):
+        raise ValueError(f"initial_pose {q0}: a fixel does not face its workpiece face (face parameters {u0})")
     plant.SetPositions(context, q0)
     plant.SetVelocities(context, joint_velocities_for(q0, fixture.v0)[0])
     D = np.linalg.inv(fixture.A)
@@ -373,6 +379,8 @@ def run_trial(trial: Trial, settings: DrakeSettings, *, keep_trace: bool = False
     steps = int(round(settings.max_time_s / dt))
     trace_every = max(1, int(round(settings.trace_period_s / dt)))
     rest_speed = settings.rest_speed_fraction * np.linalg.norm(fixture.v0)
+    settle_steps = max(1, int(round(settings.settle_time_s / dt)))
+    resting = 0                      # consecutive steps at rest with the same contact set
     contact_times = np.full(m, np.nan)
     was_touching = np.zeros(m, dtype=bool)
     lost = 0
@@ -380,7 +388,7 @@ def run_trial(trial: Trial, settings: DrakeSettings, *, keep_trace: bool = False
     peak = 0.0
     normal = np.zeros(m)
     tangential = np.zeros(m)
-    trace = {"time_s": [], "pose": [], "normal_N": [], "tangential_N": []}
+    trace = {"time_s": [], "pose": [], "twist": [], "normal_N": [], "tangential_N": []}
     outcome, t_end = "timeout", settings.max_time_s
     v0 = np.asarray(fixture.v0, dtype=float)
     seg_a = fixture.face_segments[:, 0]
@@ -409,11 +417,11 @@ def run_trial(trial: Trial, settings: DrakeSettings, *, keep_trace: bool = False
         t_now = step * dt
         contact_times[touching & np.isnan(contact_times)] = t_now
         lost += int(np.sum(was_touching & ~touching))
-        was_touching = touching
         peak = max(peak, float(normal.max(initial=0.0)))
         if keep_trace and step % trace_every == 0:
             trace["time_s"].append(t_now)
             trace["pose"].append(q.copy())
+            trace["twist"].append(np.array([qd[0] + qd[2] * q[1], qd[1] - qd[2] * q[0], qd[2]]))
             trace["normal_N"].append(normal.copy())
             trace["tangential_N"].append(tangential.copy())
         rel = fixture.fixel_points - q[:2]
@@ -422,7 +430,10 @@ def run_trial(trial: Trial, settings: DrakeSettings, *, keep_trace: bool = False
         if np.any(touching & ((u < 0) | (u > 1))):
             outcome, t_end = "slid_off", t_now
             break
-        if math.hypot(qd[0] + qd[2] * q[1], qd[1] - qd[2] * q[0], qd[2]) <= rest_speed:   # ‖origin_twist‖
+        at_rest = math.hypot(qd[0] + qd[2] * q[1], qd[1] - qd[2] * q[0], qd[2]) <= rest_speed  # ‖origin_twist‖
+        resting = resting + 1 if at_rest and not (was_touching ^ touching).any() else 0
+        was_touching = touching
+        if resting >= settle_steps:     # at rest for a whole settle time: contact ringing has died out
             outcome, t_end = ("inserted" if touching.all() else "jammed"), t_now
             break
     order = np.argsort(np.where(np.isnan(contact_times), np.inf, contact_times), kind="stable")

@@ -22,8 +22,9 @@ Model (world frame: z up, hole axis = z axis, bore top edge at z = 0):
   sliding contacts at this clearance; see the README).
 
 A trial's outcome is ``inserted`` (tip reaches ``target_depth``), ``missed`` (the peg
-lands outside the chamfer), ``wedged`` (stuck in two-point contact
-at a depth ``l < μ D``, Whitney's wedging geometry) or ``jammed`` (stuck otherwise:
+lands outside the chamfer), ``wedged`` (stuck in two-point contact on opposite walls —
+bore or mouth edge — with axial spacing ``l < μ D``, Whitney's wedging geometry) or
+``jammed`` (stuck otherwise:
 the contact force reaches ``force_limit`` or the stroke ends). Every run records its
 maximum penetration; a run whose penetration exceeds ``penetration_fraction`` of
 the radial clearance is flagged ``valid = False`` and is not counted.
@@ -56,6 +57,9 @@ OUTCOMES = ("inserted", "jammed", "wedged", "missed")
 #: Device frame (i, j, k) of Fig. 6.5 in the flange/platform body frames: k points from
 #: the base (robot side) to the platform, i.e. down, so it is a half-turn about i.
 DEVICE_IN_BODY = np.diag([1.0, -1.0, -1.0])
+#: A chamfer contact less than this above the bore's top edge is on the mouth edge (the
+#: chamfer–bore corner), which plays Whitney's edge B in the wedging test.
+MOUTH_EDGE_BAND_M = 1e-4
 
 
 # --------------------------------------------------------------------------- #
@@ -431,7 +435,7 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
         t = root_context.get_time()
         results = contact_port.Eval(ctx)
         force = np.zeros(3)
-        bore_contacts = []
+        wall_contacts = []
         missed = False
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
@@ -444,8 +448,8 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
                 state["pen_" + kind] = pair.depth
                 if pair.depth >= state["worst"][0]:
                     state["worst"] = (pair.depth, kind, t, float(point[2]))
-            if kind == "bore":
-                bore_contacts.append((azimuth, point[2]))
+            if kind == "bore" or point[2] < MOUTH_EDGE_BAND_M:
+                wall_contacts.append((azimuth, point[2]))
             elif point[2] > settings.chamfer_width_m:  # on the slant beyond the chamfer's top edge
                 missed = True
         if results.num_point_pair_contacts() and state["first_contact"] is None:
@@ -474,7 +478,7 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
         elif depth >= depth_goal:
             state["outcome"], state["reached"] = "inserted", t
         elif state["filtered"] >= settings.force_limit_N or t >= model.trajectory_end_s:
-            state["outcome"] = "wedged" if _is_wedge(bore_contacts, trial) else "jammed"
+            state["outcome"] = "wedged" if _is_wedge(wall_contacts, trial) else "jammed"
         else:
             return EventStatus.DidNothing()
         state["tilt"] = float(np.arccos(np.clip(axis[2], -1.0, 1.0)))
@@ -506,10 +510,14 @@ def _spatial_velocity_down(settings: SimSettings):
     return SpatialVelocity(np.zeros(3), np.array([0.0, 0.0, -settings.approach_speed_m_per_s]))
 
 
-def _is_wedge(bore_contacts: list[tuple[float, float]], trial: Trial) -> bool:
-    """Two-point contact on opposite walls with axial spacing ``l < μ D`` (Whitney's wedging geometry)."""
-    for i, (az_i, z_i) in enumerate(bore_contacts):
-        for az_j, z_j in bore_contacts[i + 1:]:
+def _is_wedge(wall_contacts: list[tuple[float, float]], trial: Trial) -> bool:
+    """Two-point contact on opposite walls with axial spacing ``l < μ D`` (Whitney's wedging geometry).
+
+    ``wall_contacts`` are ``(azimuth, z)`` of contacts on the bore or on the mouth edge
+    (the chamfer–bore corner, Whitney's edge B).
+    """
+    for i, (az_i, z_i) in enumerate(wall_contacts):
+        for az_j, z_j in wall_contacts[i + 1:]:
             if math.cos(az_i - az_j) < 0 and abs(z_i - z_j) < trial.friction * trial.peg_diameter_m:
                 return True
     return False

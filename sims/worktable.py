@@ -582,8 +582,9 @@ def simulate_path(samples_per_move: int = 4, progress: bool = True) -> PathSimul
         Rs.append(R)
         Ts.append(T)
         points.append(_points(table, context))
-        if progress:
-            print(f"\rworktable path: t = {t:6.2f} / {times[-1]:.2f} s ({i + 1}/{len(times)})", end="", file=sys.stderr)
+        if progress and node[i] >= 0:
+            print(f"\rworktable path: node {node[i]}/{len(arrivals) - 1}, t = {t:.2f} of {times[-1]:.2f} s simulated",
+                  end="", file=sys.stderr)
     if progress:
         print(file=sys.stderr)
     commanded = np.column_stack([np.interp(times, breaks, np.repeat(node_legs[:, i], 2)) for i in range(6)])
@@ -669,6 +670,19 @@ def drake_static_deflection(time_step_s: float | None = None, duration_s: float 
         simulator.AdvanceTo(duration_s)
         positions.append(drake_platform_pose(table, context)[1])
     return positions[1] - positions[0]
+
+
+def drake_static_deflection_limit() -> np.ndarray:
+    """Centroid displacement (mm) under the assembly force, extrapolated to a zero time step.
+
+    :func:`drake_static_deflection` at the two chosen steps ``h`` and ``h/2``; SAP's
+    closure compliance adds a term ∝ h², so ``(4 δ(h/2) − δ(h))/3`` (Richardson) is the
+    rigid-closure limit with only the jack servos compliant.
+    """
+    d = data.load(SIM_DATA)
+    coarse, fine = (drake_static_deflection(h, d["statics_duration"]) for h in d["statics_time_steps"])
+    ratio = d["statics_time_steps"][0] / d["statics_time_steps"][1]
+    return (ratio**2 * fine - coarse) / (ratio**2 - 1)
 
 
 # --------------------------------------------------------------------------- #

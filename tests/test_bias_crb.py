@@ -128,3 +128,13 @@ def test_appendix_c_bound_is_below_the_contact_surface_bound():
     pivot = B.crb_2d(100, 1.0, 0.6 * 100 / 99, 1e-6, phi_start=0.1)
     assert np.all(surface >= pivot * 0.999)
     assert surface[0] > 3 * pivot[0]
+
+
+def test_sums_reject_degenerate_inputs():
+    with pytest.raises(ValueError, match="at least 2 angles"):
+        B.angle_sums([0.1])
+    with pytest.raises(ValueError, match="phi"):
+        B.angle_sums([0.0, np.nan])
+    for bad in (0, -3, 2.5, True):
+        with pytest.raises(ValueError, match="positive integer"):
+            B.c46_polynomial_sum(bad)

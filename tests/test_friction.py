@@ -122,6 +122,8 @@ def test_bad_shapes():
         fr.friction_edges(np.eye(4), np.zeros((4, 4)), 0.1)
     with pytest.raises(ValueError, match="i must be"):
         fr.subspace_conditions(np.eye(2), [[0, 1], [1, 0]], 0.1, 2)
+    with pytest.raises(ValueError, match="S must be square"):
+        fr.dominance_margins(np.zeros((2, 3)))
 
 
 def test_friction_too_high_states_mu_star():

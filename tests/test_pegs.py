@@ -300,9 +300,11 @@ def test_design_rule_b15_pushing_in_frees_every_jammed_point():
     until the LP no longer holds it."""
     lam, mu, r = 2.0, 0.2, 1.0
     rng = np.random.default_rng(8)
+    jammed_points = 0
     for x, y in rng.uniform([-4.5, -10], [4.5, 10], size=(60, 2)):
         if not jammed_lp(x, y, lam, mu):
             continue
+        jammed_points += 1
         f1, f2, m3 = 1.0, x, y * r
         for _ in range(60):  # each step adds k11 δ to f1 only
             f1 *= 1.5
@@ -310,6 +312,7 @@ def test_design_rule_b15_pushing_in_frees_every_jammed_point():
                 break
         else:
             pytest.fail(f"jammed point ({x}, {y}) never freed")
+    assert jammed_points >= 10  # the sample must actually exercise the rule
 
 
 # --------------------------------------------------------------------------- second order

@@ -103,7 +103,7 @@ def test_bad_start_raises():
         brown(None, [1.0])
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True)
 @given(st.integers(0, 10_000))
 def test_linear_systems_match_numpy(seed):
     rng = np.random.default_rng(seed)

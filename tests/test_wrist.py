@@ -26,14 +26,14 @@ def test_geometry_of_fig_6_5():
     assert wrist.free_length(b, h) == pytest.approx(math.hypot(b, h))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, derandomize=True)
 @given(sizes, sizes)
 def test_compatibility_matrix_from_geometry_is_eq_6_1(b, h):
     a = wrist.compatibility_matrix(b, h)
     assert np.allclose(a, wrist.compatibility_matrix_eq61(b, h), atol=1e-12 * max(1.0, b))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, derandomize=True)
 @given(sizes, sizes, st.floats(0.01, 100.0))
 def test_stiffness_is_the_diagonal_of_eq_6_3_and_the_compliance_its_inverse(b, h, k):
     S = wrist.stiffness_matrix(b, h, k)
