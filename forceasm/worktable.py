@@ -234,7 +234,9 @@ def leg_construction(R, T, *, geometry: TableGeometry | None = None) -> LegConst
     AB = g.base_b - g.base_a
     dot_mn = np.einsum("...kj,...j->...k", M, normal)
     dot_bn = np.einsum("kj,...j->...k", AB, normal)
-    parallel = dot_bn == 0.0  # NULEG listing 0475: then ŵ lies along AB
+    # NULEG listing 0475: AB in the platform plane, then ŵ lies along AB. A relative
+    # tolerance, since a subnormal tilt would overflow the ratio below.
+    parallel = np.abs(dot_bn) <= 1e-12 * g.pair_separation
     ratio = dot_mn / np.where(parallel, 1.0, dot_bn)
     w = np.where(parallel[..., None], AB / g.pair_separation[:, None], _unit(M - ratio[..., None] * AB))
     ratio = np.einsum("...kj,...kj->...k", M, w) / np.einsum("kj,...kj->...k", AB, w)

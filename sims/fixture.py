@@ -303,6 +303,8 @@ def face_slabs(fixture: PlanarFixture, thickness: float) -> list[tuple[np.ndarra
 
 @dataclass
 class _Model:
+    """A built trial: the diagram, its plant and workpiece body, fixel geometry id → fixel index, mass and inertia."""
+
     diagram: object
     plant: object
     body: object
@@ -351,7 +353,14 @@ def build_model(trial: Trial, settings: DrakeSettings) -> _Model:
 
 
 def run_trial(trial: Trial, settings: DrakeSettings, *, keep_trace: bool = False) -> TrialResult:
-    """Simulate one insertion (see the module docstring for the model and the outcomes)."""
+    """Simulate one insertion of ``trial`` under the Eq. (13) damper (model and outcomes: module docstring).
+
+    Each step holds the damper's generalized force from the state at its start, advances
+    the plant one ``time_step_s`` and reads the contact results: the normal and friction
+    force of each fixel along the current face normal and tangent, the deepest
+    penetration, the first contact times. ``ValueError`` if the initial pose penetrates
+    or a fixel does not face its face.
+    """
     from pydrake.systems.analysis import Simulator
 
     start_wall = time.perf_counter()
@@ -492,6 +501,54 @@ def run_trials(trials: list[Trial], settings: DrakeSettings, *, executor: Execut
         return drain(pool)
 
 
+def _cache_path(trial: Trial, settings: DrakeSettings, keep_trace: bool):
+    """Result file keyed by the trial, the settings and the model's code (this module, sims.common, Drake)."""
+    import dataclasses
+    import hashlib
+    import importlib
+    import pickle
+
+    import pydrake
+
+    from forceasm import BUILD
+
+    f = trial.fixture
+    arrays = [np.ascontiguousarray(a, dtype=float).tobytes()
+              for a in (f.fixel_points, f.face_normals, f.face_segments, f.v0, f.A)]
+    code = [open(importlib.import_module(m).__file__, "rb").read() for m in (__name__, "sims.common")]
+    digest = hashlib.sha256(pickle.dumps((arrays, tuple(map(float, trial.initial_pose)), float(trial.friction),
+                                          trial.label, dataclasses.astuple(settings), keep_trace, code,
+                                          getattr(pydrake, "__version__", "")))).hexdigest()[:24]
+    return BUILD / "sims" / "fixture" / "cache" / f"{digest}.pkl"
+
+
+def run_trials_cached(trials: list[Trial], settings: DrakeSettings, *, executor: Executor | None = None,
+                      keep_trace: bool = False) -> list[TrialResult]:
+    """:func:`run_trials` with a result cache under ``build/sims/fixture/cache/``.
+
+    A result is reused only when the trial, the settings and the source of this module
+    and of :mod:`sims.common` (and the Drake version) are unchanged — the key hashes all
+    of them — so a cached result is what the code would compute now; ``make test`` and
+    ``make reproduce`` then share one run of each sweep.
+    """
+    import pickle
+
+    paths = [_cache_path(t, settings, keep_trace) for t in trials]
+    todo = [i for i, path in enumerate(paths) if not path.is_file()]
+
+    def store(k: int, result: TrialResult) -> None:      # as each finishes, so an interrupted sweep keeps its work
+        path = paths[todo[k]]
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_bytes(pickle.dumps(result))
+        tmp.replace(path)
+
+    fresh = run_trials([trials[i] for i in todo], settings, executor=executor, keep_trace=keep_trace,
+                       on_result=store)
+    done = dict(zip(todo, fresh))
+    return [done[i] if i in done else pickle.loads(paths[i].read_bytes()) for i in range(len(trials))]
+
+
 # --------------------------------------------------------------------------- #
 # sweeps: the 1992 §VII design against misalignment, the 1994 design against μ
 # --------------------------------------------------------------------------- #
@@ -502,16 +559,20 @@ def _order_text(order) -> str:
     return "".join(str(int(i) + 1) for i in order if i >= 0)
 
 
-def misalignment_sweep(*, full: bool = False, executor: Executor | None = None) -> "pd.DataFrame":
+def misalignment_sweep(*, full: bool = False, executor: Executor | None = None, keep_trace: bool = False,
+                       cached: bool = True) -> tuple["pd.DataFrame", list[TrialResult]]:
     """The 1992 §VII design from random Eq. (7) misalignments of each size in ``magnitudes``, Drake vs quasi-static.
 
     Poses come from :func:`forceasm.quasistatic.sample_cone_poses` (``seed + k`` for
     magnitude ``k``); each runs in Drake and through :func:`forceasm.quasistatic.simulate_insertion`
-    (same ``time_step``). One row per trial: Drake outcome, validity, contact order and
-    times, final forces, penetration; the quasi-static status, order, times and forces;
-    and ``agrees`` — both inserted, the same order, every contact time within
-    ``contact_time_tolerance`` and every final force within ``final_force_tolerance`` of
-    the quasi-static one.
+    (same ``time_step``); ``cached`` reuses results of unchanged trials
+    (:func:`run_trials_cached`). Returns one row per trial — Drake outcome, validity, contact
+    order and times, final forces, penetration; the quasi-static status, order, times and
+    forces; ``agrees`` (both inserted, every contact time within ``contact_time_tolerance``
+    and every final force within ``final_force_tolerance`` of the quasi-static one) and
+    ``order_matches`` (the same order, or one differing only between contacts the
+    quasi-static model makes less than a time step apart, which no order can resolve) —
+    and the Drake results (with traces if ``keep_trace``).
     """
     import pandas as pd
 
@@ -525,7 +586,8 @@ def misalignment_sweep(*, full: bool = False, executor: Executor | None = None) 
         for j, pose in enumerate(poses):
             trials.append(Trial(fixture, tuple(float(v) for v in pose), 0.0, f"m{magnitude:g}-{j}"))
             meta.append((magnitude, j))
-    results = run_trials(trials, settings, executor=executor)
+    runner = run_trials_cached if cached else run_trials
+    results = runner(trials, settings, executor=executor, keep_trace=keep_trace)
     reference = quasistatic.simulate_insertion(fixture, np.array([t.initial_pose for t in trials]),
                                                dt=settings.time_step_s, max_time=settings.max_time_s)
     rows = []
@@ -534,14 +596,17 @@ def misalignment_sweep(*, full: bool = False, executor: Executor | None = None) 
         dt_contact = np.abs(res.contact_times_s - reference.contact_times[i])
         df = np.abs(res.final_forces_N - reference.final_forces[i])
         agrees = bool(res.outcome == "inserted" and qs_status == "inserted"
-                      and _order_text(res.contact_order) == _order_text(reference.contact_order[i])
                       and np.all(dt_contact <= d["contact_time_tolerance"])
                       and np.all(df <= d["final_force_tolerance"]))
+        # reorder the quasi-static times as Drake saw them: a tie-free order change shows as a decrease
+        seen = reference.contact_times[i][res.contact_order[res.contact_order >= 0]]
+        order_matches = bool(len(seen) == len(res.contact_times_s)
+                             and np.all(np.diff(seen) >= -(settings.time_step_s * (1 + 1e-9))))
         rows.append({
             "magnitude": magnitude, "trial": j, "x": trial.initial_pose[0], "y": trial.initial_pose[1],
             "theta": trial.initial_pose[2], "outcome": res.outcome, "valid": res.valid,
             "order": _order_text(res.contact_order), "qs_status": qs_status,
-            "qs_order": _order_text(reference.contact_order[i]),
+            "qs_order": _order_text(reference.contact_order[i]), "order_matches": order_matches,
             "max_contact_time_diff_s": float(np.nanmax(dt_contact)) if np.isfinite(dt_contact).any() else math.nan,
             "max_final_force_diff_N": float(df.max()), "agrees": agrees,
             "insertion_time_s": res.insertion_time_s, "qs_insertion_time_s": float(reference.insertion_time[i]),
@@ -551,10 +616,10 @@ def misalignment_sweep(*, full: bool = False, executor: Executor | None = None) 
             **{f"qs_t{m + 1}_s": reference.contact_times[i, m] for m in range(len(res.contact_times_s))},
             **{f"f{m + 1}_N": res.final_forces_N[m] for m in range(len(res.final_forces_N))},
         })
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows), results
 
 
-def friction_sweep(*, full: bool = False, executor: Executor | None = None) -> "pd.DataFrame":
+def friction_sweep(*, full: bool = False, executor: Executor | None = None, cached: bool = True) -> "pd.DataFrame":
     """The 1994 §4.1 design (made at μ = 0.25) simulated at each μ of ``mu``, Drake vs the quasi-static friction model.
 
     The poses are those of the quasi-static finite-motion sweep
@@ -575,7 +640,7 @@ def friction_sweep(*, full: bool = False, executor: Executor | None = None) -> "
     poses, _ = quasistatic.sample_cone_poses(fixture, n, sim["finite_misalignment"], int(sim["seed"]))
     trials = [Trial(fixture, tuple(float(v) for v in pose), float(mu), f"mu{mu:g}-{j}")
               for mu in d["mu"] for j, pose in enumerate(poses)]
-    results = run_trials(trials, settings, executor=executor)
+    results = (run_trials_cached if cached else run_trials)(trials, settings, executor=executor)
     reference = {mu: friction.simulate_insertion_friction(fixture, mu, poses, dt=sim["finite_dt"],
                                                           max_time=sim["finite_max_time"]) for mu in d["mu"]}
     rows = []
@@ -618,7 +683,7 @@ def main(argv=None) -> None:
     out.mkdir(parents=True, exist_ok=True)
     suffix = "sweep" if args.sweep else "reduced"
     if args.only in (None, "1992"):
-        frame = misalignment_sweep(full=args.sweep)
+        frame, _ = misalignment_sweep(full=args.sweep)
         frame.to_csv(out / f"misalignment_{suffix}.csv", index=False)
         print(success_table(frame, "magnitude", "inserted").to_string(index=False))
         print(f"agreement with the quasi-static model: {frame['agrees'].mean():.3f}", flush=True)
@@ -630,4 +695,8 @@ def main(argv=None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    # Run the importable module's main, so that pickled trials and cached results name
+    # ``sims.fixture`` classes (not ``__main__`` ones other processes cannot load).
+    from sims.fixture import main as _main
+
+    _main()

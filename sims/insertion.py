@@ -427,7 +427,7 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
     peg_index = peg.index()
     blend = min(1.0, settings.time_step_s / settings.force_filter_time_s)
     state = dict(outcome=None, first_contact=None, reached=None, peak=0.0, impact=0.0, filtered=0.0, depth=-np.inf,
-                 pen_bore=0.0, pen_chamfer=0.0, worst=(0.0, "", math.nan, math.nan), last_trace=-np.inf, stuck_pair=False)
+                 pen_bore=0.0, pen_chamfer=0.0, worst=(0.0, "", math.nan, math.nan), last_trace=-np.inf)
     trace = {k: [] for k in ("t_s", "depth_m", "axial_force_N", "lateral_force_N",
                              "tip_lateral_m", "tilt_rad", "flange_travel_m")}
 
@@ -949,9 +949,10 @@ def main(argv=None) -> int:
     print(f"{len(trials)} trials, {time.perf_counter() - started:.0f} s wall")
     if args.sweep:
         out = ROOT / "data" / "pham1979"
-        header = "# made by: python -m sims.insertion --sweep (drake 1.51.1); one row per trial\n"
-        for name, frame in (("insertion_sweep_trials.csv", trials), ("insertion_sweep_cells.csv", cells)):
-            (out / name).write_text(header + frame.to_csv(index=False))
+        made_by = "# made by: python -m sims.insertion --sweep (drake 1.51.1); "
+        for name, frame, rows in (("insertion_sweep_trials.csv", trials, "one row per trial"),
+                                  ("insertion_sweep_cells.csv", cells, "one row per cell")):
+            (out / name).write_text(f"{made_by}{rows}\n" + frame.to_csv(index=False))
     return 0
 
 

@@ -19,8 +19,10 @@ The mechanism of §5.1 and Fig. 5.1, with the DTABL geometry of Appendix A
 Per pair 9 joint coordinates, 27 in all; 3 ball (9) + 2 weld (12) closures leave the
 6 freedoms of §5.2.1 (Kutzbach F = 6), all taken by the six jacks. The screw's spin,
 a passive freedom that moves nothing but the screw, is left out: a jack is a
-prismatic joint, and the motor steps of NULEG (screw turns plus the universal-joint
-correction of Fig. 5.6) stay in :func:`forceasm.worktable.motor_steps`.
+prismatic joint. The drive of Fig. 5.6 — motor, universal joint, screw — is a separate
+Pinocchio chain per jack (:func:`pinocchio_drive_chains`) whose nut must sit on the
+table's pinned nut; its motor angle is an independent count of NULEG's motor steps
+(:func:`motor_step_count`, against :func:`forceasm.worktable.motor_steps`).
 
 Closures: Pinocchio ``RigidConstraintModel`` (``CONTACT_3D`` at C, ``CONTACT_6D`` for
 the platform welds); Drake SAP ``AddBallConstraint``/``AddWeldConstraint``. SAP
@@ -252,6 +254,9 @@ def closure_residuals(q) -> np.ndarray:
     Returns (5,): the distance (mm) between the two nuts' C points of pairs 1–3, then
     for the welds of thirds 2 and 3 to third 1 the norm of ``log6`` of their relative
     placement, as ``max(|Δp| in mm, |Δθ| in rad)``.
+
+    >>> bool(closure_residuals(joint_coordinates(np.eye(3), [0.0, 0.0, 300.0])).max() < 1e-9)
+    True
     """
     import pinocchio as pin
 
@@ -330,14 +335,108 @@ def pinocchio_forward_kinematics(legs, *, tol_mm: float = 1e-12, max_iterations:
 
 
 # --------------------------------------------------------------------------- #
+# the jacks' drive: motor, universal joint and screw (Fig. 5.6)
+# --------------------------------------------------------------------------- #
+
+
+def motor_chain_coordinates(R, T) -> np.ndarray:
+    """Motor-side joint coordinates ``(α, φ1, φ2, θ)`` (rad) of each jack at poses ``(R, T)``: (..., 6, 4).
+
+    The drive of Fig. 5.6 as a chain: from the base frame of the jack (x along UORG,
+    z the motor axis AMOT) the motor turns the shaft by α about z, the universal joint's
+    cross turns by φ1 about the shaft's x axis and φ2 about its own y axis, and the screw
+    turns the nut by θ about the jack axis, advancing it by ``pitch·θ/2π`` from ALEG0
+    (right-hand thread). The nut is held by the pin C, so its orientation is the
+    table's (:func:`joint_coordinates`: ``Rx(θ1) Ry(θ2)`` in the same frame). Hence
+    ``θ = 2π(ℓ − ALEG0)/pitch`` and ``Rz(α) Rx(φ1) Ry(φ2) = Rx(θ1) Ry(θ2) Rz(−θ)``, solved in
+    closed form; α is unwrapped to the turn nearest −θ. At the home pose (all jacks at
+    ALEG0) every coordinate is 0, the zero of NULEG's step count.
+    """
+    g = wt.dtabl()
+    q = joint_coordinates(R, T)
+    q = q.reshape(q.shape[:-1] + (3, 9))
+    theta1 = np.stack([q[..., 0], q[..., 3]], -1).reshape(q.shape[:-2] + (6,))
+    theta2 = np.stack([q[..., 1], q[..., 4]], -1).reshape(q.shape[:-2] + (6,))
+    length = np.stack([q[..., 2], q[..., 5]], -1).reshape(q.shape[:-2] + (6,)) / MM
+    screw = 2 * np.pi * (length - g.leg_reference) / g.pitch
+    c, s_ = np.cos(-screw), np.sin(-screw)
+    o, z = np.ones_like(screw), np.zeros_like(screw)
+    rz = np.stack([np.stack([c, -s_, z], -1), np.stack([s_, c, z], -1), np.stack([z, z, o], -1)], -2)
+    M = _rx(theta1) @ _ry(theta2) @ rz
+    # M = Rz(α) Rx(φ1) Ry(φ2): M21 = sin φ1, M01/M11 = −tan α, M20/M22 = −tan φ2
+    phi1 = np.arcsin(np.clip(M[..., 2, 1], -1.0, 1.0))
+    alpha = np.arctan2(-M[..., 0, 1], M[..., 1, 1])
+    phi2 = np.arctan2(-M[..., 2, 0], M[..., 2, 2])
+    alpha = alpha + 2 * np.pi * np.round((-screw - alpha) / (2 * np.pi))
+    return np.stack([alpha, phi1, phi2, screw], -1)
+
+
+def motor_step_count(R, T) -> np.ndarray:
+    """Motor steps from home (continuous, before NULEG's truncation) for poses ``(R, T)``: ``−α · 200/2π``.
+
+    The independent counterpart of NULEG's ``−(ANGL1 + ANGL2)·100/π + 200·NTURN``
+    (:func:`forceasm.worktable.motor_steps`), from the drive chain of
+    :func:`motor_chain_coordinates`.
+
+    >>> motor_step_count(np.eye(3), [0.0, 0.0, 290.0]).round(4)[:2]   # NULEG: NSTEP = 893
+    array([893.5729, 893.5605])
+    """
+    alpha = motor_chain_coordinates(R, T)[..., 0]
+    return -alpha * wt.dtabl().steps_per_revolution / (2 * np.pi)
+
+
+@lru_cache(maxsize=1)
+def pinocchio_drive_chains():
+    """The six drive chains in Pinocchio: base → RZ (motor) → universal → helical (the screw, pitch/2π per rad) → nut.
+
+    Returns ``(model, data, nut_joint_ids)``; the coordinates are those of
+    :func:`motor_chain_coordinates`, jack by jack.
+    """
+    import pinocchio as pin
+
+    g = wt.dtabl()
+    model = pin.Model()
+    model.name = "pham1979_worktable_drives"
+    F = np.repeat(pair_frames(), 2, axis=0)
+    nuts = []
+    for i, base in enumerate(g.jack_bases):
+        motor = model.addJoint(0, pin.JointModelRZ(), pin.SE3(F[i], base * MM), f"jack{i + 1}_motor")
+        cross = model.addJoint(motor, pin.JointModelUniversal(np.array([1.0, 0, 0]), np.array([0, 1.0, 0])),
+                               pin.SE3.Identity(), f"jack{i + 1}_universal")
+        nut = model.addJoint(cross, pin.JointModelHZ(g.pitch * MM / (2 * np.pi)),
+                             pin.SE3(np.eye(3), np.array([0.0, 0.0, g.leg_reference[i] * MM])), f"jack{i + 1}_screw")
+        for joint in (motor, cross, nut):
+            model.appendBodyToJoint(joint, pin.Inertia.Zero(), pin.SE3.Identity())
+        nuts.append(nut)
+    return model, model.createData(), nuts
+
+
+def drive_chain_residual(R, T) -> float:
+    """Largest gap (mm or rad) between the nuts placed by the drive chains and by the table model at one pose."""
+    import pinocchio as pin
+
+    model, chains, nuts = pinocchio_drive_chains()
+    pin.forwardKinematics(model, chains, motor_chain_coordinates(R, T).reshape(24))
+    table = pinocchio_table()
+    pin.forwardKinematics(table.model, table.data, joint_coordinates(R, T))
+    worst = 0.0
+    for i, nut in enumerate(nuts):
+        held = table.data.oMi[table.model.getJointId(f"jack{i + 1}_prismatic")]
+        err = pin.log6(held.inverse() * chains.oMi[nut]).vector
+        worst = max(worst, np.linalg.norm(err[:3]) / MM, np.linalg.norm(err[3:]))
+    return worst
+
+
+# --------------------------------------------------------------------------- #
 # Drake
 # --------------------------------------------------------------------------- #
 
 
 @dataclass
 class DrakeTable:
-    """Handles into the Drake work table: ``plant``, ``joints`` (27, our coordinate order),
-    ``jacks`` (the 6 prismatic joints, thesis order), ``platforms`` (3 bodies), ``bodies`` by name."""
+    """Handles into the Drake work table: ``plant``; ``joints``, the 21 joints in our coordinate
+    order (a universal joint takes two coordinates); ``jacks``, the 6 prismatic joints in
+    thesis order; ``platforms``, the 3 platform thirds; ``bodies`` by name."""
 
     plant: object
     joints: list
@@ -353,7 +452,10 @@ def _drake_inertia(b: BodyInertia):
 
 
 def servo_gains() -> tuple[float, float]:
-    """Chosen jack servo ``(k [N/m], d [N·s/m])``: ``d = 2ζ√(k m)`` with m the mass a jack moves (nut, links, ⅓ plate)."""
+    """Chosen jack servo ``(k [N/m], d [N·s/m])``: ``d = 2ζ√(k m)``, m the mass a jack moves.
+
+    m: its nut, half of its pair's links CD and DE, and a sixth of the platform.
+    """
     d = data.load(SIM_DATA)
     inertias = body_inertias()
     moved = inertias["nut"].mass + 0.5 * (inertias["cd"].mass + inertias["de"].mass) + d["platform_mass"] / 6
@@ -364,12 +466,17 @@ def servo_gains() -> tuple[float, float]:
 def add_worktable(plant) -> DrakeTable:
     """Add the work table (bodies, joints, SAP closures, servo-driven jacks) to an unfinalised ``plant``.
 
-    The plant must use the SAP discrete solver (closures and PD gains need it).
+    The plant must be discrete with the SAP approximation (its closures and PD gains need
+    it); a ``ValueError`` says so otherwise.
     """
     from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.multibody.plant import DiscreteContactApproximation
     from pydrake.multibody.tree import (FixedOffsetFrame, PdControllerGains, PrismaticJoint, RevoluteJoint,
                                         UniversalJoint)
 
+    if plant.time_step() <= 0 or plant.get_discrete_contact_approximation() != DiscreteContactApproximation.kSap:
+        raise ValueError("plant must be discrete with discrete_contact_approximation='sap' "
+                         "(the work table's closures are SAP constraints)")
     g = wt.dtabl()
     inertias = body_inertias()
     instance = plant.AddModelInstance("pham1979_worktable")
@@ -446,7 +553,8 @@ def drake_platform_pose(table: DrakeTable, context) -> tuple[np.ndarray, np.ndar
     return X.rotation().matrix().copy(), X.translation() / MM
 
 
-def _plant_config(time_step_s: float | None = None):
+def plant_configuration(time_step_s: float | None = None):
+    """The explicit ``MultibodyPlantConfig`` of the table (``sims.common.plant_config`` with the chosen step)."""
     from sims.common import plant_config
 
     d = data.load(SIM_DATA)
@@ -454,8 +562,9 @@ def _plant_config(time_step_s: float | None = None):
                         sap_near_rigid_threshold=d["sap_near_rigid_threshold"])
 
 
-def _build_diagram(desired_legs_source, platform_force_N=None, time_step_s=None):
-    """Diagram with the table; jacks commanded by a ``(times, legs_mm)`` ramp or held, optional centroid load."""
+def _build_diagram(desired_legs_source, platform_wrench=None, time_step_s=None):
+    """Diagram with the table; jacks commanded by a ``(times, legs_mm)`` ramp (or held, one time), and an
+    optional ``platform_wrench = [f (N); τ (N·mm)]`` about the centroid in base axes."""
     from pydrake.multibody.plant import AddMultibodyPlant, ExternallyAppliedSpatialForce
     from pydrake.multibody.math import SpatialForce
     from pydrake.systems.framework import DiagramBuilder
@@ -464,7 +573,7 @@ def _build_diagram(desired_legs_source, platform_force_N=None, time_step_s=None)
     from pydrake.common.value import AbstractValue
 
     builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(_plant_config(time_step_s), builder)
+    plant, _ = AddMultibodyPlant(plant_configuration(time_step_s), builder)
     table = add_worktable(plant)
     plant.Finalize()
     instance = plant.GetModelInstanceByName("pham1979_worktable")
@@ -477,11 +586,12 @@ def _build_diagram(desired_legs_source, platform_force_N=None, time_step_s=None)
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(instance))
     builder.Connect(builder.AddSystem(ConstantVectorSource(np.zeros(6))).get_output_port(),
                     plant.get_actuation_input_port(instance))
-    if platform_force_N is not None:
+    if platform_wrench is not None:
+        wrench = np.asarray(platform_wrench, dtype=float)
         load = ExternallyAppliedSpatialForce()
         load.body_index = table.platforms[0].index()
         load.p_BoBq_B = -wt.dtabl().corners[0] * MM
-        load.F_Bq_W = SpatialForce(np.zeros(3), np.asarray(platform_force_N, dtype=float))
+        load.F_Bq_W = SpatialForce(wrench[3:] * MM, wrench[:3])  # Drake's [τ (N·m); f (N)]
         forces = builder.AddSystem(ConstantValueSource(AbstractValue.Make([load])))
         builder.Connect(forces.get_output_port(), plant.get_applied_spatial_force_input_port())
     return builder.Build(), table
@@ -492,7 +602,8 @@ class PathSimulation:
     """A simulated path (all arrays by sample): ``times`` s; ``commanded_legs``, ``legs`` (n, 6) mm;
     ``R`` (n, 3, 3), ``T`` (n, 3) mm the simulated platform pose; ``node`` (n,) the micro-movement
     index k where the sample is node k of §5.3 (else −1); ``node_R``, ``node_T`` the commanded
-    poses at k = 0..N; ``points`` (n, …) body points for drawings (see :func:`_points`)."""
+    poses at k = 0..N; ``points`` (n, 3, 6, 3) mm, per pair the base joints A and B, the pins C
+    and D, the corner E and the platform centroid, from the simulated body poses (for drawings)."""
 
     times: np.ndarray
     commanded_legs: np.ndarray
@@ -550,7 +661,7 @@ def _points(table: DrakeTable, context) -> np.ndarray:
 
 
 @lru_cache(maxsize=1)
-def simulate_path(samples_per_move: int = 4, progress: bool = True) -> PathSimulation:
+def simulate_path(samples_per_move: int = 4) -> PathSimulation:
     """Drive the Drake table along :func:`path_schedule` and record the platform pose (the kinematic validation).
 
     The jack servos follow the leg ramps (a first-order hold of the node legs, with
@@ -582,11 +693,10 @@ def simulate_path(samples_per_move: int = 4, progress: bool = True) -> PathSimul
         Rs.append(R)
         Ts.append(T)
         points.append(_points(table, context))
-        if progress and node[i] >= 0:
+        if node[i] >= 0:
             print(f"\rworktable path: node {node[i]}/{len(arrivals) - 1}, t = {t:.2f} of {times[-1]:.2f} s simulated",
                   end="", file=sys.stderr)
-    if progress:
-        print(file=sys.stderr)
+    print(file=sys.stderr)
     commanded = np.column_stack([np.interp(times, breaks, np.repeat(node_legs[:, i], 2)) for i in range(6)])
     return PathSimulation(times=np.array(times), commanded_legs=commanded, legs=np.array(legs), R=np.array(Rs),
                           T=np.array(Ts), node=np.array(node), node_R=poses_R, node_T=poses_T,
@@ -612,7 +722,7 @@ def forward_kinematics_of(legs) -> tuple[np.ndarray, np.ndarray]:
 
 
 def leg_jacobian(R, T, *, h: float = 1e-4) -> np.ndarray:
-    """``∂ℓ/∂x`` (..., 6, 6) of the IK (§5.2.2) with respect to a platform twist ``x = [δT (mm); δθ (rad)]`` in base axes.
+    """``∂ℓ/∂x`` (..., 6, 6) of the IK (§5.2.2) for a platform twist ``x = [δT (mm); δθ (rad)]``, base axes.
 
     Central differences of :func:`forceasm.worktable.inverse_kinematics` on the poses
     ``(exp(δθ) R, T + δT)``; the error is O(h²) (≈ 1e-9 relative at h = 1e-4).
@@ -636,6 +746,10 @@ def stiffness_displacement(R, T, wrench, leg_stiffness_N_per_mm: float) -> np.nd
 
     Each jack a spring of ``leg_stiffness_N_per_mm``, the rest rigid:
     ``K = Jᵀ k J`` with ``J = ∂ℓ/∂x`` (:func:`leg_jacobian`), ``δx = K⁻¹ w``.
+
+    >>> dx = stiffness_displacement(np.eye(3), [0.0, 0.0, 300.0], [0, 0, -100.0, 0, 0, 0], 1e5)
+    >>> round(float(dx[2]), 9)      # mm: 100 N on six 100 kN/mm jacks
+    -0.000217751
     """
     J = leg_jacobian(R, T)
     K = leg_stiffness_N_per_mm * J.T @ J
@@ -647,40 +761,48 @@ def reference_pose() -> tuple[np.ndarray, np.ndarray]:
     return np.eye(3), np.array([0.0, 0.0, data.value(SIM_DATA, "reference_height")])
 
 
-@lru_cache(maxsize=4)
-def drake_static_deflection(time_step_s: float | None = None, duration_s: float = 0.3) -> np.ndarray:
-    """Centroid displacement (mm) of the Drake table under the chosen assembly force, downward at the centroid.
-
-    Two runs of ``duration_s`` with the jacks held at the reference pose, with and without
-    the load; the difference removes the sag under gravity. ``time_step_s`` overrides
-    the chosen step (SAP's closures are compliant in proportion to the step squared).
-    Returns the (3,) displacement.
-    """
+@lru_cache(maxsize=64)
+def _drake_static_pose(time_step_s, duration_s: float, wrench) -> tuple[np.ndarray, np.ndarray]:
+    """Platform pose (R, T mm) after ``duration_s`` with the jacks held at the reference pose and ``wrench`` applied."""
     from pydrake.systems.analysis import Simulator
 
     R, T = reference_pose()
-    legs = wt.inverse_kinematics(R, T)
-    force = np.array([0.0, 0.0, -data.value(SIM_DATA, "assembly_force")])
-    positions = []
-    for load in (None, force):
-        diagram, table = _build_diagram(([0.0], legs[None, :]), platform_force_N=load, time_step_s=time_step_s)
-        simulator = Simulator(diagram)
-        context = table.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-        table.plant.SetPositions(context, drake_positions(table, joint_coordinates(R, T)))
-        simulator.AdvanceTo(duration_s)
-        positions.append(drake_platform_pose(table, context)[1])
-    return positions[1] - positions[0]
+    diagram, table = _build_diagram(([0.0], wt.inverse_kinematics(R, T)[None, :]), platform_wrench=wrench,
+                                    time_step_s=time_step_s)
+    simulator = Simulator(diagram)
+    context = table.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    table.plant.SetPositions(context, drake_positions(table, joint_coordinates(R, T)))
+    simulator.AdvanceTo(duration_s)
+    return drake_platform_pose(table, context)
 
 
-def drake_static_deflection_limit() -> np.ndarray:
-    """Centroid displacement (mm) under the assembly force, extrapolated to a zero time step.
+def _load(wrench) -> tuple[float, ...]:
+    if wrench is None:
+        return (0.0, 0.0, -float(data.value(SIM_DATA, "assembly_force")), 0.0, 0.0, 0.0)
+    return tuple(as_array(wrench, "wrench", (6,)).tolist())
 
-    :func:`drake_static_deflection` at the two chosen steps ``h`` and ``h/2``; SAP's
-    closure compliance adds a term ∝ h², so ``(4 δ(h/2) − δ(h))/3`` (Richardson) is the
-    rigid-closure limit with only the jack servos compliant.
+
+def drake_static_deflection(time_step_s: float | None = None, duration_s: float = 0.3, wrench=None) -> np.ndarray:
+    """Platform displacement ``[δT (mm); δθ (rad)]`` of the Drake table under a wrench about the centroid.
+
+    ``wrench = [f (N); τ (N·mm)]`` in base axes, default the chosen assembly force
+    downward. Two runs of ``duration_s`` with the jacks held at the reference pose, with
+    and without the load; the difference removes the sag under gravity. ``time_step_s``
+    overrides the chosen step (SAP's closures are compliant in proportion to its square).
+    """
+    R0, T0 = _drake_static_pose(time_step_s, duration_s, None)
+    R1, T1 = _drake_static_pose(time_step_s, duration_s, _load(wrench))
+    return np.concatenate([T1 - T0, matrix_to_rotvec(R1 @ R0.T)])
+
+
+def drake_static_deflection_limit(wrench=None) -> np.ndarray:
+    """:func:`drake_static_deflection` extrapolated to a zero time step (the rigid-pin limit).
+
+    Run at the two chosen steps ``h`` and ``h/2``: SAP's closure compliance adds a term
+    ∝ h², so ``(4 δ(h/2) − δ(h))/3`` (Richardson) leaves only the jack servos compliant.
     """
     d = data.load(SIM_DATA)
-    coarse, fine = (drake_static_deflection(h, d["statics_duration"]) for h in d["statics_time_steps"])
+    coarse, fine = (drake_static_deflection(h, d["statics_duration"], wrench) for h in d["statics_time_steps"])
     ratio = d["statics_time_steps"][0] / d["statics_time_steps"][1]
     return (ratio**2 * fine - coarse) / (ratio**2 - 1)
 
@@ -691,7 +813,11 @@ def drake_static_deflection_limit() -> np.ndarray:
 
 
 def quantise_legs(legs) -> np.ndarray:
-    """Jack lengths (mm) rounded to whole motor steps (0.0127 mm, §5.1) from the reference length ALEG0."""
+    """Jack lengths (mm) rounded to whole motor steps (0.0127 mm, §5.1) from the reference length ALEG0.
+
+    >>> quantise_legs([300.006, 300.007, 312.7, 325.0, 349.99, 300.0]).round(4)   # 325 mm = 1968.5 steps -> 1969
+    array([300.    , 300.0127, 312.7   , 325.0063, 349.9872, 300.    ])
+    """
     g = wt.dtabl()
     legs = as_array(legs, "legs", (..., 6))
     return g.leg_reference + np.rint((legs - g.leg_reference) / g.step_length) * g.step_length
@@ -713,8 +839,28 @@ def quantisation_error(R, T) -> tuple[np.ndarray, np.ndarray]:
 
 __all__ = [
     "PAIR_COORDINATES", "LENGTH_COORDINATES", "body_inertias", "platform_third", "pair_frames", "joint_coordinates",
-    "pinocchio_table", "closure_residuals", "pinocchio_platform_pose", "pinocchio_forward_kinematics",
-    "add_worktable", "drake_positions", "coordinates_from_drake", "drake_platform_pose", "servo_gains",
+    "pinocchio_table", "closure_residuals", "motor_chain_coordinates", "motor_step_count", "pinocchio_drive_chains",
+    "drive_chain_residual", "pinocchio_platform_pose", "pinocchio_forward_kinematics",
+    "plant_configuration", "add_worktable", "drake_positions", "coordinates_from_drake", "drake_platform_pose", "servo_gains",
     "path_schedule", "simulate_path", "PathSimulation", "pose_error", "forward_kinematics_of", "leg_jacobian",
-    "stiffness_displacement", "reference_pose", "drake_static_deflection", "quantise_legs", "quantisation_error",
+    "stiffness_displacement", "reference_pose", "drake_static_deflection", "drake_static_deflection_limit",
+    "quantise_legs", "quantisation_error", "main",
 ]
+
+
+def main() -> None:
+    """``python -m sims.worktable``: run the §5.3 path simulation (with progress) and print the validation."""
+    run = simulate_path()
+    nodes = run.node >= 0
+    dT, dR = pose_error(run.R[nodes], run.T[nodes], run.node_R[run.node[nodes]], run.node_T[run.node[nodes]])
+    R_fk, T_fk = forward_kinematics_of(run.legs)
+    fT, fR = pose_error(run.R, run.T, R_fk, T_fk)
+    print(f"{len(run.times)} samples over {run.times[-1]:.2f} s simulated")
+    print(f"vs commanded pose at the nodes: {dT.max():.3g} mm, {dR.max():.3g} rad")
+    print(f"vs forward_kinematics(simulated legs): {fT.max():.3g} mm, {fR.max():.3g} rad")
+    print(f"deflection under {data.value(SIM_DATA, 'assembly_force'):g} N at the centroid (zero-step limit): "
+          f"{drake_static_deflection_limit()[2]:.6g} mm")
+
+
+if __name__ == "__main__":
+    main()

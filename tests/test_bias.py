@@ -44,7 +44,7 @@ def test_minimum_measurements_II6():
         B.minimum_measurements(0)
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=30, deadline=None, derandomize=True)
 @given(st.floats(0.2, 3.0), st.floats(-0.8, 0.8).filter(lambda a: abs(a) > 1e-3), st.floats(0.001, 0.2))
 def test_three_printed_forms_agree_on_pivot_points(rho, phi, c):
     x = B.pivot_contact_points([phi], rho, c)[0]
@@ -109,7 +109,7 @@ def test_tpc6d_vanishes_on_a_two_point_contact(roll):
     assert dh.shape == (2, 6)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True)
 @given(st.lists(st.floats(-1.0, 1.0), min_size=6, max_size=6), st.floats(-np.pi, np.pi))
 def test_tpc6d_is_invariant_to_turning_the_peg_about_the_hole_axis(raw, roll):
     """Round peg, round hole: turning the whole configuration about e_1^H changes no h (the invisible bias direction)."""
@@ -292,7 +292,7 @@ def test_relinearized_recursive_removes_the_ekf_error_floor():
     relin = B.recursive_estimator(z, 1e-8, model, relinearize=True, **common)
     assert np.all(np.abs(relin.estimate - BIAS) < 4 * bound)
     assert np.max(np.abs(ekf.estimate - BIAS) / bound) > 5
-    assert np.allclose(np.sqrt(np.diag(relin.cov)), bound, rtol=0.1)
+    assert np.allclose(np.sqrt(np.diag(relin.cov)), bound, rtol=0.02)   # the prior and linearisation point: ~0.3 %
 
 
 def test_smooth_ml_estimate_and_covariance():
@@ -300,7 +300,7 @@ def test_smooth_ml_estimate_and_covariance():
     est = B.estimate_bias_2d(z, 1e-6, C, method="smooth", full_output=True)
     crb = B.constrained_bias_crb(x, BIAS, 1e-6, B.PlanarContactModel(C))
     assert est.success and est.history.shape[1] == 3
-    assert np.allclose(np.sqrt(np.diag(est.cov)), np.sqrt(np.diag(crb)), rtol=0.1)
+    assert np.allclose(np.sqrt(np.diag(est.cov)), np.sqrt(np.diag(crb)), rtol=0.05)   # evaluated at the estimated poses: ~3 %
     assert np.all(np.abs(est.estimate - BIAS) < 4 * np.sqrt(np.diag(crb)))
 
 

@@ -20,7 +20,7 @@ W_FIG3 = np.array([[1, 0.707, 0], [0, 0.707, 1], [-1, 0, 1]])
 V0_EX = np.array([S2 - 1, -1 - 2 * S2, S2])
 A_EX = np.array([[7.0, -11, 5], [-11, 21, -9], [5, -9, 4]])
 
-SETTINGS = settings(max_examples=40, deadline=None)
+SETTINGS = settings(max_examples=40, deadline=None, derandomize=True)
 
 
 # --------------------------------------------------------------------------- #

@@ -30,7 +30,7 @@ def central_jacobian(f, x, step=1e-6):
 finite_vectors = st.lists(st.floats(-2.5, 2.5), min_size=3, max_size=3).map(np.array)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True)
 @given(finite_vectors)
 def test_dcm_is_transpose_of_scipy_rotation_A21(phi):
     A = K.rotvec_to_dcm(phi)

@@ -17,7 +17,7 @@ from papers.simunovic1979.recipes_pegs import frame_change_rate, wedging_thresho
 
 #: Relative distance from a boundary inside which the LP (tolerance 1e-7) may go either way.
 MARGIN = 1e-4
-SETTINGS = settings(max_examples=150, deadline=None)
+SETTINGS = settings(max_examples=150, deadline=None, derandomize=True)
 
 
 def jammed_lp(x, y, lam, mu, r=1.0):

@@ -188,3 +188,19 @@ def test_friction_outcomes_match_the_quasistatic_friction_model():
         assert result.valid
         if drake_outcome == "inserted":          # friction at every fixel within its Coulomb cone
             assert np.all(np.abs(result.final_friction_N) <= mu * result.final_forces_N + 1e-6)
+
+
+def test_cached_runs_are_reused_and_equal(fixture92, settings92):
+    from papers.schimmels1992 import recipes_drake as rd
+
+    trial = sim.Trial(fixture92, tuple(rd.golden_pose()), 0.0, "cache-test")
+    path = sim._cache_path(trial, settings92, False)
+    path.unlink(missing_ok=True)
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        first = sim.run_trials_cached([trial], settings92, executor=pool)[0]
+    assert path.is_file()
+    again = sim.run_trials_cached([trial], settings92, executor=pool)[0]      # no run: the pool is shut down
+    np.testing.assert_array_equal(again.contact_times_s, first.contact_times_s)
+    np.testing.assert_array_equal(again.final_forces_N, first.final_forces_N)
+    other = dataclasses.replace(settings92, settle_time_s=4e-3)
+    assert sim._cache_path(trial, other, False) != path                      # settings are part of the key

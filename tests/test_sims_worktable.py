@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from forceasm import data, worktable
@@ -41,8 +41,7 @@ def test_closure_residual_at_home_path_and_random_poses():
 def test_closed_tree_carries_the_commanded_platform(x, y, z, rho):
     # rounded: a tilt of 1e-221 rad makes forceasm.worktable's AB·n̂ = 0 branch test overflow (reported)
     R, T = rodrigues_to_matrix(np.round(rho, 9)), np.array([x, y, z])
-    if not worktable.reachable(R, T):
-        return
+    assume(worktable.reachable(R, T))
     q = sim.joint_coordinates(R, T)
     R_tree, T_tree = sim.pinocchio_platform_pose(q)
     np.testing.assert_allclose(R_tree, R, atol=1e-12)
@@ -114,9 +113,10 @@ def test_joint_coordinates_rejects_bad_input():
 def test_drake_tree_matches_pinocchio_body_for_body():
     """Same joint frames and conventions: at any coordinates every body sits where Pinocchio puts it."""
     import pinocchio as pin
-    from pydrake.multibody.plant import MultibodyPlant
+    from pydrake.multibody.plant import AddMultibodyPlant
+    from pydrake.systems.framework import DiagramBuilder
 
-    plant = MultibodyPlant(time_step=1e-3)
+    plant, _ = AddMultibodyPlant(sim.plant_configuration(), DiagramBuilder())
     table = sim.add_worktable(plant)
     plant.Finalize()
     context = plant.CreateDefaultContext()
@@ -146,7 +146,7 @@ def test_plant_has_six_servo_jacks_and_sap_closures():
     from pydrake.multibody.plant import AddMultibodyPlant
     from pydrake.systems.framework import DiagramBuilder
 
-    plant, _ = AddMultibodyPlant(sim._plant_config(), DiagramBuilder())
+    plant, _ = AddMultibodyPlant(sim.plant_configuration(), DiagramBuilder())
     table = sim.add_worktable(plant)
     plant.Finalize()
     assert plant.num_positions() == 27 and plant.num_actuators() == 6
@@ -155,9 +155,16 @@ def test_plant_has_six_servo_jacks_and_sap_closures():
     assert [j.name() for j in table.jacks] == [f"jack{i}_prismatic" for i in range(1, 7)]
 
 
+def test_add_worktable_refuses_a_plant_without_sap():
+    from pydrake.multibody.plant import MultibodyPlant
+
+    with pytest.raises(ValueError, match="sap"):
+        sim.add_worktable(MultibodyPlant(time_step=0.0))
+
+
 @pytest.fixture(scope="module")
 def path_run():
-    return sim.simulate_path(progress=False)
+    return sim.simulate_path()
 
 
 def test_simulated_pose_matches_commanded_pose_at_nodes(path_run):
@@ -215,6 +222,18 @@ def test_drake_statics_converge_to_the_jacobian_prediction():
     assert coarse / fine == pytest.approx(4.0, rel=0.05)
 
 
+def test_drake_compliance_matrix_is_the_inverse_of_jt_k_j():
+    """Every load direction (forces and couples about the centroid) in the zero-step limit, not only the vertical."""
+    R, T = sim.reference_pose()
+    k = sim.servo_gains()[0] * 1e-3
+    loads = np.diag([100.0, 100.0, 100.0, 1e4, 1e4, 1e4])  # N, N·mm
+    for wrench in loads:
+        predicted = sim.stiffness_displacement(R, T, wrench, k)
+        measured = sim.drake_static_deflection_limit(wrench)
+        np.testing.assert_allclose(measured[:3], predicted[:3], rtol=1e-4, atol=1e-8)  # mm
+        np.testing.assert_allclose(measured[3:], predicted[3:], rtol=1e-4, atol=1e-11)  # rad
+
+
 def test_quantisation_linearisation_matches_exact_forward_kinematics():
     R, T = _random_reachable(5, seed=11)
     position, rotation = sim.quantisation_error(R, T)
@@ -240,3 +259,42 @@ def test_pose_error_zero_and_known_rotation():
     dT, dR = sim.pose_error(np.eye(3), [1.0, 2.0, 3.0], rodrigues_to_matrix([0.0, 0.0, 2 * np.tan(0.005)]),
                             [1.0, 2.0, 7.0])
     assert dT == pytest.approx(4.0) and dR == pytest.approx(0.01)
+
+
+# --------------------------------------------------------------------------- drive chains (Fig. 5.6)
+
+
+def test_drive_chain_is_at_zero_at_home_and_places_the_nuts():
+    R0, T0, _ = worktable.forward_kinematics([300.0] * 6)
+    coordinates = sim.motor_chain_coordinates(R0, T0)
+    np.testing.assert_allclose(coordinates[:, 0], 0.0, atol=1e-9)  # motor angle: NULEG's zero
+    np.testing.assert_allclose(coordinates[:, 3], 0.0, atol=1e-9)  # screw at ALEG0
+    R, T = _random_reachable(20, seed=5)
+    assert max(sim.drive_chain_residual(Rk, Tk) for Rk, Tk in zip(R, T)) < 1e-9
+
+
+def test_drive_chain_reproduces_nuleg_hooke_correction():
+    """At T = (0, 0, 290) the screw alone needs 892.615 steps; NULEG's Hooke correction makes it 893.57 / 893.56."""
+    R, T = np.eye(3), [0.0, 0.0, 290.0]
+    ours = sim.motor_step_count(R, T)
+    nuleg = worktable.motor_steps(R, T)
+    listing = -(nuleg.angle_1 + nuleg.angle_2) * 100 / 3.1415926 + 200 * nuleg.turns
+    np.testing.assert_allclose(ours, listing, atol=1e-5)
+    np.testing.assert_array_equal(np.trunc(ours).astype(int), nuleg.nstep)
+    pure_screw = (worktable.inverse_kinematics(R, T) - 300.0) / worktable.dtabl().step_length
+    assert np.all(ours - pure_screw > 0.9)  # the universal joint adds almost a step
+
+
+def test_nuleg_skips_up_to_a_degree_of_motor_turn_near_whole_turns():
+    """Within 1° of a whole screw turn NULEG drops ANGL2; the drive chain's count stays continuous."""
+    from scipy import optimize
+
+    target = 300.0 + 4 * worktable.dtabl().pitch + 0.003  # 0.003 mm past four whole turns: |SCREW| = 0.43°
+    z = optimize.brentq(lambda h: worktable.inverse_kinematics(np.eye(3), [0, 0, h])[0] - target, 280, 320, xtol=1e-12)
+    ours = sim.motor_step_count(np.eye(3), [0.0, 0.0, z])
+    nuleg = worktable.motor_steps(np.eye(3), [0.0, 0.0, z])
+    assert np.all(nuleg.angle_2 == 0.0)
+    lost = ours - 800.0
+    assert np.all((lost > 0.2) & (lost < 100 / 180))  # between the screw's 0.24 step and 1°·100/π
+    nearby = sim.motor_step_count(np.eye(3), [0.0, 0.0, z + 1e-4])
+    assert np.all(np.abs(nearby - ours) < 0.05)  # continuous in the pose

@@ -104,7 +104,8 @@ def test_encoder4_scale_factor_is_minus_r1():
 
 
 def test_fig_e1_quantization_errata():
-    """Rows 1, 2 and 4 of Fig. E-1 disagree with range/counts; the other rows and the listing agree with it."""
+    """Rows 1 and 2 of Fig. E-1 are off by a factor ~10 from range/counts and from DRWDE's scales;
+    row 4 disagrees with range/counts but not with DRWDE, so it is not claimed as an erratum."""
     printed = np.asarray(data.value(um.DATA_FILE, "table_quantization"))
     counts = np.asarray(data.value(um.DATA_FILE, "table_counts"))
     ranges = np.asarray(data.value(um.DATA_FILE, "table_ranges"))
@@ -114,7 +115,11 @@ def test_fig_e1_quantization_errata():
     consistent = [2, 4, 5, 6]  # 0-based rows 3, 5, 6, 7
     assert np.all(np.abs(implied_range[consistent] - 1) < 2e-3)
     assert implied_range[0] > 9 and implied_range[1] < 0.11  # a factor ~10 off each way
+    # row 4 (encoder 4, scale R1 = 0.1 mm = 3.937e-3 in): the printed 3.96e-3 in misses range/counts
+    # by far more than the consistent rows do, yet lies closer to the listing's scale than range/counts
     assert abs(implied_range[3] - 1) > 5 * np.abs(implied_range[consistent] - 1).max()
+    r1_in = um.SCALE["R1"] / 25.4
+    assert abs(printed[3] - r1_in) / r1_in < 0.01 < abs(um.fig_e1_quantization()[3] - r1_in) / r1_in
     # row 1 belongs to encoder 5 (DRWDE's R5): its true unit is |R5|, not the printed 3.96e-3 rad
     assert abs(um.fig_e1_quantization()[0] - abs(um.SCALE["R5"])) / abs(um.SCALE["R5"]) < 2e-3
     # row 2 belongs to encoder 1 (R1 = 0.1 mm = 3.94e-3 in), within 2.5 % of range/counts, not 4.07e-4 in
@@ -184,7 +189,7 @@ def listing_contact_detection(force, max_points=150):
     return np.array(kept[:max_points], dtype=int)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, derandomize=True)
 @given(st.lists(st.floats(-120, 20, allow_nan=False), min_size=1, max_size=220), st.integers(1, 150))
 def test_contact_samples_follow_listing(force, max_points):
     got = um.contact_samples(force, max_points=max_points)

@@ -89,13 +89,12 @@ def sim_pose_error():
                      "o", ms=3, color=PAIR_COLOURS[i // 2])
     axes[0].set_ylabel("jack length (mm)")
     axes[0].legend(fontsize=7, ncol=3)
-    for ax, along, at_nodes, tol, unit in ((axes[1], dT_fk, dT_node, tol_T, "µm"), (axes[2], dR_fk, dR_node, tol_R, "µrad")):
-        ax.semilogy(run.times, 1e3 * along if unit == "µm" else 1e6 * along, color="#0072B2", lw=1.2,
-                    label="vs forward_kinematics(simulated legs)")
-        ax.semilogy(run.times[nodes], 1e3 * at_nodes if unit == "µm" else 1e6 * at_nodes, "o", color="#D55E00",
-                    ms=4, label="vs commanded pose (nodes)")
-        ax.axhline(1e3 * tol if unit == "µm" else 1e6 * tol, color="k", ls="--", lw=0.8, label="tolerance")
-        ax.set_ylabel(f"{'position' if unit == 'µm' else 'rotation'} error ({unit})")
+    for ax, along, at_nodes, tol, scale, name in ((axes[1], dT_fk, dT_node, tol_T, 1e3, "position error (µm)"),
+                                                  (axes[2], dR_fk, dR_node, tol_R, 1e6, "rotation error (µrad)")):
+        ax.semilogy(run.times, scale * along, color="#0072B2", lw=1.2, label="vs forward_kinematics(simulated legs)")
+        ax.semilogy(run.times[nodes], scale * at_nodes, "o", color="#D55E00", ms=4, label="vs commanded pose (nodes)")
+        ax.axhline(scale * tol, color="k", ls="--", lw=0.8, label="tolerance")
+        ax.set_ylabel(name)
         ax.legend(fontsize=7)
     axes[2].set_xlabel("time (s)")
     for ax, label in zip(axes, "abc"):
@@ -151,8 +150,8 @@ def sim_quantisation():
         caption="Vertical deflection of the platform centroid (level, z = 300 mm) under 100 N downward, jacks as "
                 "1e8 N/m servos. Drake's SAP closures are compliant in proportion to the step squared, so the "
                 "deflection (dots) falls towards the rigid-pin value of K = Jᵀ k J (dashed); the Richardson "
-                "extrapolation of the two finest steps (cross) meets it. The thesis' 10 kN/mm (100 N -> 10 µm) "
-                "needs jacks of 2.18 kN/mm in this model.",
+                "extrapolation of the two finest steps (cross) meets it. The jack stiffness the thesis' 10 kN/mm "
+                "(100 N -> 10 µm) implies follows by proportion (claim T-sim-implied-leg-stiffness).",
         data=DATA)
 def sim_statics():
     R, T = sim.reference_pose()

@@ -67,7 +67,7 @@ def observation_range() -> list[int]:
     counts = [len(_d(m)["pairs"]) for m in MODELS]
     for m in MODELS:  # every model must lock the arrays, else it would need more observations
         if _kutzbach(m)() > 0:
-            raise AssertionError(f"{m} is not a structure")
+            raise ValueError(f"data model {m} is not a structure (Kutzbach F > 0), so it is not a complete technique")
     return [min(counts), max(counts)]
 
 
@@ -179,7 +179,7 @@ def force_force_half_turns() -> float:
         f2, F2 = np.asarray(f2), np.asarray(F2)
         sol = bl.rotation_from_force_pairs(-R @ f2, f2, -R @ F2, F2)
         if not sol.case.startswith("4.1.1.1"):
-            raise AssertionError(f"expected a §4.1.1.1 case, got {sol.case}")
+            raise RuntimeError(f"expected a §4.1.1.1 case, got {sol.case}")
         worst = max(worst, float(np.abs(sol.R - R).max()))
     return worst
 
@@ -343,7 +343,7 @@ def noise_study() -> pd.DataFrame:
                 key = f"touch–touch, strategy {strategy} (§3.3.2.4)"
                 try:
                     estimates[key] = bl.touch_touch(jittered, strategy)
-                except ValueError:  # a near-degenerate draw the noise pushed over: count as a miss
+                except ValueError:  # a near-degenerate draw the noise pushed over: left out (see the trial counts)
                     continue
                 truth[key] = (Rc, tc)
             for name, (R_est, t_est) in estimates.items():

@@ -118,7 +118,24 @@ def implied_leg_stiffness() -> float:
     return float(k_chosen * abs(sim.drake_static_deflection_limit()[2]) / thesis_deflection_mm)
 
 
-def table_stiffness_chosen_legs() -> float:
-    """Vertical stiffness (kN/mm) of the Drake table at the centroid with the chosen 1e8 N/m jacks."""
-    force = data.value(SIM, "assembly_force")
-    return float(force / abs(sim.drake_static_deflection_limit()[2]) * 1e-3)
+
+def _motor_steps_both():
+    R, T = kinematics_poses()
+    nuleg = worktable.motor_steps(R, T)
+    listing_pi = data.value(worktable.DATA_FILE, "listing_pi")
+    continuous = -(nuleg.angle_1 + nuleg.angle_2) * 100.0 / listing_pi + 200 * nuleg.turns  # NSTEP before truncation
+    corrected = np.abs(2 * np.pi * nuleg.remainder / worktable.dtabl().pitch) > data.value(
+        worktable.DATA_FILE, "screw_angle_threshold")
+    return sim.motor_step_count(R, T), continuous, corrected
+
+
+def drive_chain_residual_max() -> float:
+    """Largest gap (mm or rad) between the nut placed by each Pinocchio drive chain and the nut of the table model."""
+    R, T = kinematics_poses()
+    return float(max(sim.drive_chain_residual(Rk, Tk) for Rk, Tk in zip(R, T)))
+
+
+def motor_steps_difference() -> float:
+    """Largest |drive-chain steps − NULEG's steps before truncation|, jacks with the Hooke correction (|SCREW| > 1°)."""
+    ours, nuleg, corrected = _motor_steps_both()
+    return float(np.abs(ours - nuleg)[corrected].max())

@@ -32,6 +32,14 @@ def _centres(twists: np.ndarray) -> np.ndarray:
     return out
 
 
+def _magnitude_axis(ax, magnitudes):
+    """Log x axis with a plain tick at each swept magnitude."""
+    ax.set_xscale("log")
+    ax.set_xticks(list(magnitudes), [f"{m:g}" for m in magnitudes])
+    ax.minorticks_off()
+    ax.set_xlim(min(magnitudes) / 1.4, max(magnitudes) * 1.4)
+
+
 def _qs_twists(fixture, history) -> np.ndarray:
     """World-origin twists ``v0 + A W(q) φ`` of each recorded quasi-static step (first trial)."""
     poses, forces = history["poses"][1:, 0], history["forces"][1:, 0]
@@ -40,6 +48,7 @@ def _qs_twists(fixture, history) -> np.ndarray:
 
 
 def _draw_fixture(ax, fixture, pose=(0.0, 0.0, 0.0), **style):
+    """The workpiece outline at ``pose`` (x, y, θ)."""
     x, y, th = pose
     c, s = np.cos(th), np.sin(th)
     V = fixture.outline @ np.array([[c, s], [-s, c]]) + [x, y]
@@ -47,69 +56,69 @@ def _draw_fixture(ax, fixture, pose=(0.0, 0.0, 0.0), **style):
     ax.plot(V[:, 0], V[:, 1], **style)
 
 
-@figure("drake-1", title="EXTENSION: rotation centres and paths of the §VII insertion (Drake vs quasi-static)",
-        caption="(a) The Fig. 7 workpiece (chosen outline) at its initial pose of the golden run (grey) and mated "
-                "(black), the fixels (dots, numbered), and the path of the body point at the fixture origin for the "
-                "golden run and for the first six misalignments of size 0.1 of the reduced sweep: Drake solid, "
-                "quasi-static dashed. (b) The workpiece's instantaneous rotation centre during the golden run: "
-                "Drake (dots coloured by time) jumps between the constant centres the quasi-static model gives "
-                "in each contact state (crosses): free motion v0, fixel 2, fixels 2 + 3; at full contact the part "
-                "stops. " + _NOTE, data=DATA)
+@figure("drake-1", title="EXTENSION: paths and rotation centres of the §VII insertion (Drake vs quasi-static)",
+        caption="(a) The Fig. 7 workpiece (chosen outline) at the initial pose of the golden run (grey) and mated "
+                "(black), with the fixels (numbered dots). (b) Path of the body point at the fixture origin into "
+                "the mated pose (+) for the golden run (thick) and the first six errors of size 0.1 of the reduced "
+                "sweep: Drake solid, quasi-static dashed. (c) The workpiece's instantaneous rotation centre during "
+                "the golden run: Drake (dots coloured by time) against the quasi-static model (line), which moves "
+                "from the centre of v0 in free motion to the centres of the states {2} and {2, 3}; at full contact "
+                "the part stops. " + _NOTE, data=DATA)
 def drake_rotation_centres():
     fixture = quasistatic.example_fixture()
     run, ref = rd.golden_run(), rd.golden_reference()
-    frame = rd.sweep()
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.6))
-    _draw_fixture(ax, fixture, rd.golden_pose(), color="0.6", lw=1.0)
-    _draw_fixture(ax, fixture, color="k", lw=1.2)
+    frame, results = rd.sweep_with_traces()
+    fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(13, 4.4), gridspec_kw={"width_ratios": [1, 1, 1.2]})
+    _draw_fixture(ax, fixture, rd.golden_pose(), color="0.6", lw=1.0, label="initial (golden)")
+    _draw_fixture(ax, fixture, color="k", lw=1.2, label="mated, q*")
     for i, p in enumerate(fixture.fixel_points):
         ax.plot(*p, "o", color=FIXEL_COLORS[i], ms=6, zorder=5)
         ax.annotate(f"{i + 1}", p, textcoords="offset points", xytext=(-10, 4), color=FIXEL_COLORS[i])
-    ax.plot(run.trace["pose"][:, 0], run.trace["pose"][:, 1], "-", color="k", lw=1.5, label="golden, Drake")
-    ax.plot(ref.history["poses"][:, 0, 0], ref.history["poses"][:, 0, 1], "--", color="C1", lw=1.2,
-            label="golden, quasi-static")
-    rows = []
-    sample = frame[frame["magnitude"] == 0.1].head(6)
-    for _, row in sample.iterrows():
-        from sims import fixture as sim
-
-        trial = sim.Trial(fixture, (row["x"], row["y"], row["theta"]))
-        res = sim.run_trial(trial, sim.settings_from_data(sim.DATA_1992), keep_trace=True)
-        qs = quasistatic.simulate_insertion(fixture, [trial.initial_pose], dt=1e-3, record=True)
-        ax.plot(res.trace["pose"][:, 0], res.trace["pose"][:, 1], "-", color="0.3", lw=0.8)
-        ax.plot(qs.history["poses"][:, 0, 0], qs.history["poses"][:, 0, 1], "--", color="C1", lw=0.8)
-        rows += [{"run": f"m0.1-{row['trial']}", "model": "drake", "t_s": t, "x": p[0], "y": p[1]}
-                 for t, p in zip(res.trace["time_s"], res.trace["pose"])]
     ax.set_aspect("equal")
     ax.set_xlim(-0.6, 4.6)
     ax.set_ylim(-0.6, 4.6)
     ax.set_xlabel("x (length unit)")
     ax.set_ylabel("y (length unit)")
-    ax.set_title("(a) part outline and paths of the origin point", fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
-    inset = ax.inset_axes([0.52, 0.3, 0.45, 0.4])
-    inset.plot(run.trace["pose"][:, 0], run.trace["pose"][:, 1], "-", color="k", lw=1.5)
-    inset.plot(ref.history["poses"][:, 0, 0], ref.history["poses"][:, 0, 1], "--", color="C1", lw=1.2)
-    inset.plot(0, 0, "k+")
-    inset.tick_params(labelsize=6)
-    inset.set_title("golden path, zoomed", fontsize=6)
+    ax.set_title("(a) workpiece and fixels", fontsize=9)
 
-    drake_c = _centres(run.trace["twist"])
-    qs_tw = _qs_twists(fixture, ref.history)
-    qs_c = _centres(qs_tw)
-    points = bx.scatter(drake_c[:, 0], drake_c[:, 1], c=run.trace["time_s"] * 1e3, s=10, cmap="viridis",
-                        label="Drake (colour: time, ms)")
-    fig.colorbar(points, ax=bx, label="time (ms)")
-    states = np.unique(np.round(qs_c[np.isfinite(qs_c[:, 0])], 6), axis=0)
-    bx.plot(states[:, 0], states[:, 1], "x", color="C3", ms=10, mew=2, label="quasi-static, per contact state")
-    for p in states:
-        bx.annotate(f"({p[0]:.2f}, {p[1]:.2f})", p, textcoords="offset points", xytext=(6, -10), fontsize=7)
-    _draw_fixture(bx, fixture, color="0.7", lw=0.8)
-    bx.set_aspect("equal")
+    rows = []
+    picked = [k for k, m in enumerate(frame["magnitude"]) if m == 0.1][:6]
+    for k in picked:
+        res = results[k]
+        trial_pose = tuple(frame.loc[k, ["x", "y", "theta"]])
+        qs = quasistatic.simulate_insertion(fixture, [trial_pose], dt=1e-3, record=True)
+        bx.plot(res.trace["pose"][:, 0], res.trace["pose"][:, 1], "-", color="0.35", lw=0.9)
+        bx.plot(qs.history["poses"][:, 0, 0], qs.history["poses"][:, 0, 1], "--", color="C1", lw=0.9)
+        rows += [{"run": res.label, "model": "drake", "t_s": t, "x": p[0], "y": p[1]}
+                 for t, p in zip(res.trace["time_s"], res.trace["pose"])]
+    bx.plot(run.trace["pose"][:, 0], run.trace["pose"][:, 1], "-", color="k", lw=2.0, label="Drake")
+    bx.plot(ref.history["poses"][:, 0, 0], ref.history["poses"][:, 0, 1], "--", color="C1", lw=1.4,
+            label="quasi-static")
+    bx.plot(0, 0, "k+", ms=12, mew=1.5)
+    bx.set_aspect("equal", adjustable="datalim")
     bx.set_xlabel("x (length unit)")
     bx.set_ylabel("y (length unit)")
-    bx.set_title("(b) instantaneous rotation centre, golden run", fontsize=9)
-    bx.legend(fontsize=7, loc="lower left")
+    bx.legend(fontsize=7, loc="best")
+    bx.set_title("(b) paths of the origin point into q*", fontsize=9)
+
+    drake_c = _centres(run.trace["twist"])
+    qs_c = _centres(_qs_twists(fixture, ref.history))
+    cx.plot(qs_c[:, 0], qs_c[:, 1], "-", color="C1", lw=3, alpha=0.6, label="quasi-static")
+    points = cx.scatter(drake_c[:, 0], drake_c[:, 1], c=run.trace["time_s"] * 1e3, s=12, cmap="viridis",
+                        zorder=3, label="Drake")
+    fig.colorbar(points, ax=cx, label="time (ms)")
+    contacts = ref.history["forces"][1:, 0] > 0
+    for state in np.unique(contacts, axis=0):
+        steps = np.flatnonzero(np.all(contacts == state, axis=1) & np.isfinite(qs_c[:, 0]))
+        if steps.size >= 3:          # label each contact state where it lasts (not the step that makes a contact)
+            name = "free (v0)" if not state.any() else "{" + ", ".join(str(i + 1) for i in np.flatnonzero(state)) + "}"
+            cx.annotate(name, qs_c[steps[steps.size // 2]], textcoords="offset points", xytext=(8, 6), fontsize=8)
+    cx.set_aspect("equal", adjustable="datalim")
+    cx.set_xlabel("x (length unit)")
+    cx.set_ylabel("y (length unit)")
+    cx.legend(fontsize=7, loc="lower left")
+    cx.set_title("(c) instantaneous rotation centre, golden run", fontsize=9)
     fig.tight_layout()
     rows += [{"run": "golden", "model": "drake", "t_s": t, "x": p[0], "y": p[1], "centre_x": c[0], "centre_y": c[1]}
              for t, p, c in zip(run.trace["time_s"], run.trace["pose"], drake_c)]
@@ -131,11 +140,12 @@ def drake_success_vs_misalignment():
     tol = data.value(rd.DRAKE, "contact_time_tolerance")
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8))
     ax.plot(table["magnitude"], table["drake_success"], "o-", color="k", label="Drake")
-    ax.plot(table["magnitude"], table["quasistatic_success"], "s--", color="C1", mfc="none", label="quasi-static")
+    ax.plot(table["magnitude"], table["quasistatic_success"], "s--", color="C1", mfc="none", ms=11,
+            label="quasi-static")
     for _, row in table.iterrows():
         ax.annotate(f"{int(row['inserted'])}/{int(row['valid'])}", (row["magnitude"], row["drake_success"]),
                     textcoords="offset points", xytext=(0, -14), ha="center", fontsize=7)
-    ax.set_xscale("log")
+    _magnitude_axis(ax, table["magnitude"])
     ax.set_ylim(-0.05, 1.1)
     ax.set_xlabel("misalignment ‖d‖ (length unit)")
     ax.set_ylabel("success rate")
@@ -148,12 +158,12 @@ def drake_success_vs_misalignment():
     for mag, frac in agreement.items():
         bx.annotate(f"{100 * frac:.0f} % agree", (mag, tol * 1e3), textcoords="offset points", xytext=(0, 6),
                     ha="center", fontsize=7)
-    bx.set_xscale("log")
+    _magnitude_axis(bx, table["magnitude"])
     bx.set_ylim(0, tol * 1e3 * 1.4)
     bx.set_xlabel("misalignment ‖d‖ (length unit)")
     bx.set_ylabel("max |t_Drake − t_quasi-static| (ms)")
     bx.set_title("(b) first-contact times, Drake vs quasi-static", fontsize=9)
-    bx.legend(fontsize=8, loc="lower right")
+    bx.legend(fontsize=8, loc="center right")
     fig.tight_layout()
     return fig, {"success": table, "trials": frame}
 
@@ -161,9 +171,11 @@ def drake_success_vs_misalignment():
 @figure("drake-3", title="EXTENSION: contact forces of the golden §VII insertion (Drake vs quasi-static)",
         caption="Normal force of each fixel on the workpiece from the golden misalignment (first-order gaps "
                 "0.03, 0.01, 0.02, so fixels 2, 3, 1 touch at ≈ 10, 20, 30 ms): Drake (solid) and the "
-                "quasi-static model (dashed). Every made contact carries the force h = 1 of Eq. (61) in every "
-                "contact state; Drake adds a short impact transient (the part's small mass hitting a stiff "
-                "contact) and settles to the same forces. " + _NOTE, data=DATA)
+                "quasi-static model (dashed). To first order every made contact carries h = 1 (Eq. 61) in every "
+                "contact state; at this finite error (θ ≈ −0.05 rad) W(q) differs from W and both models give "
+                "0.7–0.95 in the states {2} and {2, 3}, reaching 1 at q*. Drake adds impact transients (the "
+                "part's small mass meeting a stiff contact; sampled every 1 ms) and settles to the same forces "
+                "(b). " + _NOTE, data=DATA)
 def drake_force_traces():
     run, ref = rd.golden_run(), rd.golden_reference()
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.6), gridspec_kw={"width_ratios": [2, 1]})

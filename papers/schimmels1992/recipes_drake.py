@@ -47,11 +47,16 @@ def golden_reference() -> quasistatic.InsertionResult:
 
 
 @lru_cache(maxsize=None)
-def sweep():
-    """The reduced misalignment Monte Carlo (:func:`sims.fixture.misalignment_sweep`), one row per trial."""
+def sweep_with_traces():
+    """The reduced misalignment Monte Carlo (:func:`sims.fixture.misalignment_sweep`): (rows, results with traces)."""
     from sims import fixture as sim
 
-    return sim.misalignment_sweep(full=False)
+    return sim.misalignment_sweep(full=False, keep_trace=True)
+
+
+def sweep():
+    """One row per trial of the reduced misalignment Monte Carlo."""
+    return sweep_with_traces()[0]
 
 
 def success_by_magnitude():
@@ -111,9 +116,14 @@ def sweep_success_rates() -> list[float]:
 
 
 def sweep_agreement_fraction() -> float:
-    """Fraction of the reduced sweep's trials where Drake and the quasi-static model agree (order, times, forces)."""
+    """Fraction of the reduced sweep's trials where Drake and the quasi-static model agree (outcome, times, forces)."""
     return float(sweep()["agrees"].mean())
 
 
 def sweep_agreement_by_magnitude() -> list[float]:
     return [float(v) for v in sweep().groupby("magnitude", sort=True)["agrees"].mean()]
+
+
+def sweep_same_order_or_tie() -> float:
+    """Fraction of trials with the quasi-static contact order, or a different one only between contacts it makes within one time step."""
+    return float(sweep()["order_matches"].mean())

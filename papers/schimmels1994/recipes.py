@@ -598,6 +598,7 @@ def dominance_margin_at(mu: float) -> float:
     return fr.max_dominance_design(W, fr.accommodation_basis_friction(W, W_hat, mu)).margin
 
 
+@lru_cache(maxsize=None)
 def ex2_mu_dom():
     """μ_dom: the largest μ at which the dominance LP finds a strictly dominant design (brentq on its margin)."""
     mu_star = ex2_mu_star()
@@ -610,9 +611,11 @@ def max_min_eigenvalue_at(mu: float) -> fr.DominanceDesign:
 
 
 def ex2_pd_design_beyond_mu_dom():
-    """Result 2 (§4) past μ_dom: at μ = 0.47 (μ_dom < 0.47 < μ*) a PD basis combination exists and passes App. A."""
+    """Result 2 (§4) past μ_dom: at the chosen μ (μ_dom < μ < μ*) a PD basis combination exists and passes App. A."""
     W, W_hat, _ = example2()
-    mu = 0.47
+    mu = data.value(DESIGN, "result2_friction")
+    if not ex2_mu_dom() < mu < ex2_mu_star():
+        raise ValueError(f"result2_friction = {mu} must lie between mu_dom = {ex2_mu_dom():.4f} and mu* = {ex2_mu_star():.4f}")
     design = max_min_eigenvalue_at(mu)
     return bool(design.margin > 0 and fr.check_force_assembly_friction(W, W_hat, example2_v0(), design.A, mu).ok)
 
