@@ -1019,6 +1019,7 @@ def simulate_quasistatic(W, W_tangent, v0, A, mu, gaps, tol: float = 1e-9) -> li
     ``"lost_contact"`` (a contact opens: not force assembly) or ``"drifting"`` (no gap closes).
     """
     W = _require_fixture(W)
+    _, mu = _tangents_and_mu(W, W_tangent, mu)   # checked up front: an all-closed trial never reads them
     n = W.shape[0]
     gaps = as_array(gaps, "gaps", (None, n))
     if np.any(gaps < 0):

@@ -124,6 +124,8 @@ def test_bad_shapes():
         fr.subspace_conditions(np.eye(2), [[0, 1], [1, 0]], 0.1, 2)
     with pytest.raises(ValueError, match="S must be square"):
         fr.dominance_margins(np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="mu must be a finite"):
+        fr.simulate_quasistatic(np.eye(2), [[0, 1], [1, 0]], np.zeros(2), np.eye(2), float("nan"), np.zeros((1, 2)))
 
 
 def test_friction_too_high_states_mu_star():

@@ -146,7 +146,8 @@ def test_golden_insertion_matches_the_quasistatic_model(fixture92, settings92):
     assert result.contact_order.tolist() == [1, 2, 0] == reference.contact_order[0].tolist()
     np.testing.assert_allclose(result.final_forces_N, [1.0, 1.0, 1.0], atol=1e-3)
     np.testing.assert_allclose(result.contact_times_s, reference.contact_times[0], atol=3e-3)
-    np.testing.assert_allclose(result.contact_times_s, [0.0293, 0.0083, 0.0190], atol=2e-4)   # golden, ±2 steps
+    np.testing.assert_allclose(result.contact_times_s, [0.0294, 0.0084, 0.0192],             # golden, ±1 step
+                               atol=1.01 * settings92.time_step_s)
     assert result.lost_contacts == 0
     np.testing.assert_allclose(result.final_friction_N, 0.0, atol=1e-6)       # μ = 0: no tangential force
     assert np.max(np.abs(result.final_pose)) < 1e-3                          # rests at q* up to the penetration

@@ -173,7 +173,7 @@ def drake_success_vs_misalignment():
                 "0.03, 0.01, 0.02, so fixels 2, 3, 1 touch at ≈ 10, 20, 30 ms): Drake (solid) and the "
                 "quasi-static model (dashed). To first order every made contact carries h = 1 (Eq. 61) in every "
                 "contact state; at this finite error (θ ≈ −0.05 rad) W(q) differs from W and both models give "
-                "0.7–0.95 in the states {2} and {2, 3}, reaching 1 at q*. Drake adds impact transients (the "
+                "0.7–1.03 in the states {2} and {2, 3}, reaching 1 at q*. Drake adds impact transients (the "
                 "part's small mass meeting a stiff contact; sampled every 1 ms) and settles to the same forces "
                 "(b). " + _NOTE, data=DATA)
 def drake_force_traces():
