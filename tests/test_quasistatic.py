@@ -83,11 +83,19 @@ def test_small_misalignment_follows_the_linear_prediction(fixture):
     assert np.allclose(forces[settled], 1.0, atol=0.05)
 
 
-def test_history_shapes(fixture):
+def test_history_is_consistent_with_the_result(fixture):
     result = qs.simulate_insertion(fixture, _pose_with_gaps(fixture, [0.01, 0.01, 0.01]), record=True)
-    k = len(result.history["time"])
-    assert result.history["poses"].shape == (k, 1, 3)
-    assert result.history["forces"].shape == result.history["gaps"].shape == (k, 1, 3)
+    h = result.history
+    k = len(h["time"])
+    assert h["poses"].shape == (k, 1, 3)
+    assert h["forces"].shape == h["gaps"].shape == (k, 1, 3)
+    assert h["time"][0] == 0.0 and np.all(np.diff(h["time"]) > 0)
+    # the recorded rows are the simulation's own states: start, end and gaps of every pose
+    np.testing.assert_array_equal(h["gaps"][0], result.initial_gaps)
+    np.testing.assert_array_equal(h["poses"][-1], result.final_poses)
+    np.testing.assert_array_equal(h["forces"][-1], result.final_forces)
+    np.testing.assert_allclose(h["gaps"][1:, 0], qs.gaps(fixture, h["poses"][1:, 0]), atol=1e-15)
+    assert np.all(h["forces"] >= 0) and np.all(h["gaps"] >= -1e-9)       # fixels only push; no penetration
 
 
 def test_monte_carlo_of_the_designed_admittance_succeeds(fixture):
