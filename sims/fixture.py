@@ -38,7 +38,7 @@ Every run records its largest contact penetration; a run deeper than
 ``penetration_bound_m`` is flagged ``valid = False`` and not counted.
 
 Sweeps run through any ``concurrent.futures.Executor`` (:func:`run_trials`, the same
-interface as :func:`sims.insertion.run_trials`). ``python -m sims.fixture`` runs the
+interface as :func:`sims.insertion.run_trials`, both on :mod:`sims.sweeps`). ``python -m sims.fixture`` runs the
 reduced Monte Carlo of ``make reproduce``; ``python -m sims.fixture --sweep`` the long
 one (writes CSV files under ``build/sims/fixture/``).
 """
@@ -47,9 +47,8 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import time
-from concurrent.futures import Executor, as_completed
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -60,6 +59,8 @@ from forceasm import quasistatic
 from forceasm.conventions import planar_twist_at, planar_wrench_at
 from forceasm.quasistatic import PlanarFixture
 from forceasm.validation import as_array, nonnegative, positive
+
+from sims import sweeps
 
 OUTCOMES = ("inserted", "jammed", "slid_off", "timeout")
 DATA_1992 = "schimmels1992/drake_fixture.toml"
@@ -477,28 +478,10 @@ def run_trials(trials: list[Trial], settings: DrakeSettings, *, executor: Execut
 
     ``executor`` is any ``concurrent.futures.Executor`` (trials and results are picklable;
     the Drake model is built in the worker); by default a local process pool
-    (:func:`sims.insertion.default_executor`) is created and shut down.
+    (:func:`sims.sweeps.default_executor`) is created and shut down.
     """
     jobs = [(trial, settings, keep_trace) for trial in trials]
-    if not jobs:
-        return []
-
-    def drain(pool: Executor) -> list[TrialResult]:
-        futures = {pool.submit(_run_one, job): i for i, job in enumerate(jobs)}
-        results: list = [None] * len(jobs)
-        for future in as_completed(futures):
-            index = futures[future]
-            results[index] = future.result()
-            if on_result is not None:
-                on_result(index, results[index])
-        return results
-
-    if executor is not None:
-        return drain(executor)
-    from sims.insertion import default_executor
-
-    with default_executor(min(len(jobs), os.cpu_count() or 1)) as pool:
-        return drain(pool)
+    return sweeps.run_ordered(_run_one, jobs, executor=executor, on_result=on_result)
 
 
 def _cache_path(trial: Trial, settings: DrakeSettings, keep_trace: bool):
@@ -531,22 +514,9 @@ def run_trials_cached(trials: list[Trial], settings: DrakeSettings, *, executor:
     of them — so a cached result is what the code would compute now; ``make test`` and
     ``make reproduce`` then share one run of each sweep.
     """
-    import pickle
-
+    jobs = [(trial, settings, keep_trace) for trial in trials]
     paths = [_cache_path(t, settings, keep_trace) for t in trials]
-    todo = [i for i, path in enumerate(paths) if not path.is_file()]
-
-    def store(k: int, result: TrialResult) -> None:      # as each finishes, so an interrupted sweep keeps its work
-        path = paths[todo[k]]
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_bytes(pickle.dumps(result))
-        tmp.replace(path)
-
-    fresh = run_trials([trials[i] for i in todo], settings, executor=executor, keep_trace=keep_trace,
-                       on_result=store)
-    done = dict(zip(todo, fresh))
-    return [done[i] if i in done else pickle.loads(paths[i].read_bytes()) for i in range(len(trials))]
+    return sweeps.run_cached(_run_one, jobs, paths, executor=executor)
 
 
 # --------------------------------------------------------------------------- #

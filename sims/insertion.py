@@ -38,10 +38,9 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import sys
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from concurrent.futures import Executor
 from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from typing import Callable
@@ -51,6 +50,7 @@ import numpy as np
 from forceasm import data as fdata
 from forceasm.validation import as_array, nonnegative, positive
 from sims.wrist import WristDesign, add_wrist, stiffness_matrix_si
+from sims import sweeps
 
 DATA_FILE = "pham1979/insertion.toml"
 OUTCOMES = ("inserted", "jammed", "wedged", "missed")
@@ -669,18 +669,6 @@ def _run_one(args) -> TrialResult:
     return run_trial(trial, settings, keep_trace=keep_trace)
 
 
-def default_executor(max_workers: int | None = None) -> Executor:
-    """A local process pool sized to the machine (``os.cpu_count()``), with ``spawn`` workers.
-
-    Any ``concurrent.futures.Executor`` works in its place, e.g. a Dask cluster's
-    ``distributed.Client(...).get_executor()`` (see the paper README).
-    """
-    import multiprocessing
-
-    return ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1,
-                               mp_context=multiprocessing.get_context("spawn"))
-
-
 def run_trials(trials: list[Trial], settings: SimSettings | None = None, *,
                executor: Executor | None = None, keep_trace: bool = False,
                on_result: Callable[[int, TrialResult], None] | None = None) -> list[TrialResult]:
@@ -688,28 +676,12 @@ def run_trials(trials: list[Trial], settings: SimSettings | None = None, *,
 
     ``executor`` is any ``concurrent.futures.Executor`` (a trial and its result are
     plain picklable dataclasses; the Drake model is built inside the worker); by
-    default a local process pool (:func:`default_executor`) is created and shut down.
-    ``on_result(index, result)`` is called as each trial finishes (in completion order).
+    default a local process pool (:func:`sims.sweeps.default_executor`) is created and
+    shut down. ``on_result(index, result)`` is called as each trial finishes.
     """
     settings = settings_from_data() if settings is None else settings
     jobs = [(trial, settings, keep_trace) for trial in trials]
-    if not jobs:
-        return []
-
-    def drain(pool: Executor) -> list[TrialResult]:
-        futures = {pool.submit(_run_one, job): i for i, job in enumerate(jobs)}
-        results: list = [None] * len(jobs)
-        for future in as_completed(futures):
-            index = futures[future]
-            results[index] = future.result()
-            if on_result is not None:
-                on_result(index, results[index])
-        return results
-
-    if executor is not None:
-        return drain(executor)
-    with default_executor(min(len(jobs), os.cpu_count() or 1)) as pool:
-        return drain(pool)
+    return sweeps.run_ordered(_run_one, jobs, executor=executor, on_result=on_result)
 
 
 def success_rate(results: list[TrialResult], confidence: float = 0.95) -> dict:
@@ -894,23 +866,10 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
     cached result is the result the code would compute now. ``build/`` is never
     committed.
     """
-    import pickle
-
     settings = settings_from_data() if settings is None else settings
+    jobs = [(trial, settings, keep_trace) for trial in trials]
     paths = [_cache_path(t, settings, keep_trace) for t in trials]
-    todo = [i for i, p in enumerate(paths) if not p.is_file()]
-
-    def store(k: int, result: TrialResult) -> None:  # as each finishes, so interrupted runs keep their work
-        path = paths[todo[k]]
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_bytes(pickle.dumps(result))
-        tmp.replace(path)
-
-    fresh = run_trials([trials[i] for i in todo], settings, executor=executor, keep_trace=keep_trace,
-                       on_result=store)
-    done = dict(zip(todo, fresh))
-    return [done[i] if i in done else pickle.loads(paths[i].read_bytes()) for i in range(len(trials))]
+    return sweeps.run_cached(_run_one, jobs, paths, executor=executor)
 
 
 def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True):
@@ -943,7 +902,7 @@ def main(argv=None) -> int:
     from forceasm import ROOT
 
     started = time.perf_counter()
-    with default_executor(args.workers) as pool:
+    with sweeps.default_executor(args.workers) as pool:
         trials, cells = sweep(full=args.sweep, executor=pool)
     print(cells.to_string(index=False))
     print(f"{len(trials)} trials, {time.perf_counter() - started:.0f} s wall")

@@ -1,0 +1,76 @@
+"""Sweeps through any ``concurrent.futures.Executor``, with a content-keyed result cache.
+
+Every Monte-Carlo sweep of :mod:`sims` (the compliant-wrist insertion, the fixture
+insertion) runs its trials with :func:`run_ordered` and caches them with
+:func:`run_cached`, so a user can pass a local pool, a thread pool or a cluster's
+executor (e.g. Dask's ``distributed.Client(...).get_executor()``) to any of them.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Callable, Sequence
+
+
+def default_executor(max_workers: int | None = None) -> Executor:
+    """A local process pool sized to the machine (``os.cpu_count()``), with ``spawn`` workers.
+
+    ``spawn`` because Drake's plant is not fork-safe once built in the parent.
+    """
+    import multiprocessing
+
+    return ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1,
+                               mp_context=multiprocessing.get_context("spawn"))
+
+
+def run_ordered(func: Callable, jobs: Sequence, *, executor: Executor | None = None,
+                on_result: Callable[[int, object], None] | None = None) -> list:
+    """``[func(job) for job in jobs]`` computed through ``executor.submit``, results in job order.
+
+    ``func`` and the jobs must be picklable for a process pool. ``on_result(index,
+    result)`` is called as each job finishes (completion order). Without an executor a
+    :func:`default_executor` of at most ``len(jobs)`` workers is created and shut down.
+    """
+    if not jobs:
+        return []
+
+    def drain(pool: Executor) -> list:
+        futures = {pool.submit(func, job): i for i, job in enumerate(jobs)}
+        results: list = [None] * len(jobs)
+        for future in as_completed(futures):
+            index = futures[future]
+            results[index] = future.result()
+            if on_result is not None:
+                on_result(index, results[index])
+        return results
+
+    if executor is not None:
+        return drain(executor)
+    with default_executor(min(len(jobs), os.cpu_count() or 1)) as pool:
+        return drain(pool)
+
+
+def run_cached(func: Callable, jobs: Sequence, paths: Sequence[Path], *,
+               executor: Executor | None = None) -> list:
+    """:func:`run_ordered` that reuses the pickled result at ``paths[i]`` when it exists.
+
+    The caller keys each path by everything the result depends on (the job, the
+    settings, the model's source, the Drake version), so a cached result is what the
+    code would compute now. Each fresh result is written as it finishes, through a
+    temporary file and a rename, so an interrupted sweep keeps its finished work.
+    """
+    todo = [i for i, path in enumerate(paths) if not Path(path).is_file()]
+
+    def store(k: int, result) -> None:
+        path = Path(paths[todo[k]])
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_bytes(pickle.dumps(result))
+        tmp.replace(path)
+
+    fresh = run_ordered(func, [jobs[i] for i in todo], executor=executor, on_result=store)
+    done = dict(zip(todo, fresh))
+    return [done[i] if i in done else pickle.loads(Path(paths[i]).read_bytes()) for i in range(len(jobs))]
