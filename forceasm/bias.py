@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -436,6 +437,8 @@ class ContactModel:
     k_x: int
     k_h: int
     k_z: int
+    #: components of ``b`` the contact never determines; :func:`smooth_estimator` holds them at its start
+    unobservable_bias: tuple[int, ...] = ()
 
     def measure(self, b, x) -> np.ndarray:  # pragma: no cover - interface
         """``g(b, x)``, shape ``(..., k_z)``."""
@@ -512,10 +515,19 @@ class TwoPointContactModel(ContactModel):
     the state ``x = x^{HP}`` and the measurement ``z = x^{RP} = compose_x(x^{RH}, x^{HP})``
     (routine XXX), all in the thesis semantics of :mod:`forceasm.kinematics`.
     Lengths in the unit of ``radius``.
+
+    A turn of the round hole about its own axis ``e1ᴴ`` leaves every contact
+    unchanged, so one direction of ``b`` is never observable: ``T(x^{RH})`` composed
+    on the left with a rotation about ``e1``. Per radian of turn it moves
+    ``φ1 = b[3]`` by ``e1 · J_l(φ)⁻¹ e1 ≈ 1 − (|φ|² − φ1²)/12`` (``J_l`` the left
+    Jacobian of SO(3); 0.9997 in the Unimate experiment), which stays far from 0
+    unless ``x^{RH}`` rotates by about π across ``e1``; so holding ``b[3]`` fixes that
+    gauge (``unobservable_bias``).
     """
 
     k_b = k_x = k_z = 6
     k_h = 2
+    unobservable_bias = (3,)
 
     def __init__(self, radius: float, c: float):
         self.radius = positive(radius, "radius")
@@ -829,6 +841,7 @@ class SmoothEstimate:
     message: str
     nfev: int
     method: str = "thesis"       #: the cost minimised
+    held: tuple[int, ...] = ()   #: components of b held at their start b0 (zero rows and columns in ``cov``)
 
 
 def _smooth_terms(z, b, model: ContactModel, Rn):
@@ -885,6 +898,7 @@ def smooth_estimator(
     *,
     b0,
     cost: str = "thesis",
+    hold: Sequence[int] | None = None,
     xtol: float = 1e-12,
     check_fit: float | None = 25.0,
 ) -> SmoothEstimate:
@@ -904,44 +918,80 @@ def smooth_estimator(
         Starting bias (the thesis: ``6*0.1`` in STT6D).
     cost : {"thesis", "ml"}
         See :func:`smooth_cost_terms`.
+    hold : sequence of int, optional
+        Components of ``b`` held at ``b0`` and not estimated. Default
+        ``model.unobservable_bias``: nothing in 2‑D; in 3‑D the hole's roll about its
+        own axis (``b[3]``, see :class:`TwoPointContactModel`). The cost is exactly
+        invariant along that turn, so a fit over all six components is singular and
+        lands anywhere on it, driven by last-bit rounding; holding it picks one point
+        of the same set of minimisers and leaves the observable hole pose unchanged.
+        Pass ``()`` to fit every component.
 
     Returns
     -------
     SmoothEstimate
-        ``.cov`` is the first-order covariance: ``M⁻¹`` with ``M = Σ Gᵀ V⁻¹ G`` for
-        ``"ml"`` and the sandwich ``M⁻¹ (Σ Gᵀ W V W G) M⁻¹``, ``M = Σ Gᵀ W G``, ``W = V``
-        for ``"thesis"`` (``G = ∂h/∂b``).
+        ``.cov`` is the first-order covariance of the free components (the held ones
+        have zero rows and columns): ``M⁻¹`` with ``M = Σ Gᵀ V⁻¹ G`` for ``"ml"`` and
+        the sandwich ``M⁻¹ (Σ Gᵀ W V W G) M⁻¹``, ``M = Σ Gᵀ W G``, ``W = V`` for
+        ``"thesis"`` (``G = ∂h/∂b``).
     """
     if cost not in ("thesis", "ml"):
         raise ValueError(f"cost must be 'thesis' or 'ml', got {cost!r}")
     z = _measurements(z, model)
     Rn = _measurement_covariances(R, z.shape[0], model.k_z)
     b0 = as_array(b0, "b0", (model.k_b,))
+    held = _held_components(model.unobservable_bias if hold is None else hold, model.k_b)
+    free = np.setdiff1d(np.arange(model.k_b), held)
+
+    def full(theta):
+        b = b0.copy()
+        b[free] = theta
+        return b
+
+    def residuals(theta):
+        return _whitened_residuals(z, Rn, model, full(theta), cost)
 
     history = []
 
-    def jacobian(b):
-        history.append(np.array(b, dtype=float))
-        return _central_jacobian(lambda v: _whitened_residuals(z, Rn, model, v, cost), b)
+    def jacobian(theta):
+        history.append(full(theta))
+        return _central_jacobian(residuals, theta)
 
-    sol = least_squares(lambda v: _whitened_residuals(z, Rn, model, v, cost), b0, jac=jacobian, method="lm",
-                        xtol=xtol, ftol=1e-15, gtol=1e-15)
-    b = sol.x
+    sol = least_squares(residuals, b0[free], jac=jacobian, method="lm", xtol=xtol, ftol=1e-15, gtol=1e-15)
+    b = full(sol.x)
     x, h, V, G = _smooth_terms(z, b, model, Rn)
+    G = G[..., free]
     Vinv = np.linalg.inv(V)
     W = V if cost == "thesis" else Vinv
     Gt = np.swapaxes(G, -1, -2)
     M = np.einsum("nij,njk,nkl->il", Gt, W, G)
     Minv = np.linalg.inv(M)
     meat = np.einsum("nij,njk,nkl,nlm,nmo->io", Gt, W, V, W, G)
+    cov = np.zeros((model.k_b, model.k_b))
+    cov[np.ix_(free, free)] = Minv @ meat @ Minv
     normalised = np.einsum("ni,nij,nj->n", h, Vinv, h)
     if check_fit is not None:
         _check_fit(normalised, model.k_h, check_fit, "smooth_estimator")
     return SmoothEstimate(
-        estimate=b, cov=Minv @ meat @ Minv, state=x, constraint=h, normalised_residual=normalised,
+        estimate=b, cov=cov, state=x, constraint=h, normalised_residual=normalised,
         cost=float(np.sum(smooth_cost_terms(b, z, Rn, model, cost))), history=np.array(history),
         success=bool(sol.success), message=str(sol.message), nfev=int(sol.nfev), method=cost,
+        held=tuple(int(k) for k in held),
     )
+
+
+def _held_components(hold, k_b: int) -> np.ndarray:
+    """``hold`` of :func:`smooth_estimator` as sorted indices, checked."""
+    held = np.asarray(hold)
+    if held.size == 0:
+        return np.zeros(0, dtype=int)
+    if held.ndim != 1 or held.dtype.kind not in "iu":
+        raise ValueError(f"hold must be a sequence of integer indices of b, got {hold!r}")
+    if np.any(held < 0) or np.any(held >= k_b) or np.unique(held).size != held.size:
+        raise ValueError(f"hold must list distinct indices in [0, {k_b}), got {held.tolist()}")
+    if held.size == k_b:
+        raise ValueError("hold lists every component of b; nothing is left to estimate")
+    return np.sort(held)
 
 
 def constrained_bias_crb(x_true, b_true, R, model: ContactModel, *, prior_cov=None) -> np.ndarray:

@@ -374,10 +374,68 @@ def test_three_dimensional_estimators_recover_the_bias():
     assert 1.0 < rec.nis[10:].mean() < 3.0                                       # E[nis] = k_h = 2
     start = b_true + np.r_[0.5, -0.5, 0.5, 0.005, 0.005, -0.005]
     smooth = B.smooth_estimator(z, R, model, b0=start, cost="ml")
-    # without a prior the smooth fit may settle anywhere along the invisible turn about the hole axis:
-    # T(b̂) T(b)⁻¹ must be such a turn (no translation, rotation vector along e_1^H)
+    # the smooth fit holds the invisible turn about the hole axis at its start (b[3]), so it lands on
+    # that turn of the truth: T(b̂) T(b)⁻¹ has no translation and no tilt of the axis (only turn[3])
+    assert smooth.held == (3,) and smooth.estimate[3] == start[3]
     difference = K.transform_from_x(smooth.estimate) @ np.linalg.inv(K.transform_from_x(b_true))
     turn = K.x_from_transform(difference)
     assert np.linalg.norm(turn[:3]) < 5 * bound[:3].max() and np.linalg.norm(turn[4:]) < 5 * bound[4:].max(), turn
-    assert abs(turn[3]) > np.linalg.norm(turn[4:])
     assert 1.0 < smooth.normalised_residual.mean() < 3.0
+    # with the roll held the information is regular: finite covariance, zero for the held component
+    sd_smooth = np.sqrt(np.diag(smooth.cov))
+    assert sd_smooth[3] == 0 and np.all(np.isfinite(sd_smooth)) and np.all(sd_smooth[[0, 1, 2, 4, 5]] > 0)
+
+
+def _roll_about_hole_axis(b, angle):
+    """``x^{RH}`` of the hole turned by ``angle`` about its own axis e_1^H (invisible to every contact)."""
+    turn = np.eye(4)
+    turn[1:3, 1:3] = [[np.cos(angle), np.sin(angle)], [-np.sin(angle), np.cos(angle)]]
+    return K.x_from_transform(turn @ K.transform_from_x(b))
+
+
+@pytest.fixture(scope="module")
+def three_d_data():
+    radius, model = 95.25, B.TwoPointContactModel(95.25, C)
+    poses = np.stack([contact_pose_3d(0.02 + 0.03 * t, 0.1 + 0.2 * t, C, radius, 0.8 * t) for t in np.linspace(0, 1, 40)])
+    b_true = np.array([1.0, -2.0, 1.5, -0.4, -0.02, 0.015])
+    sd = np.r_[np.full(3, 0.02), np.full(3, 2e-4)]
+    z = model.measure(b_true, poses) + np.random.default_rng(5).normal(size=poses.shape) * sd
+    return model, z, np.diag(sd**2), b_true
+
+
+def test_roll_about_the_hole_axis_leaves_the_smooth_cost_unchanged(three_d_data):
+    # why the full 6-D smooth fit is singular: the cost is exactly flat along this turn
+    model, z, R, b_true = three_d_data
+    for cost in ("thesis", "ml"):
+        base = B.smooth_cost_terms(b_true, z, R, model, cost)
+        turned = B.smooth_cost_terms(_roll_about_hole_axis(b_true, 0.3), z, R, model, cost)
+        assert np.allclose(turned, base, rtol=1e-8, atol=1e-12 * base.max())
+
+
+@pytest.mark.parametrize("cost", ["thesis", "ml"])
+def test_smooth_fit_with_held_roll_is_well_posed(three_d_data, cost):
+    model, z, R, b_true = three_d_data
+    start = b_true + np.r_[0.3, -0.3, 0.3, 0.0, 0.003, -0.003]
+    est = B.smooth_estimator(z, R, model, b0=start, cost=cost)
+    # a last-bit change of the data (1e-12 sigma) leaves the estimate within the float noise floor of the
+    # cost, ~1e-7 mm = 1e-6 sigma; fitting all six components (hold=()) moves it by ~0.4 mm instead
+    sd_est = np.sqrt(np.diag(est.cov))
+    assert sd_est[3] == 0 and np.all(np.isfinite(sd_est)) and np.all(sd_est[[0, 1, 2, 4, 5]] > 0)
+    bumped = B.smooth_estimator(z * (1 + 1e-15), R, model, b0=start, cost=cost)
+    assert np.max(np.abs(bumped.estimate - est.estimate)) < 1e-5 * sd_est.max()
+    # holding a different roll gives the same fit turned about the hole axis: the same minimum of the cost
+    turned_start = _roll_about_hole_axis(start, 0.2)
+    turned = B.smooth_estimator(z, R, model, b0=turned_start, cost=cost)
+    assert turned.estimate[3] == turned_start[3]
+    assert np.isclose(turned.cost, est.cost, rtol=1e-6)
+    T_H_est, T_H_turned = (np.linalg.inv(K.transform_from_x(b)) for b in (est.estimate, turned.estimate))
+    assert np.allclose(T_H_turned[:3, 3], T_H_est[:3, 3], atol=1e-6)       # same hole-mouth centre (mm)
+    assert np.allclose(T_H_turned[:3, 0], T_H_est[:3, 0], atol=1e-8)       # same hole axis e_1^H
+
+
+def test_smooth_estimator_rejects_bad_hold(three_d_data):
+    model, z, R, b_true = three_d_data
+    for hold, message in [((6,), "distinct indices"), ((1, 1), "distinct indices"), ((0.5,), "integer"),
+                          (tuple(range(6)), "nothing is left")]:
+        with pytest.raises(ValueError, match=message):
+            B.smooth_estimator(z, R, model, b0=b_true, hold=hold)

@@ -23,6 +23,7 @@ from forceasm.registry import figure
 
 DATA = [um.DATA_FILE]
 #: prior of the recursive estimator and start of the smooth one: the nominal hole, with these standard deviations
+#: (the smooth fits keep the nominal hole's roll about its axis, which no contact reveals)
 PRIOR_STD = np.array([5.0, 5.0, 5.0, 0.02, 0.02, 0.02])
 
 
@@ -95,6 +96,12 @@ def _hole_jacobian(T_0_R, b) -> np.ndarray:
     return np.stack(cols, axis=-1)
 
 
+def _hole_sigma(T_0_R, est: bias.SmoothEstimate) -> np.ndarray:
+    """First-order σ of :func:`hole_axis_and_centre` from a smooth fit's covariance (roll held, so finite)."""
+    F = _hole_jacobian(T_0_R, est.estimate)
+    return np.sqrt(np.diag(F @ est.cov @ F.T))
+
+
 def bias_information(model, x_true, b_true, R) -> np.ndarray:
     """Cumulative Fisher information on ``x^RH`` after each point (the estimators' own model, App. F).
 
@@ -115,9 +122,9 @@ def bias_information(model, x_true, b_true, R) -> np.ndarray:
 def _significant(frame: pd.DataFrame, digits: int = 7) -> pd.DataFrame:
     """Round the float columns to ``digits`` significant digits for the CSV.
 
-    The thesis cost L'' is flat near its minimum (values ~1e-14), so the smooth
-    estimate moves in the ninth digit between otherwise identical runs (floating-point
-    summation order). Seven digits are far beyond the µm and µrad that matter.
+    Seven digits are far beyond the µm and µrad that matter, and they keep the tables
+    readable. (The tables are deterministic without it: the smooth fits hold the
+    unobservable roll of the hole, see :func:`forceasm.bias.smooth_estimator`.)
     """
     out = frame.copy()
     for name in out.columns:
@@ -305,7 +312,9 @@ def fig_unimate_bias():
     labels = ["centre_1_mm", "centre_2_mm", "centre_3_mm", "axis_2_rad", "axis_3_rad"]
     final = pd.DataFrame({"component": labels, "true": truth, "nominal_error": nominal, "smooth_error": smooth,
                           "smooth_ml_error": smooth_ml,
-                          "recursive_error": rec[-1], "recursive_1_12_error": rec12[-1], "crb_sigma": sigma[-1]})
+                          "recursive_error": rec[-1], "recursive_1_12_error": rec12[-1], "crb_sigma": sigma[-1],
+                          "smooth_sigma": _hole_sigma(red.T_0_R, e.smooth),
+                          "smooth_ml_sigma": _hole_sigma(red.T_0_R, e.smooth_ml)})
     return fig, {"final_errors": _significant(final)}
 
 
