@@ -82,9 +82,14 @@ def benchmark(name: str, *, unit: str, target: float, better: str = "lower"):
     return register
 
 
+#: The order of the works in the report (the project's own reading order); others follow by name.
+PAPER_ORDER = ("schimmels1992", "schimmels1994", "simunovic1979", "pham1979")
+
+
 def papers() -> list[str]:
-    """Keys of the papers present (a folder under papers/ with a claims.toml)."""
-    return sorted(p.name for p in (ROOT / "papers").iterdir() if (p / "claims.toml").is_file())
+    """Keys of the papers present (a folder under papers/ with a claims.toml), in :data:`PAPER_ORDER`."""
+    present = {p.name for p in (ROOT / "papers").iterdir() if (p / "claims.toml").is_file()}
+    return [k for k in PAPER_ORDER if k in present] + sorted(present - set(PAPER_ORDER))
 
 
 def load_figures(paper: str) -> list[FigureRecipe]:

@@ -12,7 +12,7 @@ from forceasm import ROOT, data, ledger, registry
 
 
 def test_every_ledger_parses_and_every_paper_is_present():
-    assert registry.papers() == ["pham1979", "schimmels1992", "schimmels1994", "simunovic1979"]
+    assert registry.papers() == ["schimmels1992", "schimmels1994", "simunovic1979", "pham1979"]
     for paper in registry.papers():
         info = ledger.paper_info(paper)
         assert {"title", "authors", "venue", "year"} <= set(info), paper
