@@ -38,6 +38,7 @@ from scipy.optimize import least_squares
 
 from forceasm import kinematics as kin
 from forceasm.conventions import skew
+from forceasm.solvers import central_difference_jacobian
 from forceasm.validation import as_array, positive
 
 
@@ -864,13 +865,7 @@ def _whitened_residuals(z, Rn, model: ContactModel, b, cost: str) -> np.ndarray:
 
 def _central_jacobian(f, b: np.ndarray) -> np.ndarray:
     """Central-difference Jacobian of ``f`` at ``b`` (relative steps 1e-7)."""
-    step = 1e-7 * (1.0 + np.abs(b))
-    cols = []
-    for i in range(b.size):
-        e = np.zeros_like(b)
-        e[i] = step[i]
-        cols.append((f(b + e) - f(b - e)) / (2 * step[i]))
-    return np.stack(cols, axis=-1)
+    return central_difference_jacobian(f, b, 1e-7 * (1.0 + np.abs(b)))
 
 
 def smooth_cost_terms(b, z, R, model: ContactModel, cost: str = "thesis") -> np.ndarray:

@@ -322,3 +322,23 @@ def deflation_roots(
             break
         found.append(root)
     return found
+
+
+def central_difference_jacobian(fun: Callable, x, step=1e-6) -> np.ndarray:
+    """Jacobian ``∂fun/∂x`` by central differences, ``(f(x + hᵢeᵢ) − f(x − hᵢeᵢ)) / 2hᵢ``.
+
+    ``step`` is a scalar or one step per component of ``x``. The columns follow the
+    components of ``x``; ``fun`` may return any shape, which becomes the leading axes.
+
+    >>> central_difference_jacobian(lambda v: np.array([v[0] * v[1], v[1] ** 2]), [2.0, 3.0])
+    array([[3., 2.],
+           [0., 6.]])
+    """
+    x = np.asarray(x, dtype=float)
+    steps = np.broadcast_to(np.asarray(step, dtype=float), x.shape)
+    cols = []
+    for i in range(x.size):
+        e = np.zeros_like(x)
+        e.flat[i] = steps.flat[i]
+        cols.append((fun(x + e) - fun(x - e)) / (2 * steps.flat[i]))
+    return np.stack(cols, axis=-1)

@@ -6,11 +6,12 @@ from __future__ import annotations
 def plant_config(*, time_step: float, contact_model: str = "point",
                  discrete_contact_approximation: str = "sap",
                  penetration_allowance: float = 1e-4, stiction_tolerance: float = 1e-4,
-                 sap_near_rigid_threshold: float = 1.0):
-    """``MultibodyPlantConfig`` with every field that changes behaviour set explicitly.
+                 sap_near_rigid_threshold: float = 1.0, use_sampled_output_ports: bool = True):
+    """``MultibodyPlantConfig`` with every field set explicitly.
 
     ``time_step`` is in seconds, ``penetration_allowance`` in metres,
-    ``stiction_tolerance`` in m/s.
+    ``stiction_tolerance`` in m/s. ``sap_near_rigid_threshold`` affects SAP contact
+    only, not SAP constraints.
     """
     from pydrake.multibody.plant import MultibodyPlantConfig
 
@@ -23,7 +24,24 @@ def plant_config(*, time_step: float, contact_model: str = "point",
         sap_near_rigid_threshold=sap_near_rigid_threshold,
         contact_surface_representation="polygon",
         adjacent_bodies_collision_filters=True,
+        use_sampled_output_ports=use_sampled_output_ports,
     )
+
+
+def point_contact_properties(*, stiffness_N_per_m: float, dissipation_s_per_m: float, friction: float):
+    """``ProximityProperties`` for point contact with a pair stiffness ``stiffness_N_per_m``.
+
+    Drake combines the point stiffnesses of two geometries in series, so each geometry
+    gets ``2k`` for the pair to have ``k``; ``dissipation_s_per_m`` is Hunt–Crossley's,
+    ``friction`` both the static and the dynamic Coulomb coefficient.
+    """
+    from pydrake.geometry import AddContactMaterial, ProximityProperties
+    from pydrake.multibody.plant import CoulombFriction
+
+    props = ProximityProperties()
+    AddContactMaterial(dissipation=dissipation_s_per_m, point_stiffness=2.0 * stiffness_N_per_m,
+                       friction=CoulombFriction(friction, friction), properties=props)
+    return props
 
 
 def falling_box(duration_s: float = 0.5, time_step_s: float = 1e-3) -> float:

@@ -273,15 +273,11 @@ def face_parameters(fixture: PlanarFixture, poses) -> np.ndarray:
 
 
 def _contact_properties(settings: DrakeSettings, friction: float):
-    from pydrake.geometry import AddContactMaterial, ProximityProperties
-    from pydrake.multibody.plant import CoulombFriction
+    from sims.common import point_contact_properties
 
-    props = ProximityProperties()
-    # Point stiffnesses of the two geometries combine in series: 2k on each gives k.
-    AddContactMaterial(dissipation=settings.hunt_crossley_dissipation_s_per_m,
-                       point_stiffness=2.0 * settings.contact_stiffness_N_per_m,
-                       friction=CoulombFriction(friction, friction), properties=props)
-    return props
+    return point_contact_properties(stiffness_N_per_m=settings.contact_stiffness_N_per_m,
+                                    dissipation_s_per_m=settings.hunt_crossley_dissipation_s_per_m,
+                                    friction=friction)
 
 
 def face_slabs(fixture: PlanarFixture, thickness: float) -> list[tuple[np.ndarray, float, float]]:

@@ -233,31 +233,25 @@ def target_depth_m(trial: Trial, settings: SimSettings) -> float:
 
 def plant_config(settings: SimSettings):
     """``MultibodyPlantConfig`` with every field set (point contact, ``lagged``)."""
-    from pydrake.multibody.plant import MultibodyPlantConfig
+    from sims.common import plant_config as explicit_config
 
-    return MultibodyPlantConfig(
+    return explicit_config(
         time_step=settings.time_step_s,
         contact_model="point",
         discrete_contact_approximation="lagged",
         sap_near_rigid_threshold=0.0,
         penetration_allowance=1e-4,  # unused: stiffness is set per geometry below
         stiction_tolerance=settings.stiction_tolerance_m_per_s,
-        contact_surface_representation="polygon",
-        adjacent_bodies_collision_filters=True,
         use_sampled_output_ports=True,
     )
 
 
 def _contact_properties(settings: SimSettings, friction: float):
-    from pydrake.geometry import AddContactMaterial, ProximityProperties
-    from pydrake.multibody.plant import CoulombFriction
+    from sims.common import point_contact_properties
 
-    props = ProximityProperties()
-    # Point stiffnesses of the two geometries combine in series: 2k on each gives k.
-    AddContactMaterial(dissipation=settings.hunt_crossley_dissipation_s_per_m,
-                       point_stiffness=2.0 * settings.contact_stiffness_N_per_m,
-                       friction=CoulombFriction(friction, friction), properties=props)
-    return props
+    return point_contact_properties(stiffness_N_per_m=settings.contact_stiffness_N_per_m,
+                                    dissipation_s_per_m=settings.hunt_crossley_dissipation_s_per_m,
+                                    friction=friction)
 
 
 def hole_pieces(hole_radius_m: float, chamfer_width_m: float, n_segments: int,

@@ -258,21 +258,26 @@ def closure_residuals(q) -> np.ndarray:
     >>> bool(closure_residuals(joint_coordinates(np.eye(3), [0.0, 0.0, 300.0])).max() < 1e-9)
     True
     """
+    errors = _closure_errors(pinocchio_table(), as_array(q, "q", (27,)))
+    return np.array([np.linalg.norm(e) if e.size == 3 else max(np.linalg.norm(e[:3]), np.linalg.norm(e[3:]))
+                     for e in errors])
+
+
+def _closure_errors(table, q) -> list[np.ndarray]:
+    """Per loop constraint at ``q``: a ball's gap (3,) in mm, a weld's ``log6`` error (6,) in mm and rad."""
     import pinocchio as pin
 
-    table = pinocchio_table()
-    q = as_array(q, "q", (27,))
     pin.forwardKinematics(table.model, table.data, q)
     out = []
     for c in table.constraints:
         M1 = table.data.oMi[c.joint1_id] * c.joint1_placement
         M2 = table.data.oMi[c.joint2_id] * c.joint2_placement
         if c.type == pin.ContactType.CONTACT_3D:
-            out.append(np.linalg.norm(M1.translation - M2.translation) / MM)
+            out.append((M2.translation - M1.translation) / MM)
         else:
             err = pin.log6(M1.inverse() * M2).vector
-            out.append(max(np.linalg.norm(err[:3]) / MM, np.linalg.norm(err[3:])))
-    return np.array(out)
+            out.append(np.concatenate([err[:3] / MM, err[3:]]))
+    return out
 
 
 def pinocchio_platform_pose(q) -> tuple[np.ndarray, np.ndarray]:
@@ -295,8 +300,6 @@ def pinocchio_forward_kinematics(legs, *, tol_mm: float = 1e-12, max_iterations:
     Returns ``(R, T, q)``; raises ``ValueError`` if the legs are out of range and
     :class:`forceasm.worktable.ConvergenceError` if Newton does not converge.
     """
-    import pinocchio as pin
-
     legs = wt.check_legs(as_array(legs, "legs", (6,)))
     table = pinocchio_table()
     free = np.setdiff1d(np.arange(27), LENGTH_COORDINATES)
@@ -305,17 +308,7 @@ def pinocchio_forward_kinematics(legs, *, tol_mm: float = 1e-12, max_iterations:
 
     def residual(x):
         q[free] = x
-        pin.forwardKinematics(table.model, table.data, q)
-        out = []
-        for c in table.constraints:
-            M1 = table.data.oMi[c.joint1_id] * c.joint1_placement
-            M2 = table.data.oMi[c.joint2_id] * c.joint2_placement
-            if c.type == pin.ContactType.CONTACT_3D:
-                out.append((M2.translation - M1.translation) / MM)
-            else:
-                err = pin.log6(M1.inverse() * M2).vector
-                out.append(np.concatenate([err[:3] / MM, err[3:]]))
-        return np.concatenate(out)
+        return np.concatenate(_closure_errors(table, q))
 
     x = q[free].copy()
     for _ in range(max_iterations):

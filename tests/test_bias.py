@@ -9,18 +9,9 @@ from scipy.spatial.transform import Rotation
 
 from forceasm import bias as B
 from forceasm import kinematics as K
+from forceasm.solvers import central_difference_jacobian
 
 C = 0.012
-
-
-def central_jacobian(f, x, step=1e-6):
-    x = np.asarray(x, float)
-    cols = []
-    for i in range(x.size):
-        d = np.zeros_like(x)
-        d[i] = step
-        cols.append((f(x + d) - f(x - d)) / (2 * step))
-    return np.stack(cols, axis=-1)
 
 
 # --------------------------------------------------------------------------- #
@@ -66,7 +57,7 @@ def test_fig_ii1_form_is_c1_divided_by_minus_sin_squared():
 
 def test_contact_gradient_matches_central_differences():
     x = np.array([0.2, 0.1, 0.3])
-    assert np.allclose(B.contact_gradient_2d(x, C), central_jacobian(lambda v: B.contact_residual_2d(v, C), x), atol=1e-9)
+    assert np.allclose(B.contact_gradient_2d(x, C), central_difference_jacobian(lambda v: B.contact_residual_2d(v, C), x), atol=1e-9)
 
 
 def test_lateral_offset_solves_c3():
@@ -158,7 +149,7 @@ def test_tpc6d_jacobian_matches_central_differences(x_hp, branch):
     h, dh, got = B.tpc6d(x_hp, radius, C, full_output=True)
     if branch is not None:
         assert got == branch
-    numeric = central_jacobian(lambda v: B.tpc6d(v, radius, C)[0], x_hp, step=1e-7)
+    numeric = central_difference_jacobian(lambda v: B.tpc6d(v, radius, C)[0], x_hp, step=1e-7)
     assert np.allclose(dh, numeric, rtol=1e-6, atol=1e-8), (got, dh, numeric)
 
 
@@ -349,11 +340,11 @@ def test_three_dimensional_model_jacobians():
     z = model.measure(b, x)
     assert np.allclose(model.state_from_measurement(z, b), x, atol=1e-10)
     dz_db, dz_dx = model.measure_jacobians(b, x)
-    assert np.allclose(dz_db, central_jacobian(lambda v: model.measure(v, x), b), atol=1e-6)
-    assert np.allclose(dz_dx, central_jacobian(lambda v: model.measure(b, v), x), atol=1e-6)
+    assert np.allclose(dz_db, central_difference_jacobian(lambda v: model.measure(v, x), b), atol=1e-6)
+    assert np.allclose(dz_dx, central_difference_jacobian(lambda v: model.measure(b, v), x), atol=1e-6)
     dx_dz, dx_db = model.state_jacobians(z, b)
-    assert np.allclose(dx_dz, central_jacobian(lambda v: model.state_from_measurement(v, b), z), atol=1e-6)
-    assert np.allclose(dx_db, central_jacobian(lambda v: model.state_from_measurement(z, v), b), atol=1e-6)
+    assert np.allclose(dx_dz, central_difference_jacobian(lambda v: model.state_from_measurement(v, b), z), atol=1e-6)
+    assert np.allclose(dx_db, central_difference_jacobian(lambda v: model.state_from_measurement(z, v), b), atol=1e-6)
 
 
 def test_three_dimensional_estimators_recover_the_bias():

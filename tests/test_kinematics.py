@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from forceasm import kinematics as K
+from forceasm.solvers import central_difference_jacobian
 
 RNG = np.random.default_rng(1979)
 
@@ -15,16 +16,6 @@ RNG = np.random.default_rng(1979)
 def random_x(rng, scale=1.0):
     phi = Rotation.random(random_state=rng).as_rotvec() * 0.9  # |φ| < 0.9π keeps clear of the π branch
     return np.r_[rng.normal(scale=scale, size=3), phi]
-
-
-def central_jacobian(f, x, step=1e-6):
-    x = np.asarray(x, float)
-    cols = []
-    for i in range(x.size):
-        d = np.zeros_like(x)
-        d[i] = step
-        cols.append((f(x + d) - f(x - d)) / (2 * step))
-    return np.stack(cols, axis=-1)
 
 
 finite_vectors = st.lists(st.floats(-2.5, 2.5), min_size=3, max_size=3).map(np.array)
@@ -85,7 +76,7 @@ def test_right_jacobian_is_body_increment_A58(angle):
     def body_increment(p):
         return (R0.inv() * Rotation.from_rotvec(p)).as_rotvec()
 
-    J_numeric = central_jacobian(body_increment, phi)
+    J_numeric = central_difference_jacobian(body_increment, phi)
     assert np.allclose(K.right_jacobian(phi), J_numeric, atol=1e-8)
     assert np.allclose(K.right_jacobian_inv(phi) @ K.right_jacobian(phi), np.eye(3), atol=1e-12)
 
@@ -112,8 +103,8 @@ def test_a54_printed_coefficient_is_wrong():
 def test_compose_jacobians_match_central_differences_A70_A75():
     x12, x23 = random_x(RNG), random_x(RNG)
     _, d12, d23 = K.compose_x_jacobians(x12, x23)
-    assert np.allclose(d12, central_jacobian(lambda v: K.compose_x(v, x23), x12), atol=1e-7)
-    assert np.allclose(d23, central_jacobian(lambda v: K.compose_x(x12, v), x23), atol=1e-7)
+    assert np.allclose(d12, central_difference_jacobian(lambda v: K.compose_x(v, x23), x12), atol=1e-7)
+    assert np.allclose(d23, central_difference_jacobian(lambda v: K.compose_x(x12, v), x23), atol=1e-7)
     assert np.allclose(d12[3:, :3], 0.0)                   # ∂φ/∂r = 0
 
 
@@ -125,12 +116,12 @@ def test_dxdx_matches_central_differences_A75():
 
     x41 = x41_of(x32)
     assert np.allclose(K.xtob(x41), K.xtob(x43) @ K.xtob(x32) @ K.xtob(x21), atol=1e-12)
-    assert np.allclose(K.dxdx(x41, x43, x32), central_jacobian(x41_of, x32), atol=1e-7)
+    assert np.allclose(K.dxdx(x41, x43, x32), central_difference_jacobian(x41_of, x32), atol=1e-7)
 
 
 def test_invert_x_jacobian_matches_central_differences():
     x12 = random_x(RNG)
-    assert np.allclose(K.invert_x_jacobian(x12), central_jacobian(K.invert_x, x12), atol=1e-7)
+    assert np.allclose(K.invert_x_jacobian(x12), central_difference_jacobian(K.invert_x, x12), atol=1e-7)
 
 
 def test_wrench_transform_preserves_power_and_moment_A34():
