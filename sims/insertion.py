@@ -187,7 +187,7 @@ class TrialResult:
         row.update({k: getattr(self, k) for k in (
             "outcome", "valid", "depth_m", "target_depth_m", "peak_force_N", "peak_impact_force_N", "insertion_time_s",
             "max_penetration_m", "max_penetration_bore_m", "max_penetration_chamfer_m",
-            "final_tilt_rad", "simulated_s", "wall_seconds")})
+            "final_tilt_rad", "simulated_s")})  # no wall time: tables must not depend on the machine
         return row
 
 
