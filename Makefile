@@ -2,7 +2,7 @@
 #   make test       unit, property and golden-value tests
 #   make reproduce  every claim, figure and the report under build/
 #   make bench      speed targets of the issues -> build/bench.csv
-#   make sweep      the long Monte-Carlo sweeps (not part of reproduce)
+#   make sweep      the long Monte-Carlo sweeps (not part of reproduce; python -m forceasm sweep --help)
 SHELL := /bin/bash
 PYTHON3 ?= python3
 VENV    := .venv
@@ -47,22 +47,22 @@ bench: $(STAMP)
 sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-bias sweep-worktable sweep-insertion
 
 sweep-fixtures: $(STAMP)
-	$(PY) -m forceasm.quasistatic --sweep
+	$(PY) -m forceasm sweep fixtures
 
 sweep-friction: $(STAMP)
-	$(PY) -m papers.schimmels1994.recipes --sweep
+	$(PY) -m forceasm sweep friction
 
 sweep-fixture-drake: $(STAMP)
-	$(PY) -m sims.fixture --sweep
+	$(PY) -m forceasm sweep fixture-drake
 
 sweep-bias: $(STAMP)
-	$(PY) -m papers.simunovic1979.recipes --sweep
+	$(PY) -m forceasm sweep bias
 
 sweep-worktable: $(STAMP)
-	$(PY) -m forceasm.worktable
+	$(PY) -m forceasm sweep worktable
 
 sweep-insertion: $(STAMP)
-	$(PY) -m sims.insertion --sweep
+	$(PY) -m forceasm sweep insertion
 
 unimate-experiment: $(STAMP)
 	$(PY) -m sims.unimate

@@ -1,29 +1,64 @@
 """Benchmarks of the Drake insertion simulation (Pham 1979, §6.4; ``python -m forceasm bench``).
 
 Speeds are CPU-time based (``time.process_time``), which is steadier than wall time on
-shared cores; Drake runs single-threaded.
+shared cores; Drake runs single-threaded. Each trial is run once untimed first, so the
+one-off import of pydrake is not charged to it; the best of three runs is reported, and
+the per-trial cost split (set-up, plant steps, observation) is printed.
 """
 
 import time
+from functools import lru_cache
 
 from forceasm.registry import benchmark
 from sims import insertion as ins
 
 
-def _small_trial() -> ins.Trial:
+def bench_trial() -> ins.Trial:
+    """The 12 mm bench trial: 12 mm × 25 mm peg, 20 µm diametral clearance, 1 mm lateral error, μ = 0.1."""
     return ins.Trial(0.012, 0.025, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.1, 0.006, ins.wrist_from_data(), label="bench")
 
 
-@benchmark("insertion: simulated seconds per CPU second (12 mm peg, dt = 0.1 ms)", unit="x real time",
-           target=0.5, better="higher")
+def plate_trial() -> ins.Trial:
+    """The Plate 6.1 peg: 50.00 mm × 50 mm into 50.02 mm, 1 mm lateral error, μ = 0.1, O at the L/D = 0.5 point."""
+    return ins.Trial(0.05, 0.05, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.1, 0.025, ins.wrist_from_data(), label="plate")
+
+
+@lru_cache(maxsize=None)
+def _measure(which: str) -> tuple[float, float]:
+    """``(simulated s per CPU s, CPU s per trial)``, best of three after a warm-up run."""
+    trial = bench_trial() if which == "bench" else plate_trial()
+    ins.run_trial(trial)
+    best = None
+    for _ in range(3):
+        start = time.process_time()
+        result = ins.run_trial(trial)
+        cpu = time.process_time() - start
+        if best is None or cpu < best[1]:
+            best = (result, cpu)
+    result, cpu = best
+    if result.outcome != "inserted" or not result.valid:
+        raise RuntimeError(f"the {which} trial no longer inserts validly: {result.outcome}, "
+                           f"{result.max_penetration_m * 1e6:.3f} µm")
+    t = result.timing
+    print(f"    {which} trial: {cpu:.3f} CPU s for {result.simulated_s:.3f} simulated s — set-up {t['setup_cpu_s']:.3f} s, "
+          f"plant steps {t['step_cpu_s']:.3f} s ({t['coarse_steps']} coarse + {t['fine_steps']} fine, "
+          f"{t['refinements']} refinements), observation {t['observe_cpu_s']:.3f} s; "
+          f"max penetration {result.max_penetration_m * 1e6:.3f} µm", flush=True)
+    return result.simulated_s / cpu, cpu
+
+
+@benchmark("insertion: 12 mm bench trial, simulated seconds per CPU second", unit="x real time",
+           target=2.0, better="higher")
 def bench_real_time_factor():
-    start = time.process_time()
-    result = ins.run_trial(_small_trial())
-    return result.simulated_s / (time.process_time() - start)
+    return _measure("bench")[0]
 
 
-@benchmark("insertion: CPU seconds per trial (12 mm peg, full insertion)", unit="s", target=2.0)
+@benchmark("insertion: 12 mm bench trial, CPU seconds per full insertion", unit="s", target=0.5)
 def bench_trial_seconds():
-    start = time.process_time()
-    ins.run_trial(_small_trial())
-    return time.process_time() - start
+    return _measure("bench")[1]
+
+
+@benchmark("insertion: Plate 6.1 peg (50.00 into 50.02 mm), simulated seconds per CPU second",
+           unit="x real time", target=2.0, better="higher")
+def bench_plate_real_time_factor():
+    return _measure("plate")[0]

@@ -4,6 +4,8 @@
     python -m forceasm report                                 merge papers into claims.csv and report
     python -m forceasm claims [--paper KEY] [--failing] [--check]
     python -m forceasm bench                                  -> build/bench.csv
+    python -m forceasm sweep NAME [--scheduler ADDRESS | --workers N] [--trials-per-cell N]
+                                                              the long sweeps (``sweep --help`` lists them)
 """
 
 from __future__ import annotations
@@ -134,7 +136,12 @@ def main(argv=None) -> int:
     cl.add_argument("--failing", action="store_true", help="only failing claims")
     cl.add_argument("--check", action="store_true", help="exit 1 if any claim fails")
     sub.add_parser("bench", help="run benchmarks, write build/bench.csv")
+    from forceasm import sweep
+
+    sweep.build_parser(sub.add_parser("sweep", help="run one of the long sweeps (Drake, Dask, hours)"))
     args = parser.parse_args(argv)
+    if args.command == "sweep":
+        return sweep.run(args)
 
     if args.command == "reproduce":
         for paper in [args.paper] if args.paper else registry.papers():

@@ -1065,10 +1065,20 @@ __all__ = [
 ]
 
 
-if __name__ == "__main__":
+def print_census() -> None:
+    """Print :func:`extreme_leg_census` (``python -m forceasm sweep worktable``)."""
     rows = extreme_leg_census()
     for row in rows:
         print(f"{row['legs']}  roots {row['roots']:3d}  feasible with δ < 90°: {row['feasible_90deg']}  "
               f"with the census bound: {row['feasible']}")
     print(f"{sum(r['feasible_90deg'] > 1 for r in rows)} of {len(rows)} sets have a second root below 90°; "
           f"{sum(r['feasible'] == 1 for r in rows)} have exactly one within the census bound")
+
+
+if __name__ == "__main__":
+    import argparse
+
+    argparse.ArgumentParser(prog="python -m forceasm.worktable",
+                            description="census of forward-kinematics roots (same as: python -m forceasm sweep worktable)"
+                            ).parse_args()
+    print_census()

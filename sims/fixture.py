@@ -637,8 +637,12 @@ def success_table(frame, by: str, qs_success: str) -> "pd.DataFrame":
     return pd.DataFrame(rows)
 
 
-def main(argv=None) -> None:
-    """``python -m sims.fixture [--sweep]``: the Drake fixture sweeps (reduced, or long with ``--sweep``)."""
+def main(argv=None, *, executor: Executor | None = None) -> None:
+    """``python -m sims.fixture [--sweep]``: the Drake fixture sweeps (reduced, or long with ``--sweep``).
+
+    ``executor`` runs the trials (default: a local process pool); ``python -m forceasm
+    sweep fixture-drake`` passes a Dask one when asked to.
+    """
     from forceasm import BUILD
 
     parser = argparse.ArgumentParser(description=main.__doc__)
@@ -649,12 +653,12 @@ def main(argv=None) -> None:
     out.mkdir(parents=True, exist_ok=True)
     suffix = "sweep" if args.sweep else "reduced"
     if args.only in (None, "1992"):
-        frame, _ = misalignment_sweep(full=args.sweep)
+        frame, _ = misalignment_sweep(full=args.sweep, executor=executor)
         frame.to_csv(out / f"misalignment_{suffix}.csv", index=False)
         print(success_table(frame, "magnitude", "inserted").to_string(index=False))
         print(f"agreement with the quasi-static model: {frame['agrees'].mean():.3f}", flush=True)
     if args.only in (None, "1994"):
-        frame = friction_sweep(full=args.sweep)
+        frame = friction_sweep(full=args.sweep, executor=executor)
         frame.to_csv(out / f"friction_{suffix}.csv", index=False)
         print(success_table(frame, "mu", "assembled").to_string(index=False))
     print(f"wrote CSV files under {out}")

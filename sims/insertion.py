@@ -41,7 +41,7 @@ import math
 import sys
 import time
 from concurrent.futures import Executor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from functools import lru_cache
 from typing import Callable
 
@@ -49,11 +49,14 @@ import numpy as np
 
 from forceasm import data as fdata
 from forceasm.validation import as_array, nonnegative, positive
-from sims.wrist import WristDesign, add_wrist, stiffness_matrix_si
+from sims.wrist import WristDesign, add_joint_wrist, add_wrist, stiffness_matrix_si
 from sims import sweeps
 
 DATA_FILE = "pham1979/insertion.toml"
 OUTCOMES = ("inserted", "jammed", "wedged", "missed")
+#: "rams": six explicit LinearSpringDamper rams (Eq. 6.2); "joints": the device linearised
+#: about O on six implicitly integrated PD joints (Eq. 6.3), see :func:`sims.wrist.add_joint_wrist`.
+WRIST_MODELS = ("rams", "joints")
 #: Device frame (i, j, k) of Fig. 6.5 in the flange/platform body frames: k points from
 #: the base (robot side) to the platform, i.e. down, so it is a half-turn about i.
 DEVICE_IN_BODY = np.diag([1.0, -1.0, -1.0])
@@ -92,6 +95,10 @@ class SimSettings:
     flange_mass_kg: float
     flange_pd_gains: tuple[float, float]
     trace_period_s: float
+    wrist_model: str = "rams"
+    fine_time_step_s: float | None = None
+    refine_fraction: float = 0.5
+    refine_window_s: float = 0.005
 
     def __post_init__(self):
         for name in ("time_step_s", "contact_stiffness_N_per_m", "approach_speed_m_per_s",
@@ -102,6 +109,17 @@ class SimSettings:
             positive(getattr(self, name), name)
         for name in ("hunt_crossley_dissipation_s_per_m", "start_gap_m", "overtravel_m"):
             nonnegative(getattr(self, name), name)
+        if self.fine_time_step_s is not None:
+            positive(self.fine_time_step_s, "fine_time_step_s")
+            positive(self.refine_window_s, "refine_window_s")
+            ratio = self.time_step_s / self.fine_time_step_s
+            if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+                raise ValueError(f"time_step_s ({self.time_step_s} s) must be a whole multiple of "
+                                 f"fine_time_step_s ({self.fine_time_step_s} s)")
+            if not 0 < self.refine_fraction <= 1:
+                raise ValueError(f"refine_fraction must be in (0, 1], got {self.refine_fraction!r}")
+        if self.wrist_model not in WRIST_MODELS:
+            raise ValueError(f"wrist_model must be one of {WRIST_MODELS}, got {self.wrist_model!r}")
         if int(self.n_segments) != self.n_segments or self.n_segments < 8:
             raise ValueError(f"n_segments must be an integer ≥ 8, got {self.n_segments!r}")
 
@@ -174,6 +192,9 @@ class TrialResult:
     simulated_s: float
     wall_seconds: float
     trace: dict = field(default_factory=dict, repr=False)
+    #: CPU seconds and step counts of this run (set-up, plant steps, observation; machine-dependent,
+    #: so kept out of :meth:`row`).
+    timing: dict = field(default_factory=dict, repr=False)
 
     def row(self) -> dict:
         """A flat dict (trial parameters + outcome) for a results table."""
@@ -207,7 +228,9 @@ def settings_from_data() -> SimSettings:
         peg_density_kg_per_m3=d["peg_density"], platform_mass_kg=d["platform_mass"],
         platform_radius_m=d["platform_radius"],
         flange_mass_kg=d["flange_mass"], flange_pd_gains=tuple(d["flange_pd_gains"]),
-        trace_period_s=d["trace_period"])
+        trace_period_s=d["trace_period"], wrist_model=d["wrist_model"],
+        fine_time_step_s=d["fine_time_step"], refine_fraction=d["refine_fraction"],
+        refine_window_s=d["refine_window"])
 
 
 def wrist_from_data() -> WristDesign:
@@ -309,6 +332,7 @@ class _Model:
     X_W_rest_platform: object
     z_flange0: float
     trajectory_end_s: float
+    wrist_instance: object = None
 
 
 def build_model(trial: Trial, settings: SimSettings) -> _Model:
@@ -319,7 +343,7 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
     from pydrake.multibody.tree import (FixedOffsetFrame, PdControllerGains, PrismaticJoint,
                                         SpatialInertia, default_model_instance)
     from pydrake.systems.framework import DiagramBuilder
-    from pydrake.systems.primitives import TrajectorySource
+    from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
     from pydrake.trajectories import PiecewisePolynomial
 
     builder = DiagramBuilder()
@@ -360,11 +384,17 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
     actuator = plant.AddJointActuator("robot_z_drive", slide)
     actuator.set_controller_gains(PdControllerGains(p=settings.flange_pd_gains[0], d=settings.flange_pd_gains[1]))
 
+    wrist_instance = None
     if trial.wrist is None:
         plant.WeldFrames(flange.body_frame(), platform.body_frame(), RigidTransform())
+    elif settings.wrist_model == "joints":
+        wrist_instance = add_joint_wrist(plant, flange, platform, trial.wrist, R_body_device=DEVICE_IN_BODY)
     else:
         add_wrist(plant, flange, platform, trial.wrist, R_body_device=DEVICE_IN_BODY)
     plant.Finalize()
+    if wrist_instance is not None:  # the PD joints hold the rest pose (zero displacement)
+        rest = builder.AddSystem(ConstantVectorSource(np.zeros(12)))
+        builder.Connect(rest.get_output_port(), plant.get_desired_state_input_port(wrist_instance))
 
     travel = settings.chamfer_width_m + settings.start_gap_m + target_depth_m(trial, settings) + settings.overtravel_m
     t_end = travel / settings.approach_speed_m_per_s
@@ -374,7 +404,7 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
     source = builder.AddSystem(TrajectorySource(reference))
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(default_model_instance()))
     diagram = builder.Build()
-    return _Model(diagram, plant, peg, platform, flange, slide, geometry_kind, X_W_rest, z0, t_end)
+    return _Model(diagram, plant, peg, platform, flange, slide, geometry_kind, X_W_rest, z0, t_end, wrist_instance)
 
 
 
@@ -405,97 +435,194 @@ def _static_sag(trial: Trial, settings: SimSettings, model: _Model) -> np.ndarra
     return np.linalg.solve(K_body, np.concatenate([force_body, torque_body]))
 
 
-def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: bool = False) -> TrialResult:
-    """Simulate one insertion and classify it (see the module docstring for the outcomes)."""
-    from pydrake.systems.framework import EventStatus
+class _Observer:
+    """What a trial records step by step: outcome, penetration, forces, depth, trace.
 
-    settings = settings_from_data() if settings is None else settings
-    started = time.perf_counter()
-    model, simulator, ctx = _initialised_simulator(trial, settings)
-    plant, peg = model.plant, model.peg
+    Observations can be rolled back (:meth:`snapshot`/:meth:`restore`) when the
+    coarse step that produced them is redone with the fine step.
+    """
 
-    depth_goal = target_depth_m(trial, settings)
-    radial_clearance = 0.5 * trial.diametral_clearance_m
-    tip_in_peg = np.array([0.0, 0.0, -0.5 * trial.peg_length_m])
-    contact_port = plant.get_contact_results_output_port()
-    peg_index = peg.index()
-    blend = min(1.0, settings.time_step_s / settings.force_filter_time_s)
-    state = dict(outcome=None, first_contact=None, reached=None, peak=0.0, impact=0.0, filtered=0.0, depth=-np.inf,
-                 pen_bore=0.0, pen_chamfer=0.0, worst=(0.0, "", math.nan, math.nan), last_trace=-np.inf)
-    trace = {k: [] for k in ("t_s", "depth_m", "axial_force_N", "lateral_force_N",
-                             "tip_lateral_m", "tilt_rad", "flange_travel_m")}
+    TRACE_KEYS = ("t_s", "depth_m", "axial_force_N", "lateral_force_N", "tip_lateral_m", "tilt_rad",
+                  "flange_travel_m")
 
-    def monitor(root_context):
-        t = root_context.get_time()
-        results = contact_port.Eval(ctx)
-        force = np.zeros(3)
-        wall_contacts = []
-        missed = False
+    def __init__(self, trial: Trial, settings: SimSettings, end_s: float, keep_trace: bool):
+        self.trial, self.settings, self.end_s, self.keep_trace = trial, settings, end_s, keep_trace
+        self.depth_goal = target_depth_m(trial, settings)
+        self.tip_in_peg = np.array([0.0, 0.0, -0.5 * trial.peg_length_m])
+        self.s = dict(outcome=None, first_contact=None, reached=None, peak=0.0, impact=0.0, filtered=0.0,
+                      depth=-np.inf, pen_bore=0.0, pen_chamfer=0.0, worst=(0.0, "", math.nan, math.nan),
+                      last_trace=-np.inf, last_t=0.0, tilt=math.nan)
+        self.trace = {k: [] for k in self.TRACE_KEYS}
+
+    def snapshot(self):
+        return dict(self.s), len(self.trace["t_s"])
+
+    def restore(self, snap) -> None:
+        self.s = dict(snap[0])
+        for values in self.trace.values():
+            del values[snap[1]:]
+
+    @staticmethod
+    def contacts(model: _Model, ctx) -> list[tuple]:
+        """``(depth, kind, azimuth, contact point, force on the peg)`` of every point contact.
+
+        With sampled output ports these are the contacts of the state the last step
+        started from.
+        """
+        results = model.plant.get_contact_results_output_port().Eval(ctx)
+        peg_index = model.peg.index()
+        found = []
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
             pair = info.point_pair()
             kind, azimuth = model.geometry_kind.get(pair.id_A) or model.geometry_kind[pair.id_B]
             sign = 1.0 if info.bodyB_index() == peg_index else -1.0
-            force += sign * info.contact_force()
-            point = info.contact_point()
-            if pair.depth > state["pen_" + kind]:
-                state["pen_" + kind] = pair.depth
-                if pair.depth >= state["worst"][0]:
-                    state["worst"] = (pair.depth, kind, t, float(point[2]))
+            found.append((pair.depth, kind, azimuth, info.contact_point(), sign * info.contact_force()))
+        return found
+
+    def commit(self, model: _Model, ctx, t: float, contacts: list[tuple]) -> bool:
+        """Record one accepted step at time ``t``; True when the trial has ended."""
+        s, settings = self.s, self.settings
+        force = np.zeros(3)
+        wall_contacts = []
+        missed = False
+        for depth, kind, azimuth, point, f in contacts:
+            force += f
+            if depth > s["pen_" + kind]:
+                s["pen_" + kind] = depth
+                if depth >= s["worst"][0]:
+                    s["worst"] = (depth, kind, t, float(point[2]))
             if kind == "bore" or point[2] < MOUTH_EDGE_BAND_M:
                 wall_contacts.append((azimuth, point[2]))
             elif point[2] > settings.chamfer_width_m:  # on the slant beyond the chamfer's top edge
                 missed = True
-        if results.num_point_pair_contacts() and state["first_contact"] is None:
-            state["first_contact"] = t
-        X_WP = plant.EvalBodyPoseInWorld(ctx, peg)
-        tip = X_WP.multiply(tip_in_peg)
+        if contacts and s["first_contact"] is None:
+            s["first_contact"] = t
+        X_WP = model.plant.EvalBodyPoseInWorld(ctx, model.peg)
+        tip = X_WP.multiply(self.tip_in_peg)
         axis = X_WP.rotation().matrix()[:, 2]
         depth = -tip[2]
-        state["depth"] = max(state["depth"], depth)
-        # Impacts last a step or two; the stuck test and the peak force use the
-        # axial force low-passed over force_filter_time_s.
-        state["filtered"] += blend * (force[2] - state["filtered"])
-        state["peak"] = max(state["peak"], state["filtered"])
-        state["impact"] = max(state["impact"], force[2])
-        if keep_trace and t - state["last_trace"] >= settings.trace_period_s - 1e-12:
-            state["last_trace"] = t
-            trace["t_s"].append(t)
-            trace["depth_m"].append(depth)
-            trace["axial_force_N"].append(force[2])
-            trace["lateral_force_N"].append(float(np.hypot(force[0], force[1])))
-            trace["tip_lateral_m"].append(float(np.hypot(tip[0], tip[1])))
-            trace["tilt_rad"].append(float(np.arccos(np.clip(axis[2], -1.0, 1.0))))
-            trace["flange_travel_m"].append(settings.approach_speed_m_per_s * t)
+        s["depth"] = max(s["depth"], depth)
+        # Impacts last a step or two; the stuck test and the peak force use the axial
+        # force low-passed over force_filter_time_s (first order, exact for any step).
+        blend = min(1.0, (t - s["last_t"]) / settings.force_filter_time_s)
+        s["last_t"] = t
+        s["filtered"] += blend * (force[2] - s["filtered"])
+        s["peak"] = max(s["peak"], s["filtered"])
+        s["impact"] = max(s["impact"], force[2])
+        tilt = float(np.arccos(np.clip(axis[2], -1.0, 1.0)))
+        if self.keep_trace and t - s["last_trace"] >= settings.trace_period_s - 1e-12:
+            s["last_trace"] = t
+            for key, value in zip(self.TRACE_KEYS, (
+                    t, depth, force[2], float(np.hypot(force[0], force[1])), float(np.hypot(tip[0], tip[1])),
+                    tilt, settings.approach_speed_m_per_s * t)):
+                self.trace[key].append(value)
         if missed:
-            state["outcome"] = "missed"
-        elif depth >= depth_goal:
-            state["outcome"], state["reached"] = "inserted", t
-        elif state["filtered"] >= settings.force_limit_N or t >= model.trajectory_end_s:
-            state["outcome"] = "wedged" if _is_wedge(wall_contacts, trial) else "jammed"
+            s["outcome"] = "missed"
+        elif depth >= self.depth_goal:
+            s["outcome"], s["reached"] = "inserted", t
+        elif s["filtered"] >= settings.force_limit_N or t >= self.end_s:
+            s["outcome"] = "wedged" if _is_wedge(wall_contacts, self.trial) else "jammed"
         else:
-            return EventStatus.DidNothing()
-        state["tilt"] = float(np.arccos(np.clip(axis[2], -1.0, 1.0)))
-        return EventStatus.ReachedTermination(None, state["outcome"])
+            return False
+        s["tilt"] = tilt
+        return True
 
-    simulator.set_monitor(monitor)
+
+def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: bool = False) -> TrialResult:
+    """Simulate one insertion and classify it (see the module docstring for the outcomes).
+
+    The plant steps ``time_step_s``. When ``fine_time_step_s`` is set, a step whose
+    contacts penetrate more than ``refine_fraction`` of the validity bound is undone
+    together with the step before it (a peg that loses contact falls a whole coarse
+    step before it meets the next wall), and that stretch is re-simulated for
+    ``refine_window_s`` on a second, identical plant stepping ``fine_time_step_s``;
+    the state then goes back to the coarse plant. The impacts of first touch and
+    drop-in are thus resolved where they happen, and the accepted trajectory never
+    holds a coarse step that penetrates more than that fraction of the bound.
+    """
+    from collections import deque
+
+    from pydrake.systems.framework import EventStatus
+
+    settings = settings_from_data() if settings is None else settings
+    started, clock = time.perf_counter(), time.process_time
+    cpu = dict(setup_cpu_s=0.0, step_cpu_s=0.0, observe_cpu_s=0.0)
+    counts = dict(coarse_steps=0, fine_steps=0, refinements=0)
+    tic = clock()
+    coarse, simulator, ctx = _initialised_simulator(trial, settings)
+    bound = settings.penetration_fraction * 0.5 * trial.diametral_clearance_m
+    end = coarse.trajectory_end_s + 10 * settings.time_step_s
+    observer = _Observer(trial, settings, coarse.trajectory_end_s, keep_trace)
+    dt, fine = settings.time_step_s, None
+    steps_per_window = max(1, round(settings.refine_window_s / dt))
+    history = deque(maxlen=3)  # (step index, state, observer snapshot) of the last accepted steps
     simulator.Initialize()
-    simulator.AdvanceTo(model.trajectory_end_s + 10 * settings.time_step_s)
-    if state["outcome"] is None:  # the stroke ended between monitor calls
-        state["outcome"], state["tilt"] = "jammed", float("nan")
-    pen_counted = max(state["pen_bore"], state["pen_chamfer"])
-    insertion_time = (state["reached"] - state["first_contact"]) if state["reached"] is not None else float("nan")
+    cpu["setup_cpu_s"] += clock() - tic
+    k, done = 0, False
+    while not done and k * dt < end:
+        tic = clock()
+        history.append((k, coarse.plant.GetPositionsAndVelocities(ctx), observer.snapshot()))
+        k += 1
+        simulator.AdvanceTo(k * dt)
+        counts["coarse_steps"] += 1
+        toc = clock()
+        cpu["step_cpu_s"] += toc - tic
+        contacts = observer.contacts(coarse, ctx)
+        if settings.fine_time_step_s is None or max((c[0] for c in contacts), default=0.0) <= (
+                settings.refine_fraction * bound):
+            done = observer.commit(coarse, ctx, k * dt, contacts)
+            cpu["observe_cpu_s"] += clock() - toc
+            continue
+        counts["refinements"] += 1
+        k_restart, x, snap = history[0]
+        observer.restore(snap)
+        if fine is None:
+            fine = _initialised_simulator(trial, replace(settings, time_step_s=settings.fine_time_step_s))
+            fine_model, fine_sim, fine_ctx = fine
+            fine_observe = [0.0]
+
+            def monitor(root_context):
+                tic = clock()
+                t = root_context.get_time()
+                ended = observer.commit(fine_model, fine_ctx, t, observer.contacts(fine_model, fine_ctx))
+                fine_observe[0] += clock() - tic
+                return EventStatus.ReachedTermination(None, "ended") if ended else EventStatus.DidNothing()
+
+            fine_sim.set_monitor(monitor)
+            cpu["setup_cpu_s"] += clock() - toc
+            toc = clock()
+        fine_sim.get_mutable_context().SetTime(k_restart * dt)
+        fine_model.plant.SetPositionsAndVelocities(fine_ctx, x)
+        fine_sim.Initialize()
+        k += steps_per_window  # the undone steps, then the window
+        t_fine = fine_sim.get_context().get_time()
+        fine_sim.AdvanceTo(min(k * dt, end))
+        counts["fine_steps"] += round((fine_sim.get_context().get_time() - t_fine) / settings.fine_time_step_s)
+        done = observer.s["outcome"] is not None
+        simulator.get_mutable_context().SetTime(k * dt)
+        coarse.plant.SetPositionsAndVelocities(ctx, fine_model.plant.GetPositionsAndVelocities(fine_ctx))
+        simulator.Initialize()
+        history.clear()
+        cpu["step_cpu_s"] += clock() - toc
+    if fine is not None:  # the fine plant's observations ran inside its steps
+        cpu["step_cpu_s"] -= fine_observe[0]
+        cpu["observe_cpu_s"] += fine_observe[0]
+    s = observer.s
+    if s["outcome"] is None:  # the stroke ended between observations
+        s["outcome"] = "jammed"
+    pen_counted = max(s["pen_bore"], s["pen_chamfer"])
+    insertion_time = (s["reached"] - s["first_contact"]) if s["reached"] is not None else float("nan")
     return TrialResult(
-        trial=trial, outcome=state["outcome"],
-        valid=pen_counted <= settings.penetration_fraction * radial_clearance,
-        depth_m=float(state["depth"]), target_depth_m=depth_goal, peak_force_N=float(state["peak"]),
-        peak_impact_force_N=float(state["impact"]),
+        trial=trial, outcome=s["outcome"], valid=pen_counted <= bound,
+        depth_m=float(s["depth"]), target_depth_m=observer.depth_goal, peak_force_N=float(s["peak"]),
+        peak_impact_force_N=float(s["impact"]),
         insertion_time_s=float(insertion_time), max_penetration_m=float(pen_counted),
-        max_penetration_bore_m=float(state["pen_bore"]), max_penetration_chamfer_m=float(state["pen_chamfer"]),
-        deepest_contact=state["worst"][1:],
-        final_tilt_rad=state["tilt"], simulated_s=float(simulator.get_context().get_time()),
+        max_penetration_bore_m=float(s["pen_bore"]), max_penetration_chamfer_m=float(s["pen_chamfer"]),
+        deepest_contact=s["worst"][1:], final_tilt_rad=s["tilt"], simulated_s=float(s["last_t"]),
         wall_seconds=time.perf_counter() - started,
-        trace={k: np.asarray(v) for k, v in trace.items()} if keep_trace else {})
+        trace={k: np.asarray(v) for k, v in observer.trace.items()} if keep_trace else {},
+        timing=cpu | counts | {"total_cpu_s": sum(cpu.values())})
 
 
 def _spatial_velocity_down(settings: SimSettings):
@@ -530,7 +657,9 @@ def _initialised_simulator(trial: Trial, settings: SimSettings):
     ctx = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
     model.slide.set_translation(ctx, model.z_flange0)
     model.slide.set_translation_rate(ctx, -settings.approach_speed_m_per_s)
-    if trial.wrist is not None:
+    if model.wrist_instance is not None:  # joint coordinates are [δp; δθ] about O
+        plant.SetPositions(ctx, model.wrist_instance, _static_sag(trial, settings, model))
+    elif trial.wrist is not None:
         sag = _static_sag(trial, settings, model)
         X_rest = model.X_W_rest_platform
         R = X_rest.rotation().matrix() @ rotvec_to_matrix(sag[3:])
@@ -808,10 +937,52 @@ def sweep_cells() -> list[Cell]:
     return cells
 
 
-def cell_trials(cell: Cell, *, full: bool) -> list[Trial]:
-    """The deterministic trials of ``cell`` (seeded by its name): ``n_full`` or ``n_reduced`` of them."""
-    n = cell.n_full if full else cell.n_reduced
+def cell_trials(cell: Cell, *, full: bool, trials_per_cell: int | None = None) -> list[Trial]:
+    """The deterministic trials of ``cell`` (seeded by its name): ``n_full`` or ``n_reduced`` of them.
+
+    ``trials_per_cell`` overrides the count; the first ``n`` trials of a cell are the same
+    for every count, so a larger sweep extends a smaller one.
+    """
+    n = trials_per_cell if trials_per_cell is not None else (cell.n_full if full else cell.n_reduced)
     return sample_trials(cell.space, n, seed=_seed(cell.name), wrist=cell.wrist, label=cell.name)
+
+
+def landed_settings(settings: SimSettings | None = None) -> SimSettings:
+    """The single-step configuration this model was first landed with: explicit rams, 0.05 ms, no refinement.
+
+    The reference of the fast-contact comparison (:func:`configuration_comparison`).
+    """
+    settings = settings_from_data() if settings is None else settings
+    return replace(settings, wrist_model="rams", time_step_s=5e-5, fine_time_step_s=None)
+
+
+def comparison_trials() -> list[Trial]:
+    """The fixed trials on which configurations are compared: the first full-sweep trial of every cell."""
+    return [cell_trials(cell, full=True)[0] for cell in sweep_cells()]
+
+
+def configuration_comparison(configurations: dict[str, SimSettings], *, executor: Executor | None = None,
+                             on_result: Callable[[int, TrialResult], None] | None = None):
+    """Run :func:`comparison_trials` under each named configuration; one row per (trial, configuration).
+
+    Columns: the trial label, the configuration name, outcome, validity, penetration,
+    peak force, insertion time and the CPU seconds of the trial (a measurement of this
+    machine, kept out of every other table).
+    """
+    import pandas as pd
+
+    trials = comparison_trials()
+    names = list(configurations)
+    jobs = [(trial, configurations[name], False) for name in names for trial in trials]
+    results = sweeps.run_ordered(_run_one, jobs, executor=executor, on_result=on_result)
+    rows = []
+    for (trial, _, _), name, result in zip(jobs, [n for n in names for _ in trials], results):
+        rows.append(dict(trial=trial.label, configuration=name, outcome=result.outcome, valid=result.valid,
+                         max_penetration_um=1e6 * result.max_penetration_m,
+                         bound_um=1e6 * configurations[name].penetration_fraction * 0.5 * trial.diametral_clearance_m,
+                         peak_force_N=result.peak_force_N, insertion_time_s=result.insertion_time_s,
+                         simulated_s=result.simulated_s, cpu_s=result.timing.get("total_cpu_s", math.nan)))
+    return pd.DataFrame(rows)
 
 
 # --------------------------------------------------------------------------- #
@@ -819,8 +990,15 @@ def cell_trials(cell: Cell, *, full: bool) -> list[Trial]:
 # --------------------------------------------------------------------------- #
 
 
+def engine_version() -> str:
+    """``"drake <version>"`` of the installed pydrake."""
+    import pydrake
+
+    return f"drake {getattr(pydrake, '__version__', 'unknown')}"
+
+
 @lru_cache(maxsize=1)
-def _code_fingerprint() -> str:
+def model_hash() -> str:
     """Hash of what a trial's result depends on besides the trial and settings.
 
     The source of this module and :mod:`sims.wrist`, the data file, the Drake version
@@ -847,7 +1025,7 @@ def _cache_path(trial: Trial, settings: SimSettings, keep_trace: bool):
 
     from forceasm import ROOT
 
-    key = hashlib.sha256(repr((trial, settings, keep_trace, _code_fingerprint())).encode()).hexdigest()[:24]
+    key = hashlib.sha256(repr((trial, settings, keep_trace, model_hash())).encode()).hexdigest()[:24]
     return ROOT / "build" / "sims" / "insertion" / f"{key}.pkl"
 
 
@@ -856,7 +1034,7 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
     """:func:`run_trials` with a result cache under ``build/sims/insertion/``.
 
     A result is reused only if the trial, the settings and the model (see
-    :func:`_code_fingerprint`) are unchanged — the key hashes all of them — so a
+    :func:`model_hash`) are unchanged — the key hashes all of them — so a
     cached result is the result the code would compute now. ``build/`` is never
     committed.
     """
@@ -866,12 +1044,13 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
     return sweeps.run_cached(_run_one, jobs, paths, executor=executor)
 
 
-def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True):
+def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True,
+          trials_per_cell: int | None = None):
     """Run every cell of :func:`sweep_cells`; returns ``(per-trial DataFrame, per-cell DataFrame)``."""
     import pandas as pd
 
     cells = sweep_cells()
-    per_cell = [cell_trials(c, full=full) for c in cells]
+    per_cell = [cell_trials(c, full=full, trials_per_cell=trials_per_cell) for c in cells]
     flat = [t for trials in per_cell for t in trials]
     runner = run_trials_cached if cached else run_trials
     results = runner(flat, executor=executor)
@@ -888,26 +1067,20 @@ def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True):
 
 
 def main(argv=None) -> int:
-    """``python -m sims.insertion [--sweep] [--workers N]``: run the reduced (or full) sweep."""
-    parser = argparse.ArgumentParser(prog="python -m sims.insertion", description=__doc__.splitlines()[0])
-    parser.add_argument("--sweep", action="store_true", help="run the full sweep and write data/pham1979/insertion_sweep*.csv")
+    """``python -m sims.insertion``: run the reduced sweep (the one ``make reproduce`` uses) and print its cells."""
+    parser = argparse.ArgumentParser(prog="python -m sims.insertion", description=main.__doc__ + (
+        " The full sweep is `python -m forceasm sweep insertion`."))
     parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     args = parser.parse_args(argv)
-    from forceasm import ROOT
-
     started = time.perf_counter()
-    with sweeps.default_executor(args.workers) as pool:
-        trials, cells = sweep(full=args.sweep, executor=pool)
+    with sweeps.default_executor(args.workers) as pool, sweeps.progress_bar("reduced insertion sweep"):
+        trials, cells = sweep(full=False, executor=pool)
     print(cells.to_string(index=False))
     print(f"{len(trials)} trials, {time.perf_counter() - started:.0f} s wall")
-    if args.sweep:
-        out = ROOT / "data" / "pham1979"
-        made_by = "# made by: python -m sims.insertion --sweep (drake 1.51.1); "
-        for name, frame, rows in (("insertion_sweep_trials.csv", trials, "one row per trial"),
-                                  ("insertion_sweep_cells.csv", cells, "one row per cell")):
-            (out / name).write_text(f"{made_by}{rows}\n" + frame.to_csv(index=False))
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from sims.insertion import main as _main  # pickled trials must name sims.insertion, not __main__
+
+    sys.exit(_main())

@@ -1,4 +1,4 @@
-"""Sweeps through any ``concurrent.futures.Executor``, with a content-keyed result cache.
+"""Sweeps through any ``concurrent.futures.Executor``, with a content-keyed result cache and a progress bar.
 
 Every Monte-Carlo sweep of :mod:`sims` (the compliant-wrist insertion, the fixture
 insertion) runs its trials with :func:`run_ordered` and caches them with
@@ -8,11 +8,63 @@ executor (e.g. Dask's ``distributed.Client(...).get_executor()``) to any of them
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pickle
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Callable, Iterator, Sequence
+
+#: The progress bar that :func:`run_ordered` reports to while :func:`progress_bar` is active.
+_BAR = None
+
+
+@contextlib.contextmanager
+def progress_bar(description: str) -> Iterator[object]:
+    """Show a tqdm bar (count, rate, ETA) over every job that :func:`run_ordered` runs inside the block.
+
+    Each call of :func:`run_ordered` adds its jobs to the bar's total, so a sweep made
+    of several batches shows one bar; cached results are not counted.
+    """
+    from tqdm import tqdm
+
+    global _BAR
+    outer, _BAR = _BAR, tqdm(total=0, desc=description, unit="trial", smoothing=0.05, dynamic_ncols=True)
+    try:
+        yield _BAR
+    finally:
+        _BAR.close()
+        _BAR = outer
+
+
+def cluster_executor(scheduler: str | None = None, workers: int | None = None) -> contextlib.AbstractContextManager:
+    """A context manager yielding the ``Executor`` a sweep runs on.
+
+    ``scheduler`` is ``None`` (a local process pool of ``workers``, :func:`default_executor`),
+    ``"local"`` (a Dask ``distributed.LocalCluster`` of ``workers`` single-threaded worker
+    processes on this machine) or the address of a running Dask scheduler
+    (``"tcp://host:8786"``), whose workers must have this repository and its venv.
+    """
+    if scheduler is None:
+        return default_executor(workers)
+    if workers is not None and scheduler != "local":
+        raise ValueError("workers is set by the cluster when a scheduler address is given; pass one or the other")
+
+    @contextlib.contextmanager
+    def dask_executor():
+        from distributed import Client, LocalCluster
+
+        with contextlib.ExitStack() as stack:
+            if scheduler == "local":
+                cluster = stack.enter_context(LocalCluster(
+                    n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                    dashboard_address=None))
+                client = stack.enter_context(Client(cluster))
+            else:
+                client = stack.enter_context(Client(scheduler))
+            yield client.get_executor(pure=False)
+
+    return dask_executor()
 
 
 def default_executor(max_workers: int | None = None) -> Executor:
@@ -39,10 +91,15 @@ def run_ordered(func: Callable, jobs: Sequence, *, executor: Executor | None = N
 
     def drain(pool: Executor) -> list:
         futures = {pool.submit(func, job): i for i, job in enumerate(jobs)}
+        if _BAR is not None:
+            _BAR.total += len(jobs)
+            _BAR.refresh()
         results: list = [None] * len(jobs)
         for future in as_completed(futures):
             index = futures[future]
             results[index] = future.result()
+            if _BAR is not None:
+                _BAR.update(1)
             if on_result is not None:
                 on_result(index, results[index])
         return results

@@ -11,6 +11,13 @@ for frictionless spheric pairs, Eq. 6.2). :func:`measured_stiffness_matrix` reco
 the 6×6 stiffness about O from the simulator by central differences, to compare with
 [S] = [a]ᵀ k [a] of Eq. 6.3 (``forceasm.wrist.stiffness_matrix``, :func:`stiffness_matrix_si`).
 
+:func:`add_joint_wrist` is the same device linearised about its rest pose: Eq. 6.3's
+diagonal stiffness (and the rams' stiffness-proportional damping) on a chain of three
+prismatic and three revolute joints at O, driven by PD-controlled actuators whose
+desired state is the rest pose. Drake's SAP-family discrete solvers (``lagged``
+included) integrate those actuators implicitly, so the wrist no longer bounds the time
+step as the explicit ``LinearSpringDamper`` rams do (c·dt/I < 2).
+
 Units are SI throughout (m, N, N/m, N·s/m); the thesis works in mm.
 """
 
@@ -89,6 +96,49 @@ def add_wrist(plant, base_body, platform_body, design: WristDesign, R_body_devic
             base_body, R @ p_base, platform_body, R @ p_platform, design.ram_length_m,
             design.ram_stiffness_N_per_m, design.ram_damping_N_s_per_m)))
     return rams
+
+
+#: Joint axes of :func:`add_joint_wrist` in the flange body frame, in the order of the
+#: displacement ``[x, y, z, θx, θy, θz]`` about O.
+JOINT_WRIST_AXES = ("x", "y", "z", "x", "y", "z")
+
+
+def add_joint_wrist(plant, base_body, platform_body, design: WristDesign, R_body_device=None):
+    """Add the linearised device between ``base_body`` and ``platform_body`` as six PD-driven joints.
+
+    The chain is base → three prismatic joints along the base body's x, y, z → three
+    revolute joints about x, y, z through O → (weld) platform, with massless links,
+    so the joint coordinates are the platform displacement ``[δp; δθ]`` about O to
+    first order. Joint ``i`` carries a PD-controlled actuator of gains
+    ``(S_ii, (c/k) S_ii)``: the diagonal of Eq. 6.3 (:func:`stiffness_matrix_si`,
+    rotated by ``R_body_device``, which must be a signed permutation so the
+    stiffness stays diagonal) and the rams' damping ``c [a]ᵀ[a] = (c/k) [S]``. The
+    actuators belong to a new model instance ``"wrist"`` whose desired-state port must
+    be fed the rest state (zeros); the instance is returned.
+    """
+    from pydrake.math import RigidTransform
+    from pydrake.multibody.tree import PdControllerGains, PrismaticJoint, RevoluteJoint, SpatialInertia
+
+    R = np.eye(3) if R_body_device is None else as_array(R_body_device, "R_body_device", (3, 3))
+    if not np.allclose(np.abs(R) @ np.ones(3), 1.0) or not np.allclose(np.abs(R).T @ np.ones(3), 1.0):
+        raise ValueError("R_body_device must be a signed permutation matrix for a diagonal joint stiffness")
+    flip = np.kron(np.eye(2), R)
+    stiffness = np.diag(flip @ stiffness_matrix_si(design) @ flip.T)
+    damping_per_stiffness = design.ram_damping_N_s_per_m / design.ram_stiffness_N_per_m
+    instance = plant.AddModelInstance("wrist")
+    parent = base_body
+    for i, axis_name in enumerate(JOINT_WRIST_AXES):
+        axis = np.eye(3)["xyz".index(axis_name)]
+        child = plant.AddRigidBody(f"wrist_link_{i}", instance, SpatialInertia.Zero())
+        joint_type = PrismaticJoint if i < 3 else RevoluteJoint
+        joint = plant.AddJoint(joint_type(f"wrist_{'xyz'[i % 3]}_{'slide' if i < 3 else 'turn'}",
+                                          parent.body_frame(), child.body_frame(), axis))
+        actuator = plant.AddJointActuator(f"wrist_drive_{i}", joint)
+        actuator.set_controller_gains(PdControllerGains(p=stiffness[i], d=damping_per_stiffness * stiffness[i]))
+        parent = child
+    # Welded, not jointed, so all six actuators belong to the "wrist" instance.
+    plant.WeldFrames(parent.body_frame(), platform_body.body_frame(), RigidTransform())
+    return instance
 
 
 def measured_stiffness_matrix(design: WristDesign, *, step_m: float = 1e-7,

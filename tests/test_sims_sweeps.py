@@ -28,3 +28,38 @@ def test_run_cached_reuses_stored_results(tmp_path):
     pool.shutdown()
     assert sweeps.run_cached(_square, [1, 2, 3, 4], paths, executor=pool) == first
     assert not list(tmp_path.glob("*.tmp"))
+
+
+def test_progress_bar_counts_every_job():
+    with sweeps.progress_bar("test") as bar, ThreadPoolExecutor(max_workers=2) as pool:
+        sweeps.run_ordered(_square, list(range(5)), executor=pool)
+        sweeps.run_ordered(_square, list(range(3)), executor=pool)
+        assert (bar.n, bar.total) == (8, 8)
+    assert sweeps._BAR is None
+
+
+def test_cluster_executor_refuses_workers_with_a_remote_scheduler():
+    import pytest
+
+    with pytest.raises(ValueError, match="workers"):
+        sweeps.cluster_executor("tcp://127.0.0.1:8786", workers=2)
+
+
+def test_insertion_trials_on_a_dask_local_cluster_equal_the_local_pool():
+    """Eight Drake trials (inserted, jammed and missed) give identical results on Dask and on a process pool."""
+    from dataclasses import replace
+
+    from sims import insertion as ins
+
+    wrist = ins.wrist_from_data()
+    base = ins.Trial(0.012, 0.025, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.1, 0.006, wrist, label="dask")
+    trials = [base, replace(base, lateral_error_m=(0.0, -1.2e-3)), replace(base, wrist=None),
+              replace(base, wrist=None, friction=0.2), replace(base, lateral_error_m=(3.5e-3, 0.0)),
+              replace(base, lateral_error_m=(0.0, 3.5e-3)), replace(base, friction=0.05, lateral_error_m=(-1e-3, 0.0)),
+              replace(base, wrist=None, lateral_error_m=(0.0, 1.5e-3))]
+    with sweeps.default_executor(2) as pool:
+        pooled = ins.run_trials(trials, executor=pool)
+    with sweeps.cluster_executor("local", workers=2) as executor:
+        clustered = ins.run_trials(trials, executor=executor)
+    assert ins.results_frame(clustered).equals(ins.results_frame(pooled))  # NaN-aware, bit for bit
+    assert {r.outcome for r in pooled} == {"inserted", "jammed", "missed"}

@@ -700,20 +700,24 @@ def finite_motion_sweep(trials: int | None = None):
     return pd.DataFrame(rows)
 
 
+def run_sweeps() -> None:
+    """The long 1994 sweeps (``python -m forceasm sweep friction``): CSV files under ``build/``."""
+    from forceasm import BUILD
+
+    BUILD.mkdir(parents=True, exist_ok=True)
+    for name, frame in (("success_sweep", success_rate_sweep(int(data.value(SIM, "sweep_trials")))),
+                        ("finite_motion_sweep", finite_motion_sweep(int(data.value(SIM, "finite_sweep_trials"))))):
+        out = BUILD / f"schimmels1994_{name}.csv"
+        frame.to_csv(out, index=False)
+        print(frame.to_string(index=False))
+        print(f"wrote {out}")
+
+
 def _main() -> None:
     parser = argparse.ArgumentParser(description="Schimmels & Peshkin (1994) extension sweeps")
     parser.add_argument("--sweep", action="store_true", help="success rate with sweep_trials misalignments per μ")
-    args = parser.parse_args()
-    if args.sweep:
-        from forceasm import BUILD
-
-        BUILD.mkdir(parents=True, exist_ok=True)
-        for name, frame in (("success_sweep", success_rate_sweep(int(data.value(SIM, "sweep_trials")))),
-                            ("finite_motion_sweep", finite_motion_sweep(int(data.value(SIM, "finite_sweep_trials"))))):
-            out = BUILD / f"schimmels1994_{name}.csv"
-            frame.to_csv(out, index=False)
-            print(frame.to_string(index=False))
-            print(f"wrote {out}")
+    if parser.parse_args().sweep:
+        run_sweeps()
 
 
 if __name__ == "__main__":

@@ -1,0 +1,159 @@
+"""``python -m forceasm sweep NAME``: every long sweep behind one entry point.
+
+The sweeps are too slow for ``make reproduce`` (minutes to hours). Those that run
+Drake trials go through a ``concurrent.futures.Executor``: by default a local process
+pool, with ``--scheduler local`` a Dask ``distributed.LocalCluster`` on this machine,
+with ``--scheduler tcp://host:8786`` a running Dask cluster (its workers need this
+repository and its venv, see the README). A tqdm bar shows progress with an ETA, and
+an interrupted sweep resumes from its result cache under ``build/sims/``. The pure
+numpy sweeps run in this process.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+from forceasm import ROOT
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """One long sweep: ``run(executor, trials_per_cell)`` does the work and writes its outputs."""
+
+    name: str
+    description: str
+    size: Callable[[int | None], str]
+    run: Callable[[object, int | None], None]
+    uses_executor: bool = False
+    takes_trials_per_cell: bool = False
+
+
+def _insertion_size(trials_per_cell: int | None) -> str:
+    from sims import insertion as ins
+
+    cells = ins.sweep_cells()
+    n = sum(trials_per_cell if trials_per_cell is not None else c.n_full for c in cells)
+    return f"{n} Drake trials in {len(cells)} cells"
+
+
+def _run_insertion(executor, trials_per_cell: int | None) -> None:
+    from forceasm import results
+    from sims import insertion as ins
+
+    trials, cells = ins.sweep(full=True, executor=executor, trials_per_cell=trials_per_cell)
+    command = "python -m forceasm sweep insertion" + (
+        f" --trials-per-cell {trials_per_cell}" if trials_per_cell is not None else "")
+    out = ROOT / "data" / "pham1979" / "results"
+    for name, frame in (("insertion_trials.csv", trials), ("insertion_cells.csv", cells)):
+        results.write_table(out / name, frame, command=command, engine=ins.engine_version(), model=ins.model_hash())
+    print(cells.to_string(index=False))
+    print(f"wrote {out / 'insertion_trials.csv'} and {out / 'insertion_cells.csv'}")
+
+
+def _run_fixture_drake(executor, _trials_per_cell) -> None:
+    from sims import fixture
+
+    fixture.main(["--sweep"], executor=executor)
+
+
+def _run_fixtures(_executor, _trials_per_cell) -> None:
+    from forceasm import quasistatic
+
+    quasistatic.main(["--sweep"])
+
+
+def _run_friction(_executor, _trials_per_cell) -> None:
+    from papers.schimmels1994 import recipes
+
+    recipes.run_sweeps()
+
+
+def _run_bias(_executor, _trials_per_cell) -> None:
+    from papers.simunovic1979 import recipes
+
+    recipes.sweep(200)
+
+
+def _run_worktable(_executor, _trials_per_cell) -> None:
+    from forceasm import worktable
+
+    worktable.print_census()
+
+
+SWEEPS = {s.name: s for s in (
+    Sweep("insertion", "Pham §6.4: compliant-wrist insertion cells (Drake) -> data/pham1979/results/",
+          _insertion_size, _run_insertion, uses_executor=True, takes_trials_per_cell=True),
+    Sweep("fixture-drake", "S&P 1992/1994: Drake fixture misalignment and friction sweeps -> build/sims/fixture/",
+          lambda _: "sweep_trials poses per cell (data/schimmels199*/drake_fixture.toml)", _run_fixture_drake,
+          uses_executor=True),
+    Sweep("fixtures", "S&P 1992 §VII: quasi-static LCP Monte Carlo, 10 000 trials per magnitude",
+          lambda _: "120 000 quasi-static trials", _run_fixtures),
+    Sweep("friction", "S&P 1994: success-rate and finite-motion sweeps -> build/schimmels1994_*.csv",
+          lambda _: "sweep_trials misalignments per μ (data/schimmels1994/simulation.toml)", _run_friction),
+    Sweep("bias", "Simunovic Ch. II: estimator efficiency against the Cramér–Rao bound",
+          lambda _: "200 seeded runs per (N, noise) cell", _run_bias),
+    Sweep("worktable", "Pham Ch. 5: census of forward-kinematics roots over extreme leg sets",
+          lambda _: "every extreme leg set of the work table", _run_worktable),
+)}
+
+
+def _epilog() -> str:
+    rows = []
+    for sweep in SWEEPS.values():
+        try:
+            size = sweep.size(None)
+        except Exception as exc:  # a sweep whose inputs cannot be read still gets listed
+            size = f"size unknown ({type(exc).__name__})"
+        rows.append(f"  {sweep.name:<14} {sweep.description}\n  {'':<14} size: {size}")
+    return "sweeps:\n" + "\n".join(rows)
+
+
+def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
+    parser = parser or argparse.ArgumentParser(prog="python -m forceasm sweep")
+    parser.description = __doc__
+    parser.epilog = _epilog()
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.add_argument("name", choices=sorted(SWEEPS), metavar="NAME", help="the sweep to run (listed below)")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="'local' (a Dask LocalCluster here) or a Dask scheduler address, tcp://host:8786 "
+                             "(default: a local process pool)")
+    parser.add_argument("--workers", type=int, metavar="N",
+                        help="worker processes of the local pool or of --scheduler local (default: all cores)")
+    parser.add_argument("--trials-per-cell", type=int, metavar="N", help="override each cell's trial count")
+    return parser
+
+
+def run(args: argparse.Namespace) -> int:
+    from sims import sweeps
+
+    sweep = SWEEPS[args.name]
+    if args.trials_per_cell is not None:
+        if not sweep.takes_trials_per_cell:
+            raise SystemExit(f"sweep {sweep.name!r} has no cells: --trials-per-cell does not apply")
+        if args.trials_per_cell < 1:
+            raise SystemExit(f"--trials-per-cell must be a positive integer, got {args.trials_per_cell}")
+    if args.workers is not None and args.workers < 1:
+        raise SystemExit(f"--workers must be a positive integer, got {args.workers}")
+    if args.workers is not None and args.scheduler not in (None, "local"):
+        raise SystemExit("--workers does not apply to a remote scheduler: its cluster sets the workers")
+    print(f"sweep {sweep.name}: {sweep.size(args.trials_per_cell)}", flush=True)
+    started = time.perf_counter()
+    if sweep.uses_executor:
+        with sweeps.cluster_executor(args.scheduler, args.workers) as executor, sweeps.progress_bar(sweep.name):
+            sweep.run(executor, args.trials_per_cell)
+    else:
+        sweep.run(None, args.trials_per_cell)
+    print(f"sweep {sweep.name} done in {time.perf_counter() - started:.0f} s wall", flush=True)
+    return 0
+
+
+def main(argv=None) -> int:
+    return run(build_parser().parse_args(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
