@@ -175,6 +175,24 @@ def translational_isotropy_ratio() -> float:
     return math.sqrt(2.0)
 
 
+def worktable_height_ratio() -> float:
+    """Height-to-side ratio ``h/b`` of the work table of Ch. 5, in the terms of Fig. 6.5.
+
+    Ch. 6 calls the device "a modified and miniaturised version of the work table":
+    in Fig. 6.5 terms ``b`` is the platform side (the work table's ``TOP`` = 264 mm,
+    App. A DTABL) and ``h`` the platform's height above the base, here that of the
+    work table's centroid at mid-stroke on its pure-z line (the middle of
+    :func:`forceasm.worktable.pure_z_range`, legs 300–350 mm).
+
+    >>> round(worktable_height_ratio(), 4)
+    1.1565
+    """
+    from forceasm import worktable
+
+    geometry = worktable.dtabl()
+    return float(np.mean(worktable.pure_z_range(geometry=geometry)) / geometry.platform_sides[0])
+
+
 def coupling_norm(matrix) -> float:
     """Largest translation–rotation coupling term ``max |S[:3, 3:]|`` of a 6×6 stiffness or compliance."""
     m = as_array(matrix, "matrix", (6, 6))

@@ -48,11 +48,15 @@ from typing import Callable
 import numpy as np
 
 from forceasm import data as fdata
+from forceasm.conventions import rotvec_to_matrix
 from forceasm.validation import as_array, nonnegative, positive
 from sims.wrist import WristDesign, add_joint_wrist, add_wrist, stiffness_matrix_si
 from sims import sweeps
 
 DATA_FILE = "pham1979/insertion.toml"
+LANDED_FILE = "pham1979/insertion_landed.toml"
+#: Tilt directions relative to the lateral error (see :class:`TrialSpace`).
+TILT_DIRECTIONS = ("towards", "away", "uniform")
 OUTCOMES = ("inserted", "jammed", "wedged", "missed")
 #: "rams": six explicit LinearSpringDamper rams (Eq. 6.2); "joints": the device linearised
 #: about O on six implicitly integrated PD joints (Eq. 6.3), see :func:`sims.wrist.add_joint_wrist`.
@@ -60,6 +64,11 @@ WRIST_MODELS = ("rams", "joints")
 #: Device frame (i, j, k) of Fig. 6.5 in the flange/platform body frames: k points from
 #: the base (robot side) to the platform, i.e. down, so it is a half-turn about i.
 DEVICE_IN_BODY = np.diag([1.0, -1.0, -1.0])
+#: A coarse step is redone at the fine step only if its penetration is at least this many
+#: times that of the step before (an impact), see :func:`run_trial`.
+IMPACT_GROWTH = 2.0
+#: A stuck peg is taken to have stopped when it advances less than this afterwards.
+STUCK_PROGRESS_M = 1e-5
 #: A chamfer contact less than this above the bore's top edge is on the mouth edge (the
 #: chamfer–bore corner), which plays Whitney's edge B in the wedging test.
 MOUTH_EDGE_BAND_M = 1e-4
@@ -99,6 +108,7 @@ class SimSettings:
     fine_time_step_s: float | None = None
     refine_fraction: float = 0.5
     refine_window_s: float = 0.005
+    initial_pose: str = "rest"
 
     def __post_init__(self):
         for name in ("time_step_s", "contact_stiffness_N_per_m", "approach_speed_m_per_s",
@@ -118,6 +128,8 @@ class SimSettings:
                                  f"fine_time_step_s ({self.fine_time_step_s} s)")
             if not 0 < self.refine_fraction <= 1:
                 raise ValueError(f"refine_fraction must be in (0, 1], got {self.refine_fraction!r}")
+        if self.initial_pose not in ("rest", "hanging"):
+            raise ValueError(f"initial_pose must be 'rest' or 'hanging', got {self.initial_pose!r}")
         if self.wrist_model not in WRIST_MODELS:
             raise ValueError(f"wrist_model must be one of {WRIST_MODELS}, got {self.wrist_model!r}")
         if int(self.n_segments) != self.n_segments or self.n_segments < 8:
@@ -134,6 +146,10 @@ class Trial:
     positioning error as seen at the peg. ``compliance_offset_m`` is the distance L from
     the compliance centre O down to the peg tip (§6.4: L = D/2 for a 45° chamfer).
     ``wrist = None`` welds the platform to the flange (the rigid baseline).
+    ``twin_spacing_m > 0`` carries two such pegs on the platform, their axes that far
+    apart along the platform's x axis on either side of O, into two holes the same
+    distance apart (Ch. 7: "twin pegs into twin holes"); the lateral error is that of
+    the point midway between them.
     """
 
     peg_diameter_m: float
@@ -146,6 +162,7 @@ class Trial:
     compliance_offset_m: float
     wrist: WristDesign | None
     label: str = ""
+    twin_spacing_m: float = 0.0
 
     def __post_init__(self):
         positive(self.peg_diameter_m, "peg_diameter_m")
@@ -158,6 +175,7 @@ class Trial:
         as_array(self.tilt_azimuth_rad, "tilt_azimuth_rad")
         nonnegative(self.friction, "friction")
         nonnegative(self.compliance_offset_m, "compliance_offset_m")
+        nonnegative(self.twin_spacing_m, "twin_spacing_m")
         if self.compliance_offset_m > self.peg_length_m:
             raise ValueError(
                 f"compliance_offset_m ({self.compliance_offset_m} m) must not exceed peg_length_m "
@@ -166,6 +184,12 @@ class Trial:
     @property
     def hole_radius_m(self) -> float:
         return 0.5 * (self.peg_diameter_m + self.diametral_clearance_m)
+
+    @property
+    def peg_offsets_m(self) -> tuple[float, ...]:
+        """x of each peg axis (and hole centre) relative to O / the nominal hole axis."""
+        half = 0.5 * self.twin_spacing_m
+        return (-half, half) if half else (0.0,)
 
 
 @dataclass
@@ -195,6 +219,8 @@ class TrialResult:
     #: CPU seconds and step counts of this run (set-up, plant steps, observation; machine-dependent,
     #: so kept out of :meth:`row`).
     timing: dict = field(default_factory=dict, repr=False)
+    #: deepest penetration until the outcome was decided (what ``valid`` tests), m
+    max_penetration_decided_m: float = math.nan
 
     def row(self) -> dict:
         """A flat dict (trial parameters + outcome) for a results table."""
@@ -207,7 +233,7 @@ class TrialResult:
                        wrist_k_N_per_m=t.wrist.ram_stiffness_N_per_m)
         row.update({k: getattr(self, k) for k in (
             "outcome", "valid", "depth_m", "target_depth_m", "peak_force_N", "peak_impact_force_N", "insertion_time_s",
-            "max_penetration_m", "max_penetration_bore_m", "max_penetration_chamfer_m",
+            "max_penetration_m", "max_penetration_decided_m", "max_penetration_bore_m", "max_penetration_chamfer_m",
             "final_tilt_rad", "simulated_s")})  # no wall time: tables must not depend on the machine
         return row
 
@@ -230,12 +256,28 @@ def settings_from_data() -> SimSettings:
         flange_mass_kg=d["flange_mass"], flange_pd_gains=tuple(d["flange_pd_gains"]),
         trace_period_s=d["trace_period"], wrist_model=d["wrist_model"],
         fine_time_step_s=d["fine_time_step"], refine_fraction=d["refine_fraction"],
-        refine_window_s=d["refine_window"])
+        refine_window_s=d["refine_window"], initial_pose=d["initial_pose"])
 
 
 def wrist_from_data() -> WristDesign:
-    """The device dimensions and ram rates chosen in ``data/pham1979/insertion.toml``."""
+    """The device of ``data/pham1979/insertion.toml``: the work table's proportions at hand size.
+
+    ``b`` is chosen, ``h = b·(h/b of the work table)`` and the ram rate gives the
+    chosen lateral stiffness (Eq. 6.3), so the tilt stiffness is ``lateral·h²/3``.
+
+    >>> w = wrist_from_data()
+    >>> round(w.h_m * 1e3, 2), round(w.ram_stiffness_N_per_m), round(stiffness_matrix_si(w)[3, 3], 2)
+    (46.28, 5848, 5.35)
+    """
     d = fdata.load(DATA_FILE)
+    b, lateral = d["wrist_b"], d["lateral_stiffness"]
+    h = b * d["wrist_h_over_b"]
+    return wrist_for_stiffness(lateral, lateral * h * h / 3.0, b, d["ram_damping_ratio"])
+
+
+def landed_wrist() -> WristDesign:
+    """The tilt-stiff device the model was first landed with (``data/pham1979/insertion_landed.toml``)."""
+    d = fdata.load(LANDED_FILE)
     return WristDesign(b_m=d["wrist_b"], h_m=d["wrist_h"], ram_stiffness_N_per_m=d["ram_stiffness"],
                        ram_damping_N_s_per_m=d["ram_damping"])
 
@@ -333,6 +375,7 @@ class _Model:
     z_flange0: float
     trajectory_end_s: float
     wrist_instance: object = None
+    sag: np.ndarray | None = None  # [δp; δθ] of the platform about O under gravity, body frame
 
 
 def build_model(trial: Trial, settings: SimSettings) -> _Model:
@@ -351,18 +394,29 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
     props = _contact_properties(settings, trial.friction)
 
     depth = target_depth_m(trial, settings) + 2 * settings.min_target_depth_m
+    outer = trial.hole_radius_m + 2 * settings.chamfer_width_m + settings.wall_thickness_m
+    if trial.twin_spacing_m and trial.twin_spacing_m <= 2 * outer:
+        raise ValueError(f"twin_spacing_m ({trial.twin_spacing_m} m) must exceed {2 * outer:.4f} m: the two holes "
+                         "and their chamfers would overlap")
     geometry_kind = {}
-    for i, (kind, size, R, p) in enumerate(hole_pieces(
-            trial.hole_radius_m, settings.chamfer_width_m, settings.n_segments,
-            settings.wall_thickness_m, depth)):
-        gid = plant.RegisterCollisionGeometry(
-            plant.world_body(), RigidTransform(RotationMatrix(R), p), Box(*size), f"{kind}_{i}", props)
-        geometry_kind[gid] = (kind, math.atan2(p[1], p[0]))
-
     radius, length = 0.5 * trial.peg_diameter_m, trial.peg_length_m
-    peg_mass = settings.peg_density_kg_per_m3 * math.pi * radius**2 * length
-    peg = plant.AddRigidBody("peg", SpatialInertia.SolidCylinderWithMass(peg_mass, radius, length, [0, 0, 1]))
-    plant.RegisterCollisionGeometry(peg, RigidTransform(), Cylinder(radius, length), "peg", props)
+    one_peg_mass = settings.peg_density_kg_per_m3 * math.pi * radius**2 * length
+    peg_inertia = SpatialInertia.Zero()
+    for hole, x in enumerate(trial.peg_offsets_m):
+        centre = np.array([x, 0.0, 0.0])
+        for i, (kind, size, R, p) in enumerate(hole_pieces(
+                trial.hole_radius_m, settings.chamfer_width_m, settings.n_segments,
+                settings.wall_thickness_m, depth)):
+            gid = plant.RegisterCollisionGeometry(
+                plant.world_body(), RigidTransform(RotationMatrix(R), p + centre), Box(*size),
+                f"{kind}_{hole}_{i}", props)
+            geometry_kind[gid] = (kind, math.atan2(p[1], p[0]), hole)
+        # Each cylinder's inertia about its centre, shifted to the peg frame origin.
+        peg_inertia += SpatialInertia.SolidCylinderWithMass(one_peg_mass, radius, length, [0, 0, 1]).Shift(-centre)
+    peg = plant.AddRigidBody("peg", peg_inertia)
+    for hole, x in enumerate(trial.peg_offsets_m):
+        plant.RegisterCollisionGeometry(peg, RigidTransform([x, 0.0, 0.0]), Cylinder(radius, length), f"peg_{hole}",
+                                        props)
     platform = plant.AddRigidBody("platform", SpatialInertia.SolidCylinderWithMass(
         settings.platform_mass_kg, settings.platform_radius_m, 0.005, [0, 0, 1]))
     flange = plant.AddRigidBody("flange", SpatialInertia.SolidBoxWithMass(settings.flange_mass_kg, 0.05, 0.05, 0.05))
@@ -370,10 +424,18 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
     X_PlatformPeg = RigidTransform([0.0, 0.0, -(trial.compliance_offset_m - 0.5 * length)])
     plant.WeldFrames(platform.body_frame(), peg.body_frame(), X_PlatformPeg)
 
-    # Rest pose of the platform (device frame at O): tip at the lateral error, axis tilted.
-    R_rest = _tilt_rotation(trial.tilt_rad, trial.tilt_azimuth_rad)
-    tip_rest = np.array([*trial.lateral_error_m, settings.chamfer_width_m + settings.start_gap_m])
-    p_O = tip_rest + R_rest @ np.array([0.0, 0.0, trial.compliance_offset_m])
+    # The misaligned pose (device frame at O): tip at the lateral error, axis tilted.
+    R_start = _tilt_rotation(trial.tilt_rad, trial.tilt_azimuth_rad)
+    # The tilted tip's lowest rim point is r·sin(tilt) below its centre: it starts start_gap up.
+    tip_start = np.array([*trial.lateral_error_m, settings.chamfer_width_m + settings.start_gap_m
+                          + 0.5 * trial.peg_diameter_m * math.sin(trial.tilt_rad)])
+    p_start = tip_start + R_start @ np.array([0.0, 0.0, trial.compliance_offset_m])
+    sag = np.zeros(6) if trial.wrist is None else _static_sag(trial, settings, R_start)
+    if settings.initial_pose == "hanging":  # the springs' rest pose is the misaligned pose less the sag
+        R_rest = R_start @ rotvec_to_matrix(-sag[3:])
+        p_O = p_start - R_rest @ sag[:3]
+    else:
+        R_rest, p_O = R_start, p_start
     # Flange and platform body frames coincide at rest, origin at O, z up the peg axis.
     X_W_rest = RigidTransform(RotationMatrix(R_rest), p_O)
     slide_parent = plant.AddFrame(FixedOffsetFrame(
@@ -396,7 +458,7 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
         rest = builder.AddSystem(ConstantVectorSource(np.zeros(12)))
         builder.Connect(rest.get_output_port(), plant.get_desired_state_input_port(wrist_instance))
 
-    travel = settings.chamfer_width_m + settings.start_gap_m + target_depth_m(trial, settings) + settings.overtravel_m
+    travel = tip_start[2] + target_depth_m(trial, settings) + settings.overtravel_m
     t_end = travel / settings.approach_speed_m_per_s
     z0 = p_O[2]
     reference = PiecewisePolynomial.FirstOrderHold(
@@ -404,7 +466,8 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
     source = builder.AddSystem(TrajectorySource(reference))
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(default_model_instance()))
     diagram = builder.Build()
-    return _Model(diagram, plant, peg, platform, flange, slide, geometry_kind, X_W_rest, z0, t_end, wrist_instance)
+    return _Model(diagram, plant, peg, platform, flange, slide, geometry_kind, X_W_rest, z0, t_end, wrist_instance,
+                  sag)
 
 
 
@@ -414,17 +477,17 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
 # --------------------------------------------------------------------------- #
 
 
-def _static_sag(trial: Trial, settings: SimSettings, model: _Model) -> np.ndarray:
+def _static_sag(trial: Trial, settings: SimSettings, R_rest: np.ndarray) -> np.ndarray:
     """Small displacement ``[δp; δθ]`` of the platform about O (body frame) under gravity, ``K⁻¹ w``.
 
     Starting the trial from the static equilibrium keeps the approach free of a
     gravity-release transient (the wrist's axial stiffness is only a few N/mm).
+    ``R_rest`` is the platform orientation in the world (Drake's default gravity,
+    9.81 m/s² down z, is used).
     """
-    plant = model.plant
-    g = plant.gravity_field().gravity_vector()
-    R_rest = model.X_W_rest_platform.rotation().matrix()
+    g = np.array([0.0, 0.0, -9.81])
     radius, length = 0.5 * trial.peg_diameter_m, trial.peg_length_m
-    peg_mass = settings.peg_density_kg_per_m3 * math.pi * radius**2 * length
+    peg_mass = settings.peg_density_kg_per_m3 * math.pi * radius**2 * length * len(trial.peg_offsets_m)
     # Centres of mass about O in the body frame: the platform at O, the peg on its axis.
     peg_centre = np.array([0.0, 0.0, 0.5 * length - trial.compliance_offset_m])
     force_body = R_rest.T @ ((peg_mass + settings.platform_mass_kg) * g)
@@ -448,23 +511,41 @@ class _Observer:
     def __init__(self, trial: Trial, settings: SimSettings, end_s: float, keep_trace: bool):
         self.trial, self.settings, self.end_s, self.keep_trace = trial, settings, end_s, keep_trace
         self.depth_goal = target_depth_m(trial, settings)
-        self.tip_in_peg = np.array([0.0, 0.0, -0.5 * trial.peg_length_m])
+        self.tips_in_peg = np.array([[x, 0.0, -0.5 * trial.peg_length_m] for x in trial.peg_offsets_m]).T
         self.s = dict(outcome=None, first_contact=None, reached=None, peak=0.0, impact=0.0, filtered=0.0,
                       depth=-np.inf, pen_bore=0.0, pen_chamfer=0.0, worst=(0.0, "", math.nan, math.nan),
-                      last_trace=-np.inf, last_t=0.0, tilt=math.nan)
+                      last_trace=-np.inf, last_t=0.0, last_depth=0.0, tilt=math.nan)
         self.trace = {k: [] for k in self.TRACE_KEYS}
+        self.steps = []  # (depth, max penetration) of every accepted step
 
     def snapshot(self):
-        return dict(self.s), len(self.trace["t_s"])
+        return dict(self.s), len(self.trace["t_s"]), len(self.steps)
 
     def restore(self, snap) -> None:
         self.s = dict(snap[0])
         for values in self.trace.values():
             del values[snap[1]:]
+        del self.steps[snap[2]:]
+
+    def decided_penetration(self) -> float:
+        """Deepest penetration up to the moment the outcome was decided.
+
+        An inserted or missed run is decided at its end. A stuck run is decided when
+        the peg stopped advancing — the last step from which the tip went on less than
+        ``STUCK_PROGRESS_M`` deeper; pushing a wedged peg harder afterwards loads its two
+        contacts further (≈ F/2μ each) without changing the outcome.
+        """
+        if not self.steps:
+            return 0.0
+        depth, pen = np.array(self.steps).T
+        if self.s["outcome"] in ("wedged", "jammed"):
+            stopped = int(np.argmax(depth >= depth.max() - STUCK_PROGRESS_M))
+            return float(pen[:stopped + 1].max())
+        return float(pen.max())
 
     @staticmethod
     def contacts(model: _Model, ctx) -> list[tuple]:
-        """``(depth, kind, azimuth, contact point, force on the peg)`` of every point contact.
+        """``(depth, kind, azimuth, hole, contact point, force on the peg)`` of every point contact.
 
         With sampled output ports these are the contacts of the state the last step
         started from.
@@ -475,9 +556,9 @@ class _Observer:
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
             pair = info.point_pair()
-            kind, azimuth = model.geometry_kind.get(pair.id_A) or model.geometry_kind[pair.id_B]
+            kind, azimuth, hole = model.geometry_kind.get(pair.id_A) or model.geometry_kind[pair.id_B]
             sign = 1.0 if info.bodyB_index() == peg_index else -1.0
-            found.append((pair.depth, kind, azimuth, info.contact_point(), sign * info.contact_force()))
+            found.append((pair.depth, kind, azimuth, hole, info.contact_point(), sign * info.contact_force()))
         return found
 
     def commit(self, model: _Model, ctx, t: float, contacts: list[tuple]) -> bool:
@@ -486,23 +567,26 @@ class _Observer:
         force = np.zeros(3)
         wall_contacts = []
         missed = False
-        for depth, kind, azimuth, point, f in contacts:
+        s["last_depth"] = max((c[0] for c in contacts), default=0.0)
+        for depth, kind, azimuth, hole, point, f in contacts:
             force += f
             if depth > s["pen_" + kind]:
                 s["pen_" + kind] = depth
                 if depth >= s["worst"][0]:
                     s["worst"] = (depth, kind, t, float(point[2]))
             if kind == "bore" or point[2] < MOUTH_EDGE_BAND_M:
-                wall_contacts.append((azimuth, point[2]))
+                wall_contacts.append((hole, azimuth, point[2]))
             elif point[2] > settings.chamfer_width_m:  # on the slant beyond the chamfer's top edge
                 missed = True
         if contacts and s["first_contact"] is None:
             s["first_contact"] = t
         X_WP = model.plant.EvalBodyPoseInWorld(ctx, model.peg)
-        tip = X_WP.multiply(self.tip_in_peg)
+        tips = X_WP.multiply(self.tips_in_peg)
+        tip = tips[:, 0] - np.array([self.trial.peg_offsets_m[0], 0.0, 0.0])  # relative to its hole's axis
         axis = X_WP.rotation().matrix()[:, 2]
-        depth = -tip[2]
+        depth = float(-tips[2].max())  # the shallower tip
         s["depth"] = max(s["depth"], depth)
+        self.steps.append((depth, s["last_depth"]))
         # Impacts last a step or two; the stuck test and the peak force use the axial
         # force low-passed over force_filter_time_s (first order, exact for any step).
         blend = min(1.0, (t - s["last_t"]) / settings.force_filter_time_s)
@@ -533,13 +617,15 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
     """Simulate one insertion and classify it (see the module docstring for the outcomes).
 
     The plant steps ``time_step_s``. When ``fine_time_step_s`` is set, a step whose
-    contacts penetrate more than ``refine_fraction`` of the validity bound is undone
+    contacts penetrate more than ``refine_fraction`` of the validity bound, and at least
+    ``IMPACT_GROWTH`` times deeper than the step before, is undone
     together with the step before it (a peg that loses contact falls a whole coarse
     step before it meets the next wall), and that stretch is re-simulated for
     ``refine_window_s`` on a second, identical plant stepping ``fine_time_step_s``;
     the state then goes back to the coarse plant. The impacts of first touch and
-    drop-in are thus resolved where they happen, and the accepted trajectory never
-    holds a coarse step that penetrates more than that fraction of the bound.
+    drop-in are thus resolved where they happen; a penetration that grows slowly
+    (a peg wedged ever harder) stays on the coarse step and, if it passes the bound,
+    flags the run invalid as it would at the fine step.
     """
     from collections import deque
 
@@ -569,8 +655,12 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
         toc = clock()
         cpu["step_cpu_s"] += toc - tic
         contacts = observer.contacts(coarse, ctx)
-        if settings.fine_time_step_s is None or max((c[0] for c in contacts), default=0.0) <= (
-                settings.refine_fraction * bound):
+        depth = max((c[0] for c in contacts), default=0.0)
+        # Refine an impact: a penetration over the threshold that at least doubled in one
+        # step. A sustained one (a wedged peg pressed ever harder) is left to the coarse
+        # step; the fine step would show the same depth, and the run is flagged if too deep.
+        if settings.fine_time_step_s is None or depth <= max(settings.refine_fraction * bound,
+                                                             IMPACT_GROWTH * observer.s["last_depth"]):
             done = observer.commit(coarse, ctx, k * dt, contacts)
             cpu["observe_cpu_s"] += clock() - toc
             continue
@@ -612,9 +702,10 @@ def run_trial(trial: Trial, settings: SimSettings | None = None, *, keep_trace: 
     if s["outcome"] is None:  # the stroke ended between observations
         s["outcome"] = "jammed"
     pen_counted = max(s["pen_bore"], s["pen_chamfer"])
+    pen_decided = observer.decided_penetration()
     insertion_time = (s["reached"] - s["first_contact"]) if s["reached"] is not None else float("nan")
     return TrialResult(
-        trial=trial, outcome=s["outcome"], valid=pen_counted <= bound,
+        trial=trial, outcome=s["outcome"], valid=pen_decided <= bound, max_penetration_decided_m=pen_decided,
         depth_m=float(s["depth"]), target_depth_m=observer.depth_goal, peak_force_N=float(s["peak"]),
         peak_impact_force_N=float(s["impact"]),
         insertion_time_s=float(insertion_time), max_penetration_m=float(pen_counted),
@@ -631,15 +722,15 @@ def _spatial_velocity_down(settings: SimSettings):
     return SpatialVelocity(np.zeros(3), np.array([0.0, 0.0, -settings.approach_speed_m_per_s]))
 
 
-def _is_wedge(wall_contacts: list[tuple[float, float]], trial: Trial) -> bool:
-    """Two-point contact on opposite walls with axial spacing ``l < μ D`` (Whitney's wedging geometry).
+def _is_wedge(wall_contacts: list[tuple[int, float, float]], trial: Trial) -> bool:
+    """Two-point contact on opposite walls of one hole with axial spacing ``l < μ D`` (Whitney's wedging geometry).
 
-    ``wall_contacts`` are ``(azimuth, z)`` of contacts on the bore or on the mouth edge
-    (the chamfer–bore corner, Whitney's edge B).
+    ``wall_contacts`` are ``(hole, azimuth, z)`` of contacts on the bore or on the mouth
+    edge (the chamfer–bore corner, Whitney's edge B).
     """
-    for i, (az_i, z_i) in enumerate(wall_contacts):
-        for az_j, z_j in wall_contacts[i + 1:]:
-            if math.cos(az_i - az_j) < 0 and abs(z_i - z_j) < trial.friction * trial.peg_diameter_m:
+    for i, (hole_i, az_i, z_i) in enumerate(wall_contacts):
+        for hole_j, az_j, z_j in wall_contacts[i + 1:]:
+            if hole_i == hole_j and math.cos(az_i - az_j) < 0 and abs(z_i - z_j) < trial.friction * trial.peg_diameter_m:
                 return True
     return False
 
@@ -649,8 +740,6 @@ def _initialised_simulator(trial: Trial, settings: SimSettings):
     from pydrake.math import RigidTransform, RotationMatrix
     from pydrake.systems.analysis import Simulator
 
-    from forceasm.conventions import rotvec_to_matrix
-
     model = build_model(trial, settings)
     plant = model.plant
     simulator = Simulator(model.diagram)
@@ -658,9 +747,9 @@ def _initialised_simulator(trial: Trial, settings: SimSettings):
     model.slide.set_translation(ctx, model.z_flange0)
     model.slide.set_translation_rate(ctx, -settings.approach_speed_m_per_s)
     if model.wrist_instance is not None:  # joint coordinates are [δp; δθ] about O
-        plant.SetPositions(ctx, model.wrist_instance, _static_sag(trial, settings, model))
+        plant.SetPositions(ctx, model.wrist_instance, model.sag)
     elif trial.wrist is not None:
-        sag = _static_sag(trial, settings, model)
+        sag = model.sag
         X_rest = model.X_W_rest_platform
         R = X_rest.rotation().matrix() @ rotvec_to_matrix(sag[3:])
         p = X_rest.translation() + X_rest.rotation().matrix() @ sag[:3]
@@ -683,6 +772,8 @@ def first_chamfer_contact(trial: Trial, settings: SimSettings | None = None, *,
     settings = settings_from_data() if settings is None else settings
     if not 0 < lateral_fraction < 1:
         raise ValueError(f"lateral_fraction must be in (0, 1), got {lateral_fraction!r}")
+    if trial.twin_spacing_m:
+        raise ValueError("first_chamfer_contact needs a single peg (twin_spacing_m = 0)")
     model, simulator, ctx = _initialised_simulator(trial, settings)
     plant, peg = model.plant, model.peg
     tip_in_peg = np.array([0.0, 0.0, -0.5 * trial.peg_length_m])
@@ -726,7 +817,15 @@ class TrialSpace:
     ``"per_axis"`` draws x and y independently from ``±lateral_error_m[1]`` (a robot's
     "± 1.2 mm" repeatability). The tilt azimuth is uniform and independent.
     ``compliance_ratio`` is L/D, the compliance centre's height above the tip over
-    the peg diameter; ``rigid`` welds the platform to the flange.
+    the peg diameter, unless ``mounting = "root"``: the peg is mounted centrally at the
+    platform, so O is at its root and L is the peg's length (§6.4: "all the pegs tried
+    on the device were centrally located, relatively short"). ``rigid`` welds the
+    platform to the flange; ``twin_spacing_m > 0`` carries twin pegs (Ch. 7).
+
+    ``tilt_direction`` relates the tilt to the lateral error: ``"towards"`` leans the
+    peg's upper end towards the hole axis (the tilt azimuth is opposite the error's, so
+    the leading edge of the tip points into the hole), ``"away"`` the opposite,
+    ``"uniform"`` draws the azimuth independently.
     """
 
     peg_diameter_m: tuple[float, float]
@@ -738,6 +837,9 @@ class TrialSpace:
     lateral_mode: str = "radial"
     compliance_ratio: float = 0.5
     rigid: bool = False
+    tilt_direction: str = "uniform"
+    mounting: str = "ratio"
+    twin_spacing_m: float = 0.0
 
     def __post_init__(self):
         for name in ("peg_diameter_m", "peg_length_m", "diametral_clearance_m", "lateral_error_m",
@@ -748,6 +850,11 @@ class TrialSpace:
         if self.lateral_mode not in ("radial", "per_axis"):
             raise ValueError(f"lateral_mode must be 'radial' or 'per_axis', got {self.lateral_mode!r}")
         positive(self.compliance_ratio, "compliance_ratio")
+        if self.tilt_direction not in TILT_DIRECTIONS:
+            raise ValueError(f"tilt_direction must be one of {TILT_DIRECTIONS}, got {self.tilt_direction!r}")
+        if self.mounting not in ("ratio", "root"):
+            raise ValueError(f"mounting must be 'ratio' or 'root', got {self.mounting!r}")
+        nonnegative(self.twin_spacing_m, "twin_spacing_m")
 
 
 def sample_trials(space: TrialSpace, n: int, *, seed: int, wrist: WristDesign | None = None,
@@ -779,11 +886,18 @@ def sample_trials(space: TrialSpace, n: int, *, seed: int, wrist: WristDesign | 
             bound = space.lateral_error_m[1]
             lateral = (float(rng.uniform(-bound, bound)), float(rng.uniform(-bound, bound)))
         tilt = math.radians(draw(space.tilt_deg))
-        tilt_azimuth = float(rng.uniform(0.0, 2 * math.pi))
+        tilt_azimuth = float(rng.uniform(0.0, 2 * math.pi))  # drawn for every direction: same streams
+        if space.tilt_direction != "uniform" and any(lateral):
+            error_azimuth = math.atan2(lateral[1], lateral[0])
+            tilt_azimuth = error_azimuth + (math.pi if space.tilt_direction == "towards" else 0.0)
         friction = draw(space.friction)
-        offset = space.compliance_ratio * diameter
-        trials.append(Trial(diameter, max(length, offset), clearance, lateral, tilt, tilt_azimuth,
-                            friction, offset, wrist, label=f"{label}#{i}"))
+        if space.mounting == "root":
+            offset = length
+        else:
+            offset = space.compliance_ratio * diameter
+            length = max(length, offset)
+        trials.append(Trial(diameter, length, clearance, lateral, tilt, tilt_azimuth,
+                            friction, offset, wrist, label=f"{label}#{i}", twin_spacing_m=space.twin_spacing_m))
     return trials
 
 
@@ -870,8 +984,11 @@ def _seed(name: str) -> int:
     return zlib.crc32(name.encode())
 
 
-def sweep_cells() -> list[Cell]:
-    """The cells of the §6.4 reproduction (Plates 6.1–6.2) and the design-rule maps.
+def landed_cells() -> list[Cell]:
+    """The cells of the insertion model as first landed (tilt-stiff device, L = D/2, μ 0.05–0.2).
+
+    Kept, with the landed device and friction of ``data/pham1979/insertion_landed.toml``,
+    as the fixed trial set of the fast-contact comparison (:func:`comparison_trials`).
 
     - ``headline``: the Plate 6.1 peg (50.00 mm into 50.02 mm) carried by a robot with
       uniform ±1.0 or ±1.2 mm error per axis (the two figures the thesis gives), first
@@ -882,8 +999,9 @@ def sweep_cells() -> list[Cell]:
     - ``ld_mu``: compliance offset L/D × friction for a 12 mm peg;
     - ``stiffness``: the wrist's tilt stiffness × L/D at fixed lateral stiffness.
     """
-    d = fdata.load(DATA_FILE)
+    d = fdata.load(DATA_FILE) | fdata.load(LANDED_FILE)
     mu = tuple(d["friction"])
+    device = landed_wrist()
     plate_D = d["plate_6_1_peg_diameter"]
     plate_c = d["plate_6_1_hole_diameter"] - plate_D
     plate = dict(peg_diameter_m=(plate_D, plate_D), peg_length_m=(0.05, 0.05),
@@ -899,11 +1017,11 @@ def sweep_cells() -> list[Cell]:
         tag = f"{rep * 1e3:.1f}"
         cells.append(Cell(f"unimate_{tag}mm", TrialSpace(**plate, lateral_error_m=(0.0, rep), tilt_deg=(0, 0),
                                                           friction=mu, lateral_mode="per_axis"),
-                          2, 40, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", False))))
+                          2, 40, wrist=device, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", False))))
         cells.append(Cell(f"unimate_{tag}mm_tilted", TrialSpace(**plate, lateral_error_m=(0.0, rep), tilt_deg=tilts,
                                                                  friction=mu, lateral_mode="per_axis"),
-                          1, 40, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", True))))
-    cells.append(Cell("drill_press", TrialSpace(**drill), 2, 100, group="drill_press"))
+                          1, 40, wrist=device, group="headline", keys=(("repeatability_mm", rep * 1e3), ("tilted", True))))
+    cells.append(Cell("drill_press", TrialSpace(**drill), 2, 100, wrist=device, group="drill_press"))
     cells.append(Cell("unimate_1.2mm_rigid", TrialSpace(**plate, lateral_error_m=(0.0, 1.2e-3), tilt_deg=(0, 0),
                                                          friction=mu, lateral_mode="per_axis", rigid=True),
                       1, 20, group="rigid", keys=(("case", "Unimate ±1.2 mm, no tilt"),)))
@@ -915,14 +1033,14 @@ def sweep_cells() -> list[Cell]:
             reduced = 1 if clearance != 18e-6 and tilt in (0.0, 1.0, 2.5) else 0
             cells.append(Cell(f"clearance_tilt_{clearance * 1e6:.0f}um_{tilt}deg", TrialSpace(
                 **small, diametral_clearance_m=(clearance, clearance), lateral_error_m=(1.5e-3, 1.5e-3),
-                tilt_deg=(tilt, tilt), friction=(0.1, 0.1)), reduced, 10, group="clearance_tilt",
+                tilt_deg=(tilt, tilt), friction=(0.1, 0.1)), reduced, 10, wrist=device, group="clearance_tilt",
                 keys=(("clearance_um", clearance * 1e6), ("tilt_deg", tilt))))
     for ratio in (0.25, 0.5, 0.75, 1.0, 1.5):
         for friction in (0.05, 0.1, 0.2):
             reduced = 1 if ratio in (0.25, 0.5, 1.0) and friction in (0.05, 0.2) else 0
             cells.append(Cell(f"ld_mu_{ratio}_{friction}", TrialSpace(
                 **small, diametral_clearance_m=(20e-6, 20e-6), lateral_error_m=(1e-3, 2e-3), tilt_deg=(0, 0),
-                friction=(friction, friction), compliance_ratio=ratio), reduced, 10, group="ld_mu",
+                friction=(friction, friction), compliance_ratio=ratio), reduced, 10, wrist=device, group="ld_mu",
                 keys=(("ld", ratio), ("mu", friction))))
     lateral = d["design_lateral_stiffness"]
     for tilt_stiffness in (4.0, 16.0, 64.0, 256.0):
@@ -935,6 +1053,96 @@ def sweep_cells() -> list[Cell]:
                 friction=(0.1, 0.1), compliance_ratio=ratio), reduced, 10, wrist=design, group="stiffness",
                 keys=(("tilt_stiffness_N_m_per_rad", tilt_stiffness), ("ld", ratio))))
     return cells
+
+
+#: Cells that the second engine (MuJoCo, :mod:`sims.mujoco_insertion`) also runs.
+HEADLINE_CELLS = ("unimate_1.0mm", "unimate_1.0mm_tilted", "drill_12mm_12um_1.5deg_1mm", "twin_pegs")
+
+
+def sweep_cells() -> list[Cell]:
+    """The cells of the §6.4 / Ch. 7 reproduction and the design maps (``trials_per_cell`` each).
+
+    Device of :func:`wrist_from_data`, pegs mounted at the platform (O at the root), μ the
+    headline friction, unless a map varies it:
+
+    - ``drill_press``: peg diameter 12/25/50 mm (length 2D) × diametral clearance 12/24 µm
+      × tilt 1.5°/2.5° × lateral error 1/2 mm, tilt direction uniform (the per-direction
+      rates come from the relative angle of each trial, :func:`direction_of`);
+    - ``unimate``: the Plate 6.1 peg (50.00 mm into 50.02 mm, 100 mm long) with robot error
+      uniform ±1.0 or ±1.2 mm per axis, without and with the drill-press tilts (uniform
+      direction);
+    - ``rigid``: the Unimate ±1.2 mm cell and a drill-press cell with the platform welded;
+    - ``twin``: twin 12 mm pegs into twin holes (Ch. 7), Unimate ±1.0 mm, no tilt;
+    - maps on the 12 × 25 mm peg, 20 µm, 1.5 mm lateral error, each for tilt towards and
+      away: ``tilt_height`` (tilt × L/D), ``tilt_stiffness`` (tilt × tilt stiffness at the
+      chosen lateral stiffness and b) and ``mu_tilt`` (μ × tilt).
+    """
+    d = fdata.load(DATA_FILE)
+    n = int(d["trials_per_cell"])
+    mu = d["friction"]
+    device = wrist_from_data()
+    tilts = tuple(d["drill_press_angular_misalignments"])
+    cells = []
+
+    def add(name, group, keys, wrist=device, **space):
+        space = dict(dict(friction=(mu, mu), mounting="root", lateral_mode="radial"), **space)
+        cells.append(Cell(name, TrialSpace(**space), 0, n, wrist=wrist, group=group, keys=tuple(keys)))
+
+    ratio = d["drill_press_peg_length_over_diameter"]
+    for D in (0.012, 0.025, 0.050):
+        for c in d["drill_press_clearances"]:
+            for tilt in tilts:
+                for lateral in d["drill_press_lateral_misalignments"]:
+                    add(f"drill_{D * 1e3:.0f}mm_{c * 1e6:.0f}um_{tilt:g}deg_{lateral * 1e3:.0f}mm",
+                        "drill_press", (("D_mm", D * 1e3), ("clearance_um", c * 1e6), ("tilt_deg", tilt),
+                                        ("lateral_mm", lateral * 1e3)),
+                        peg_diameter_m=(D, D), peg_length_m=(ratio * D, ratio * D),
+                        diametral_clearance_m=(c, c), lateral_error_m=(lateral, lateral), tilt_deg=(tilt, tilt))
+    plate_D = d["plate_6_1_peg_diameter"]
+    plate = dict(peg_diameter_m=(plate_D, plate_D), peg_length_m=(ratio * plate_D, ratio * plate_D),
+                 diametral_clearance_m=(d["plate_6_1_hole_diameter"] - plate_D,) * 2, lateral_mode="per_axis")
+    for rep in d["unimate_repeatability"]:
+        for tilted in (False, True):
+            add(f"unimate_{rep * 1e3:.1f}mm" + ("_tilted" if tilted else ""), "unimate",
+                (("repeatability_mm", rep * 1e3), ("tilted", tilted)), **plate, lateral_error_m=(0.0, rep),
+                tilt_deg=tilts if tilted else (0.0, 0.0))
+    add("unimate_1.2mm_rigid", "rigid", (("case", "Unimate ±1.2 mm, no tilt"),), wrist=None, **plate,
+        lateral_error_m=(0.0, 1.2e-3), tilt_deg=(0.0, 0.0), rigid=True)
+    small = dict(peg_diameter_m=(0.012, 0.012), peg_length_m=(0.025, 0.025), diametral_clearance_m=(20e-6, 20e-6))
+    add("drill_rigid", "rigid", (("case", "drill press: 12 × 25 mm, 1.5°, 1 mm"),), wrist=None, **small,
+        lateral_error_m=(1e-3, 1e-3), tilt_deg=(1.5, 1.5), rigid=True)
+    add("twin_pegs", "twin", (("case", "twin 12 mm pegs, Unimate ±1.0 mm"),), **small,
+        lateral_error_m=(0.0, 1e-3), lateral_mode="per_axis", tilt_deg=(0.0, 0.0), twin_spacing_m=d["twin_spacing"])
+    map_tilts = tilts
+    lateral_error = dict(**small, lateral_error_m=(1.5e-3, 1.5e-3))
+    for direction in ("towards", "away"):
+        for tilt in map_tilts:
+            for ld in (0.25, 0.5, 1.0, 25 / 12):
+                add(f"tilt_height_{tilt:g}deg_{ld:.2f}_{direction}", "tilt_height",
+                    (("tilt_deg", tilt), ("ld", ld), ("direction", direction)), **lateral_error,
+                    tilt_deg=(tilt, tilt), tilt_direction=direction, mounting="ratio", compliance_ratio=ld)
+            for tilt_stiffness in (1.34, 5.35, 21.4, 85.7):
+                design = wrist_for_stiffness(d["lateral_stiffness"], tilt_stiffness, d["wrist_b"], d["ram_damping_ratio"])
+                add(f"tilt_stiffness_{tilt:g}deg_{tilt_stiffness:g}_{direction}", "tilt_stiffness",
+                    (("tilt_deg", tilt), ("tilt_stiffness_N_m_per_rad", tilt_stiffness), ("direction", direction)),
+                    wrist=design, **lateral_error, tilt_deg=(tilt, tilt), tilt_direction=direction)
+            for friction in d["friction_axis"]:
+                add(f"mu_tilt_{tilt:g}deg_{friction:g}_{direction}", "mu_tilt",
+                    (("tilt_deg", tilt), ("mu", friction), ("direction", direction)), **lateral_error,
+                    tilt_deg=(tilt, tilt), tilt_direction=direction, friction=(friction, friction))
+    return cells
+
+
+def direction_of(trial: Trial) -> str:
+    """``"towards"`` or ``"away"``: on which side of the hole axis the peg's upper end leans.
+
+    The cosine of the angle between the tilt azimuth and the lateral error's azimuth is
+    negative for a peg leaning towards the axis; ``"none"`` without tilt or error.
+    """
+    if trial.tilt_rad == 0 or not any(trial.lateral_error_m):
+        return "none"
+    error_azimuth = math.atan2(trial.lateral_error_m[1], trial.lateral_error_m[0])
+    return "towards" if math.cos(trial.tilt_azimuth_rad - error_azimuth) < 0 else "away"
 
 
 def cell_trials(cell: Cell, *, full: bool, trials_per_cell: int | None = None) -> list[Trial]:
@@ -953,12 +1161,25 @@ def landed_settings(settings: SimSettings | None = None) -> SimSettings:
     The reference of the fast-contact comparison (:func:`configuration_comparison`).
     """
     settings = settings_from_data() if settings is None else settings
-    return replace(settings, wrist_model="rams", time_step_s=5e-5, fine_time_step_s=None)
+    return replace(settings, wrist_model="rams", time_step_s=5e-5, fine_time_step_s=None, initial_pose="rest",
+                   force_limit_N=fdata.load(LANDED_FILE)["force_limit"])
+
+
+def comparison_configurations() -> dict[str, SimSettings]:
+    """The two configurations of the fast-contact comparison, on the landed model's trial semantics.
+
+    ``"landed"``: :func:`landed_settings`; ``"fast"``: the data file's contact and
+    step settings (implicit joint wrist, coarse step with fine impact windows) with
+    the landed initial pose and stuck threshold, so only the numerics differ.
+    """
+    landed = landed_settings()
+    return {"landed": landed, "fast": replace(settings_from_data(), initial_pose=landed.initial_pose,
+                                              force_limit_N=landed.force_limit_N)}
 
 
 def comparison_trials() -> list[Trial]:
-    """The fixed trials on which configurations are compared: the first full-sweep trial of every cell."""
-    return [cell_trials(cell, full=True)[0] for cell in sweep_cells()]
+    """The fixed trials on which configurations are compared: the first trial of every landed cell."""
+    return [cell_trials(cell, full=True)[0] for cell in landed_cells()]
 
 
 def configuration_comparison(configurations: dict[str, SimSettings], *, executor: Executor | None = None,
@@ -1001,20 +1222,30 @@ def engine_version() -> str:
 def model_hash() -> str:
     """Hash of what a trial's result depends on besides the trial and settings.
 
-    The source of this module and :mod:`sims.wrist`, the data file, the Drake version
-    and the numbers this model takes from :mod:`forceasm.wrist` (ram geometry and
-    stiffness of a unit design), so that editing that module's docs does not
-    invalidate the cache but changing its geometry does.
+    The code of this module and :mod:`sims.wrist` (their syntax trees without
+    docstrings, so that editing prose or comments changes nothing), the values of the
+    data files (not their reasons), the Drake version and the numbers this model takes
+    from :mod:`forceasm.wrist` (ram geometry and stiffness of a unit design).
     """
+    import ast
     import hashlib
-
-    import pydrake
 
     from forceasm import ROOT, wrist
 
-    digest = hashlib.sha256(getattr(pydrake, "__version__", "drake").encode())
-    for rel in ("sims/insertion.py", "sims/wrist.py", f"data/{DATA_FILE}"):
-        digest.update((ROOT / rel).read_bytes())
+    def code(rel: str) -> str:
+        tree = ast.parse((ROOT / rel).read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            body = getattr(node, "body", None)
+            if isinstance(body, list) and body and isinstance(body[0], ast.Expr) and isinstance(
+                    getattr(body[0], "value", None), ast.Constant) and isinstance(body[0].value.value, str):
+                node.body = body[1:] or [ast.Pass()]
+        return ast.dump(tree)
+
+    digest = hashlib.sha256(engine_version().encode())
+    for rel in ("sims/insertion.py", "sims/wrist.py"):
+        digest.update(code(rel).encode())
+    for rel in (DATA_FILE, LANDED_FILE):
+        digest.update(repr(sorted(fdata.load(rel).items())).encode())
     for array in (*wrist.ram_endpoints(1.0, 2.0), wrist.stiffness_matrix(1.0, 2.0, 3.0)):
         digest.update(np.ascontiguousarray(array, dtype=float).tobytes())
     return digest.hexdigest()[:16]
