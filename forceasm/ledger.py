@@ -7,7 +7,7 @@ with a ``[paper]`` table (title, authors, year, venue). Each claim::
 
     [[claim]]
     id = "VII-Bv"                        # unique within the paper
-    kind = "printed"                     # printed | derived | erratum
+    kind = "printed"                     # printed | derived | erratum | outcome
     quantity = "nominal-velocity basis B_v = -(W^T)^-1"
     source = "§VII.A, Eq. (52)"          # as the paper names it; never a file of ours
     value = [[1.414, -2.0, 1.0], ...]    # number, bool or nested list (erratum: the printed value)
@@ -22,6 +22,26 @@ with a ``[paper]`` table (title, authors, year, venue). Each claim::
 
 Statuses: ``pass``/``fail`` for printed and derived claims; ``erratum`` when the
 reproduced value matches ``corrected`` and not the printed ``value``, else ``fail``.
+
+Success rates. A compute callable may return a :class:`SuccessRate` (``k`` successes
+in ``n`` valid trials). A ``derived`` (or ``printed``) claim then compares the rate
+``k/n`` with ``value`` within ``atol``. A claim of kind ``outcome`` is a statement that
+something succeeds for which the source prints no rate ("consistently inserting")::
+
+    [[claim]]
+    id = "INS-drill-press-tilt"
+    kind = "outcome"                     # no value, unit or atol
+    quantity = "simulated insertions from the drill-press misalignments"
+    source = "§6.4"
+    compute = "papers.pham1979.recipes_insertion:drill_press_success"   # returns a SuccessRate
+    note = "what 'success' means here"
+
+Its status is ``pass`` when the lower end of the 95 % Wilson interval of k/n is at
+least ``OUTCOME_LOWER_BOUND`` (0.8) and ``not reproduced`` otherwise; a rate needs at
+least ``MIN_TRIALS`` (30) valid trials, fewer is ``fail``. ``not reproduced`` is a
+finding, not a breakage: it is shown in the report and summary line, and
+``claims --check`` does not fail on it. For every claim whose callable returns a
+SuccessRate, ``build/claims.csv`` fills the columns ``n``, ``ci_low`` and ``ci_high``.
 """
 
 from __future__ import annotations
@@ -30,7 +50,7 @@ import importlib
 import json
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -38,16 +58,61 @@ import numpy as np
 
 from forceasm import ROOT
 
-KINDS = ("printed", "derived", "erratum")
+KINDS = ("printed", "derived", "erratum", "outcome")
 REQUIRED = ("id", "kind", "quantity", "source", "value", "unit", "atol", "compute")
+REQUIRED_OUTCOME = ("id", "kind", "quantity", "source", "compute")
+OPTIONAL = ("rtol", "corrected", "test", "note")
 CSV_COLUMNS = (
     "paper", "claim_id", "kind", "quantity", "source", "paper_value",
-    "reproduced_value", "abs_error", "tolerance", "status",
+    "reproduced_value", "abs_error", "tolerance", "status", "n", "ci_low", "ci_high",
 )
+OUTCOME_LOWER_BOUND = 0.8  # an outcome claim passes when the Wilson interval's lower end reaches this
+MIN_TRIALS = 30            # valid trials a reported success rate must rest on
+NOT_REPRODUCED = "not reproduced"
 
 
 class LedgerError(ValueError):
     """A malformed claims file."""
+
+
+@dataclass(frozen=True)
+class SuccessRate:
+    """``k`` successes in ``n`` valid trials.
+
+    >>> r = SuccessRate(28, 30)
+    >>> round(r.rate, 4), [round(x, 4) for x in r.wilson()]
+    (0.9333, [0.7868, 0.9815])
+    """
+
+    k: int
+    n: int
+
+    def __post_init__(self):
+        for name in ("k", "n"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise TypeError(f"SuccessRate.{name} must be an integer, got {type(value).__name__}")
+        if self.n < 1:
+            raise ValueError(f"SuccessRate needs n >= 1 valid trials, got n = {self.n}")
+        if not 0 <= self.k <= self.n:
+            raise ValueError(f"SuccessRate needs 0 <= k <= n, got k = {self.k}, n = {self.n}")
+
+    @property
+    def rate(self) -> float:
+        return self.k / self.n
+
+    def wilson(self, confidence: float = 0.95) -> tuple[float, float]:
+        """The Wilson score interval ``(low, high)`` of ``k/n`` at ``confidence``."""
+        from scipy.stats import binomtest
+
+        if not 0 < confidence < 1:
+            raise ValueError(f"confidence must lie in (0, 1), got {confidence}")
+        ci = binomtest(int(self.k), int(self.n)).proportion_ci(confidence_level=confidence, method="wilson")
+        return float(ci.low), float(ci.high)
+
+    def __str__(self) -> str:
+        low, high = self.wilson()
+        return f"{self.k}/{self.n} (95 % Wilson {low:.3f}–{high:.3f})"
 
 
 @dataclass(frozen=True)
@@ -57,10 +122,10 @@ class Claim:
     kind: str
     quantity: str
     source: str
-    value: Any
-    unit: str
-    atol: float
     compute: str
+    value: Any = None
+    unit: str = "-"
+    atol: float = 0.0
     rtol: float = 0.0
     corrected: Any = None
     test: str | None = None
@@ -68,6 +133,8 @@ class Claim:
     file: str = ""
 
     def tolerance_text(self) -> str:
+        if self.kind == "outcome":
+            return f"Wilson low >= {OUTCOME_LOWER_BOUND:g}"
         return f"{self.atol:g}" if not self.rtol else f"{self.atol:g}+{self.rtol:g}|x|"
 
 
@@ -79,10 +146,11 @@ class Result:
     status: str = "fail"
     error: str = ""
     seconds: float = 0.0
-    extra: dict = field(default_factory=dict)
+    rate: SuccessRate | None = None
 
     def row(self) -> dict:
         c = self.claim
+        low, high = self.rate.wilson() if self.rate else ("", "")
         return {
             "paper": c.paper,
             "claim_id": c.id,
@@ -94,6 +162,9 @@ class Result:
             "abs_error": f"{self.abs_error:.3g}",
             "tolerance": c.tolerance_text(),
             "status": self.status,
+            "n": self.rate.n if self.rate else "",
+            "ci_low": f"{low:.4f}" if self.rate else "",
+            "ci_high": f"{high:.4f}" if self.rate else "",
         }
 
 
@@ -113,14 +184,19 @@ def load_claims(paper: str) -> list[Claim]:
             raw = tomllib.load(fh)
         for entry in raw.get("claim", []):
             where = f"{path.relative_to(ROOT)} claim {entry.get('id', '?')!r}"
-            missing = [k for k in REQUIRED if k not in entry]
+            if entry.get("kind") not in KINDS:
+                raise LedgerError(f"{where}: kind must be one of {KINDS}, got {entry.get('kind')!r}")
+            required = REQUIRED_OUTCOME if entry["kind"] == "outcome" else REQUIRED
+            missing = [k for k in required if k not in entry]
             if missing:
                 raise LedgerError(f"{where}: missing {missing}")
-            unknown = set(entry) - set(REQUIRED) - {"rtol", "corrected", "test", "note"}
+            allowed = set(required) | set(OPTIONAL)
+            if entry["kind"] == "outcome":
+                allowed -= {"rtol", "corrected", "test"}
+            unknown = set(entry) - allowed
             if unknown:
-                raise LedgerError(f"{where}: unknown keys {sorted(unknown)}")
-            if entry["kind"] not in KINDS:
-                raise LedgerError(f"{where}: kind must be one of {KINDS}, got {entry['kind']!r}")
+                raise LedgerError(f"{where}: unknown keys {sorted(unknown)}"
+                                  + (" (an outcome claim has no value, unit or tolerance)" if entry["kind"] == "outcome" else ""))
             if entry["kind"] == "erratum" and ("corrected" not in entry or "test" not in entry):
                 raise LedgerError(f"{where}: an erratum needs 'corrected' and 'test'")
             if ":" not in entry["compute"]:
@@ -168,12 +244,22 @@ def evaluate(claim: Claim) -> Result:
     start = time.perf_counter()
     try:
         value = resolve(claim.compute)()
+        if isinstance(value, SuccessRate):
+            result.rate, value = value, value.rate
+        elif claim.kind == "outcome":
+            raise TypeError(f"an outcome claim's callable must return a SuccessRate, got {type(value).__name__}")
         result.reproduced = np.asarray(value).tolist() if not isinstance(value, (bool, int, float)) else value
     except Exception as exc:  # a crashing claim is a failing claim, with its reason shown
         result.error = f"{type(exc).__name__}: {exc}"
         result.seconds = time.perf_counter() - start
         return result
     result.seconds = time.perf_counter() - start
+    if result.rate is not None and result.rate.n < MIN_TRIALS:
+        result.error = f"a success rate needs >= {MIN_TRIALS} valid trials, got {result.rate}"
+        return result
+    if claim.kind == "outcome":
+        result.status = "pass" if result.rate.wilson()[0] >= OUTCOME_LOWER_BOUND else NOT_REPRODUCED
+        return result
     result.abs_error = max_abs_error(result.reproduced, claim.value)
     if claim.kind == "erratum":
         matches_corrected = within(result.reproduced, claim.corrected, claim.atol, claim.rtol)

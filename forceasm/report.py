@@ -70,19 +70,36 @@ def render_figure(recipe: FigureRecipe) -> dict:
             "csv": csvs, "chosen": chosen_parameters(recipe.data)}
 
 
-def _counts(papers: list[dict]) -> tuple[int, int, int, int]:
+def _counts(papers: list[dict]) -> tuple[int, int, int, int, int]:
     rows = [r for p in papers for r in p["claims"]]
     reproduced = sum(r["status"] == "pass" for r in rows)
     errata = sum(r["status"] == "erratum" for r in rows)
     total_non_erratum = sum(r["kind"] != "erratum" for r in rows)
+    not_reproduced = sum(r["status"] == ledger.NOT_REPRODUCED for r in rows)
     failing = sum(r["status"] == "fail" for r in rows)
-    return reproduced, total_non_erratum, errata, failing
+    return reproduced, total_non_erratum, errata, not_reproduced, failing
 
 
 def summary_line(papers: list[dict]) -> str:
-    reproduced, total, errata, failing = _counts(papers)
+    reproduced, total, errata, not_reproduced, failing = _counts(papers)
     line = f"{reproduced} of {total} claims reproduced, {errata} errata documented"
+    if not_reproduced:
+        line += f", {not_reproduced} not reproduced"
     return line + (f", {failing} FAILING" if failing else "")
+
+
+def _paper_value(row: dict) -> str:
+    if row["kind"] == "erratum":
+        return f"{row['paper_value']} → {row['corrected']}"
+    return row["paper_value"] or ("success" if row["kind"] == "outcome" else "")
+
+
+def _reproduced_value(row: dict) -> str:
+    """The reproduced value; a success rate also as k/n with its Wilson interval."""
+    if not row.get("n") or row["reproduced_value"].startswith("ERROR"):
+        return row["reproduced_value"]
+    k = round(float(row["reproduced_value"]) * int(row["n"]))
+    return f"{k}/{row['n']} = {row['reproduced_value']} [{row['ci_low']}, {row['ci_high']}]"
 
 
 def _md_escape(text: str) -> str:
@@ -103,21 +120,21 @@ def write(papers: list[dict]) -> None:
         md += [f"## {title}", "", f"{cite} — `{p['paper']}`; notes, choices and errata in `{readme}`.", ""]
         body += [f"<h2 id='{p['paper']}'>{html.escape(title)}</h2>",
                  f"<p>{html.escape(cite)} — <code>{p['paper']}</code>; notes, choices and errata in <code>{readme}</code>.</p>"]
-        n_ok = sum(r["status"] != "fail" for r in p["claims"])
+        n_ok = sum(r["status"] in ("pass", "erratum") for r in p["claims"])
         md += [f"{n_ok} of {len(p['claims'])} claims reproduced or documented.", "",
                "| id | kind | quantity | source | paper | reproduced | abs err | tol | status |",
                "|---|---|---|---|---|---|---|---|---|"]
         rows_html = []
         for r in p["claims"]:
-            paper_val = r["paper_value"] + (f" → {r['corrected']}" if r["kind"] == "erratum" else "")
+            paper_val, reproduced = _paper_value(r), _reproduced_value(r)
             md.append("| " + " | ".join(_md_escape(x) for x in (
                 r["claim_id"], r["kind"], r["quantity"], r["source"], _short(paper_val),
-                _short(r["reproduced_value"]), r["abs_error"], r["tolerance"], r["status"])) + " |")
+                _short(reproduced), r["abs_error"], r["tolerance"], r["status"])) + " |")
             note = f"<br><small>{html.escape(r['note'])}</small>" if r.get("note") else ""
             rows_html.append(
-                f"<tr class='{r['status']}'><td>{html.escape(r['claim_id'])}</td><td>{r['kind']}</td>"
+                f"<tr class='{r['status'].replace(' ', '-')}'><td>{html.escape(r['claim_id'])}</td><td>{r['kind']}</td>"
                 f"<td>{html.escape(r['quantity'])}{note}</td><td>{html.escape(r['source'])}</td>"
-                f"<td class='v'>{html.escape(_short(paper_val))}</td><td class='v'>{html.escape(_short(r['reproduced_value']))}</td>"
+                f"<td class='v'>{html.escape(_short(paper_val))}</td><td class='v'>{html.escape(_short(reproduced))}</td>"
                 f"<td>{r['abs_error']}</td><td>{r['tolerance']}</td><td class='st'>{r['status']}</td></tr>")
         body.append(f"<p>{n_ok} of {len(p['claims'])} claims reproduced or documented.</p>")
         body.append("<table class='claims'><tr><th>id</th><th>kind</th><th>quantity</th><th>source</th>"
@@ -152,7 +169,7 @@ table {{ border-collapse: collapse; font-size: 0.8em; margin: 0.5em 0 1.5em; }}
 th, td {{ border: 1px solid #ccc; padding: 2px 5px; vertical-align: top; text-align: left; }}
 td.v {{ font-family: monospace; max-width: 18em; overflow-wrap: anywhere; }}
 tr.pass td.st {{ color: #1a7f37; }} tr.erratum td.st {{ color: #9a6700; font-weight: bold; }}
-tr.fail td.st {{ color: #cf222e; font-weight: bold; }}
+tr.fail td.st, tr.not-reproduced td.st {{ color: #cf222e; font-weight: bold; }}
 figure {{ margin: 1.5em 0; border-top: 1px solid #eee; padding-top: 1em; }}
 figure img {{ max-width: 100%; }}
 figcaption {{ font-size: 0.9em; }}
