@@ -418,7 +418,7 @@ def test_bad_controller_and_design_inputs():
 # --------------------------------------------------------------------------- #
 
 
-def test_erratum_E1_sign_of_eq19():
+def test_erratum_sign_of_eq19():
     """(19) needs its minus sign: only then is the contact twist reciprocal to the contacts, as (17) demands."""
     C = (0, 1, 2)
     Wc = W_EX[:, list(C)]
@@ -432,7 +432,7 @@ def test_erratum_E1_sign_of_eq19():
     assert np.all(printed < 0)
 
 
-def test_erratum_E2_sign_of_eq20():
+def test_erratum_sign_of_eq20():
     """(20) needs a minus before its second term: it must equal W_C̄ᵀ v of the actual contact twist (18)."""
     v0, A = recipes.e2_design()
     C = (0,)
@@ -456,7 +456,7 @@ def test_erratum_E2_sign_of_eq20():
     assert sim.status[0] == "inserted" and sim.contact_order[0][0] == 0
 
 
-def test_erratum_E3_eq47_not_strict():
+def test_erratum_eq47_not_strict():
     """(47) must be '≤': the paper's own design has six zero entries and still assembles."""
     strict = fx.check_sufficient(W_EX, V0_EX, A_EX, strict=True)
     relaxed = fx.check_sufficient(W_EX, V0_EX, A_EX, strict=False)

@@ -463,8 +463,8 @@ def test_reconstructed_geometry_is_unique():
     """Of the 3! labellings × 2³ normal signs of the three contacts, only the data file's reproduces Eqs. (27)–(29)."""
     from forceasm import ledger
 
-    printed = {c.id: np.array(c.value).T for c in ledger.load_claims("schimmels1994") if c.id.startswith("E2-Ba")}
-    printed = [printed[f"E2-Ba{i}"] for i in (1, 2, 3)]
+    printed = {c.id: np.array(c.value).T for c in ledger.load_claims("schimmels1994") if c.id.startswith("Ex2-Ba")}
+    printed = [printed[f"Ex2-Ba{i}"] for i in (1, 2, 3)]
     d = data.load(recipes.EX2)
     points, normals = np.array(d["contact_points"]), np.array(d["inward_normals"])
     matches = []
