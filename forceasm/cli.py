@@ -96,10 +96,9 @@ def cmd_claims(args) -> int:
     if not args.check or bad:
         for r in shown:
             print(f"{r['status']:<8} {r['paper']:<14} {r['claim_id']:<28} err={r['abs_error']:<9} tol={r['tolerance']:<10} {r['quantity'][:60]}")
-    n_ok = sum(r["status"] in ("pass", "erratum") for r in rows)
-    n_not = sum(r["status"] == ledger.NOT_REPRODUCED for r in rows)
-    print(f"{n_ok} of {len(rows)} claims reproduced or documented as errata; "
-          f"{n_not} {ledger.NOT_REPRODUCED}; {len(bad)} failing")
+    from forceasm import report
+
+    print(report.count_text(rows))
     return 1 if (args.check and bad) else 0
 
 

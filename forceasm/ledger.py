@@ -2,23 +2,60 @@
 from its data, and every error found in it, each with the callable that computes it.
 
 A paper's ledger is ``papers/<key>/claims.toml`` plus any topic files
-``papers/<key>/claims_*.toml`` (ids unique across them). ``claims.toml`` opens
-with a ``[paper]`` table (title, authors, year, venue). Each claim::
+``papers/<key>/claims_*.toml``. Ids are unique across all four ledgers and say what
+they name: an equation, table or figure of the source (``VII-Bv``, ``C-52-…``,
+``FigE1-…``, ``T1-o1``), ``Ex1-``/``Ex2-`` for the worked Examples 1 and 2 of the 1994
+paper, ``ERR-``/``OCR-`` for a 1992 error of the authors / of our text, ``EXT-`` for an
+extension beyond the source. ``claims.toml`` opens with a ``[paper]`` table (title,
+authors, year, venue). Each claim::
 
     [[claim]]
-    id = "VII-Bv"                        # unique within the paper
+    id = "VII-Bv"
     kind = "printed"                     # printed | derived | erratum | outcome
+    evidence = "confirmation"            # confirmation | consistency (see below)
     quantity = "nominal-velocity basis B_v = -(W^T)^-1"
     source = "§VII.A, Eq. (52)"          # as the paper names it; never a file of ours
-    value = [[1.414, -2.0, 1.0], ...]    # number, bool or nested list (erratum: the printed value)
+    value = [[1.414, -2.0, 1.0], ...]    # number, bool or nested list, digit for digit as printed
     unit = "-"
-    atol = 5e-4                          # |reproduced - value| <= atol + rtol*|value|, elementwise
-    rtol = 0.0                           # optional
     compute = "papers.schimmels1992.recipes:nominal_velocity_basis"   # zero-argument callable
+    # derived and erratum claims (and a printed claim that needs more than the rule):
+    atol = 5e-4                          # |reproduced - reference| <= atol + rtol*|reference|
+    rtol = 0.0                           # optional
+    tolerance_why = "..."                # printed only: why the tolerance rule is not enough
     # erratum only:
+    origin = "source"                    # source | ocr | consequence
+    follows = "T1-o1-text"               # consequence only: the erratum it follows from
     corrected = -4.0                     # the right value; reproduced must match it, not `value`
-    test = "tests/test_fixtures.py::test_erratum_E2"   # the test that shows which is right
+    test = "tests/test_fixtures.py::test_erratum_sign_of_eq20"   # the test that shows which is right
     note = "why the printed value is wrong"
+
+Evidence. ``confirmation``: our value is computed independently of the reference
+value (a printed number, or a reference reached by another route: a closed form, a
+second model) and agrees with it. ``consistency``: the reference value was an input
+of our reconstruction, so agreement shows only that the code is consistent with it;
+its ``note`` must say which of the three it is: *fitted* (a geometry, order or scale
+chosen to match it), *transcribed* (the number is read back from our own data file)
+or *by construction* (true whatever the code computes elsewhere). Never mark a fitted
+or transcribed value a confirmation.
+
+Origin of an erratum. ``source``: an error of the authors, shown by an independent
+derivation (this includes a printed value truncated where the rule below needs it
+rounded); ``ocr``: damage in our text of the source, the corrected value being what
+the source most likely prints; ``consequence``: an error that follows from another
+erratum of the same paper, named by ``follows``, and is not counted as a separate error.
+
+The tolerance rule for printed values (``printed_tolerance``). A printed number
+agrees with ours when they differ by at most half a unit of its last printed digit:
+``0.470`` ± 0.0005, ``-0.47`` ± 0.005, ``12`` ± 0.5; in scientific notation the unit is
+that of the mantissa's last digit, so the tolerance is relative (``4.06e35`` ±
+0.005e35). The value is therefore typed with exactly the printed digits. A number
+the source gives in closed form (``√2/2``) is typed to full double precision and
+compared to 1e-12 relative: floating-point, not a widening. Booleans compare exactly.
+Rounding, not truncation, is the rule for every claim: a printed value that is our
+value truncated is an erratum (origin ``source``). A printed claim that needs a wider
+tolerance sets ``atol`` (and ``rtol``) together with ``tolerance_why``; an erratum's
+printed ``value`` counts as matched under the same rule, so a printing difference
+within half a digit can never be called an erratum.
 
 Statuses: ``pass``/``fail`` for printed and derived claims; ``erratum`` when the
 reproduced value matches ``corrected`` and not the printed ``value``, else ``fail``.
@@ -52,6 +89,7 @@ import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+from decimal import Decimal
 from typing import Any
 
 import numpy as np
@@ -59,12 +97,26 @@ import numpy as np
 from forceasm import ROOT
 
 KINDS = ("printed", "derived", "erratum", "outcome")
-REQUIRED = ("id", "kind", "quantity", "source", "value", "unit", "atol", "compute")
-REQUIRED_OUTCOME = ("id", "kind", "quantity", "source", "compute")
-OPTIONAL = ("rtol", "corrected", "test", "note")
+EVIDENCE = ("confirmation", "consistency")
+ORIGINS = ("source", "ocr", "consequence")
+CONSISTENCY_BASES = ("fitted", "transcribed", "by construction")
+REQUIRED = {
+    "printed": ("id", "kind", "evidence", "quantity", "source", "value", "unit", "compute"),
+    "derived": ("id", "kind", "evidence", "quantity", "source", "value", "unit", "atol", "compute"),
+    "erratum": ("id", "kind", "evidence", "origin", "quantity", "source", "value", "unit", "atol", "compute",
+                "corrected", "test"),
+    "outcome": ("id", "kind", "evidence", "quantity", "source", "compute"),
+}
+OPTIONAL = {
+    "printed": ("atol", "rtol", "tolerance_why", "note"),
+    "derived": ("rtol", "note"),
+    "erratum": ("rtol", "follows", "note"),
+    "outcome": ("note",),
+}
+CLOSED_FORM_RTOL = 1e-12   # a value typed to full precision from a closed form (see the rule)
 CSV_COLUMNS = (
     "paper", "claim_id", "kind", "quantity", "source", "paper_value",
-    "reproduced_value", "abs_error", "tolerance", "status", "n", "ci_low", "ci_high",
+    "reproduced_value", "abs_error", "tolerance", "status", "n", "ci_low", "ci_high", "evidence", "origin",
 )
 OUTCOME_LOWER_BOUND = 0.8  # an outcome claim passes when the Wilson interval's lower end reaches this
 MIN_TRIALS = 30            # valid trials a reported success rate must rest on
@@ -115,6 +167,39 @@ class SuccessRate:
         return f"{self.k}/{self.n} (95 % Wilson {low:.3f}–{high:.3f})"
 
 
+def printed_tolerance(value) -> Any:
+    """Half a unit of the last printed digit of each number (the rule of this module).
+
+    ``value`` holds the numbers as parsed with ``decimal.Decimal`` (so ``0.470`` keeps
+    its zero), ints or bools, possibly nested; the result has the same nesting, in floats.
+
+    >>> from decimal import Decimal as D
+    >>> printed_tolerance([D("0.470"), D("-0.47"), 12, D("4.06e35"), True])
+    [0.0005, 0.005, 0.5, 5e+32, 0.0]
+    >>> printed_tolerance(D("0.7071067811865476"))  # closed form typed in full: floating point
+    7.071067811865476e-13
+    """
+    if isinstance(value, list):
+        return [printed_tolerance(v) for v in value]
+    if isinstance(value, bool):
+        return 0.0
+    if isinstance(value, int):
+        return 0.5
+    if isinstance(value, Decimal):
+        half_digit = float(Decimal(5).scaleb(value.as_tuple().exponent - 1))
+        return max(half_digit, CLOSED_FORM_RTOL * abs(float(value)))
+    raise TypeError(f"a printed value must be a number, bool or list, got {type(value).__name__}")
+
+
+def _floats(value):
+    """Decimals (from parsing) to floats, keeping ints, bools and nesting."""
+    if isinstance(value, list):
+        return [_floats(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _floats(v) for k, v in value.items()}
+    return float(value) if isinstance(value, Decimal) else value
+
+
 @dataclass(frozen=True)
 class Claim:
     paper: str
@@ -123,6 +208,7 @@ class Claim:
     quantity: str
     source: str
     compute: str
+    evidence: str = "confirmation"
     value: Any = None
     unit: str = "-"
     atol: float = 0.0
@@ -131,10 +217,21 @@ class Claim:
     test: str | None = None
     note: str = ""
     file: str = ""
+    origin: str | None = None
+    follows: str | None = None
+    tolerance_why: str = ""
+    printed_tol: Any = None  # half a unit of each printed digit (printed and erratum claims)
+
+    @property
+    def uses_rule(self) -> bool:
+        """Whether ``value`` is compared under the printed-digit rule rather than ``atol``."""
+        return self.kind == "printed" and not self.tolerance_why
 
     def tolerance_text(self) -> str:
         if self.kind == "outcome":
             return f"Wilson low >= {OUTCOME_LOWER_BOUND:g}"
+        if self.uses_rule:
+            return f"half digit ({float(np.min(self.printed_tol)):g})"
         return f"{self.atol:g}" if not self.rtol else f"{self.atol:g}+{self.rtol:g}|x|"
 
 
@@ -165,12 +262,42 @@ class Result:
             "n": self.rate.n if self.rate else "",
             "ci_low": f"{low:.4f}" if self.rate else "",
             "ci_high": f"{high:.4f}" if self.rate else "",
+            "evidence": c.evidence,
+            "origin": c.origin or "",
         }
 
 
 def paper_info(paper: str) -> dict:
     with (ROOT / "papers" / paper / "claims.toml").open("rb") as fh:
         return tomllib.load(fh).get("paper", {})
+
+
+def _check_entry(entry: dict, where: str) -> None:
+    kind = entry.get("kind")
+    if kind not in KINDS:
+        raise LedgerError(f"{where}: kind must be one of {KINDS}, got {kind!r}")
+    missing = [k for k in REQUIRED[kind] if k not in entry]
+    if missing:
+        raise LedgerError(f"{where}: missing {missing}")
+    unknown = set(entry) - set(REQUIRED[kind]) - set(OPTIONAL[kind])
+    if unknown:
+        raise LedgerError(f"{where}: unknown keys {sorted(unknown)} for a {kind} claim"
+                          + (" (an outcome claim has no value, unit or tolerance)" if kind == "outcome" else ""))
+    if entry["evidence"] not in EVIDENCE:
+        raise LedgerError(f"{where}: evidence must be one of {EVIDENCE}, got {entry['evidence']!r}")
+    if entry["evidence"] == "consistency" and not any(b in entry.get("note", "").lower() for b in CONSISTENCY_BASES):
+        raise LedgerError(f"{where}: a consistency check's note must say whether the value is "
+                          f"{', '.join(CONSISTENCY_BASES)}")
+    if kind == "printed" and ("atol" in entry or "rtol" in entry) != ("tolerance_why" in entry):
+        raise LedgerError(f"{where}: a printed claim is compared under the printed-digit rule; "
+                          "a wider atol/rtol needs a tolerance_why, and a tolerance_why an atol")
+    if kind == "erratum":
+        if entry["origin"] not in ORIGINS:
+            raise LedgerError(f"{where}: origin must be one of {ORIGINS}, got {entry['origin']!r}")
+        if (entry["origin"] == "consequence") != ("follows" in entry):
+            raise LedgerError(f"{where}: an erratum of origin 'consequence' (and only one) names the erratum it follows")
+    if ":" not in entry["compute"]:
+        raise LedgerError(f"{where}: compute must be 'module:function'")
 
 
 def load_claims(paper: str) -> list[Claim]:
@@ -181,30 +308,34 @@ def load_claims(paper: str) -> list[Claim]:
     seen: dict[str, str] = {}
     for path in files:
         with path.open("rb") as fh:
-            raw = tomllib.load(fh)
+            raw = tomllib.load(fh, parse_float=Decimal)
         for entry in raw.get("claim", []):
             where = f"{path.relative_to(ROOT)} claim {entry.get('id', '?')!r}"
-            if entry.get("kind") not in KINDS:
-                raise LedgerError(f"{where}: kind must be one of {KINDS}, got {entry.get('kind')!r}")
-            required = REQUIRED_OUTCOME if entry["kind"] == "outcome" else REQUIRED
-            missing = [k for k in required if k not in entry]
-            if missing:
-                raise LedgerError(f"{where}: missing {missing}")
-            allowed = set(required) | set(OPTIONAL)
-            if entry["kind"] == "outcome":
-                allowed -= {"rtol", "corrected", "test"}
-            unknown = set(entry) - allowed
-            if unknown:
-                raise LedgerError(f"{where}: unknown keys {sorted(unknown)}"
-                                  + (" (an outcome claim has no value, unit or tolerance)" if entry["kind"] == "outcome" else ""))
-            if entry["kind"] == "erratum" and ("corrected" not in entry or "test" not in entry):
-                raise LedgerError(f"{where}: an erratum needs 'corrected' and 'test'")
-            if ":" not in entry["compute"]:
-                raise LedgerError(f"{where}: compute must be 'module:function'")
+            _check_entry(entry, where)
             if entry["id"] in seen:
                 raise LedgerError(f"{where}: id already used in {seen[entry['id']]}")
             seen[entry["id"]] = str(path.name)
-            claims.append(Claim(paper=paper, file=path.name, **entry))
+            printed_tol = printed_tolerance(entry["value"]) if entry["kind"] in ("printed", "erratum") else None
+            claims.append(Claim(paper=paper, file=path.name, printed_tol=printed_tol, **_floats(entry)))
+    errata = {c.id for c in claims if c.kind == "erratum"}
+    for c in claims:
+        if c.follows is not None and (c.follows not in errata or c.follows == c.id):
+            raise LedgerError(f"papers/{paper}/{c.file} claim {c.id!r}: follows {c.follows!r}, "
+                              "which is not another erratum of this paper")
+    return claims
+
+
+def load_all() -> list[Claim]:
+    """Every claim of every paper; ids must be unique across the ledgers."""
+    from forceasm import registry
+
+    claims, seen = [], {}
+    for paper in registry.papers():
+        for c in load_claims(paper):
+            if c.id in seen:
+                raise LedgerError(f"claim id {c.id!r} of {paper} is already used by {seen[c.id]}")
+            seen[c.id] = paper
+            claims.append(c)
     return claims
 
 
@@ -228,12 +359,20 @@ def max_abs_error(reproduced, expected) -> float:
     return float(np.max(np.where(np.isnan(diff), np.inf, diff)))
 
 
-def within(reproduced, expected, atol: float, rtol: float) -> bool:
+def within(reproduced, expected, atol, rtol: float = 0.0) -> bool:
+    """Elementwise ``|reproduced - expected| <= atol + rtol*|expected|``; ``atol`` may be an array."""
     a = np.asarray(reproduced, dtype=float)
     b = np.asarray(expected, dtype=float)
     if a.shape != b.shape:
         return False
-    return bool(np.all(np.abs(a - b) <= atol + rtol * np.abs(b)))
+    return bool(np.all(np.abs(a - b) <= np.asarray(atol, dtype=float) + rtol * np.abs(b)))
+
+
+def matches_printed(claim: Claim, reproduced) -> bool:
+    """Whether ``reproduced`` agrees with the printed ``value``: the rule, or the stated wider tolerance."""
+    if claim.kind == "printed" and claim.tolerance_why:
+        return within(reproduced, claim.value, claim.atol, claim.rtol)
+    return within(reproduced, claim.value, claim.printed_tol)
 
 
 def evaluate(claim: Claim) -> Result:
@@ -263,8 +402,9 @@ def evaluate(claim: Claim) -> Result:
     result.abs_error = max_abs_error(result.reproduced, claim.value)
     if claim.kind == "erratum":
         matches_corrected = within(result.reproduced, claim.corrected, claim.atol, claim.rtol)
-        matches_printed = within(result.reproduced, claim.value, claim.atol, claim.rtol)
-        result.status = "erratum" if matches_corrected and not matches_printed else "fail"
+        result.status = "erratum" if matches_corrected and not matches_printed(claim, result.reproduced) else "fail"
+    elif claim.kind == "printed":
+        result.status = "pass" if matches_printed(claim, result.reproduced) else "fail"
     else:
         result.status = "pass" if within(result.reproduced, claim.value, claim.atol, claim.rtol) else "fail"
     return result
@@ -301,6 +441,7 @@ def results_to_json(results: list[Result]) -> list[dict]:
         row["corrected"] = format_value(r.claim.corrected)
         row["note"] = r.claim.note
         row["test"] = r.claim.test or ""
+        row["follows"] = r.claim.follows or ""
         out.append(row)
     return out
 

@@ -70,22 +70,45 @@ def render_figure(recipe: FigureRecipe) -> dict:
             "csv": csvs, "chosen": chosen_parameters(recipe.data)}
 
 
-def _counts(papers: list[dict]) -> tuple[int, int, int, int, int]:
-    rows = [r for p in papers for r in p["claims"]]
-    reproduced = sum(r["status"] == "pass" for r in rows)
-    errata = sum(r["status"] == "erratum" for r in rows)
-    total_non_erratum = sum(r["kind"] != "erratum" for r in rows)
-    not_reproduced = sum(r["status"] == ledger.NOT_REPRODUCED for r in rows)
-    failing = sum(r["status"] == "fail" for r in rows)
-    return reproduced, total_non_erratum, errata, not_reproduced, failing
+def _counts(rows: list[dict]) -> dict:
+    """Claims reproduced (confirmations apart from consistency checks) and errata by origin."""
+    passed = [r for r in rows if r["status"] == "pass"]
+    errata = [r for r in rows if r["status"] == "erratum"]
+    return {
+        "reproduced": len(passed),
+        "total": sum(r["kind"] != "erratum" for r in rows),
+        "confirmation": sum(r.get("evidence") == "confirmation" for r in passed),
+        "consistency": sum(r.get("evidence") == "consistency" for r in passed),
+        "not_reproduced": sum(r["status"] == ledger.NOT_REPRODUCED for r in rows),
+        "errata": len(errata),
+        **{origin: sum(r.get("origin") == origin for r in errata) for origin in ledger.ORIGINS},
+        "failing": sum(r["status"] == "fail" for r in rows),
+    }
+
+
+def count_text(rows: list[dict]) -> str:
+    """E.g. '250 of 265 claims reproduced (221 confirmations, 29 consistency checks), 36 errata documented
+    (24 source errors, 9 OCR repairs, 3 consequences)'."""
+    n = _counts(rows)
+    line = (f"{n['reproduced']} of {n['total']} claims reproduced ({n['confirmation']} confirmations, "
+            f"{n['consistency']} consistency checks)")
+    if n["not_reproduced"]:
+        line += f", {n['not_reproduced']} not reproduced"
+    line += (f", {n['errata']} errata documented ({n['source']} source errors, {n['ocr']} OCR repairs, "
+             f"{n['consequence']} consequences)")
+    return line + (f", {n['failing']} FAILING" if n["failing"] else "")
 
 
 def summary_line(papers: list[dict]) -> str:
-    reproduced, total, errata, not_reproduced, failing = _counts(papers)
-    line = f"{reproduced} of {total} claims reproduced, {errata} errata documented"
-    if not_reproduced:
-        line += f", {not_reproduced} not reproduced"
-    return line + (f", {failing} FAILING" if failing else "")
+    return count_text([r for p in papers for r in p["claims"]])
+
+
+def _kind_text(row: dict) -> str:
+    """Kind with its evidence (consistency checks marked) and an erratum's origin."""
+    if row["kind"] == "erratum":
+        origin = row.get("origin", "")
+        return f"erratum ({origin} of {row['follows']})" if origin == "consequence" else f"erratum ({origin})"
+    return row["kind"] + (" · consistency" if row.get("evidence") == "consistency" else "")
 
 
 def _paper_value(row: dict) -> str:
@@ -120,23 +143,23 @@ def write(papers: list[dict]) -> None:
         md += [f"## {title}", "", f"{cite} — `{p['paper']}`; notes, choices and errata in `{readme}`.", ""]
         body += [f"<h2 id='{p['paper']}'>{html.escape(title)}</h2>",
                  f"<p>{html.escape(cite)} — <code>{p['paper']}</code>; notes, choices and errata in <code>{readme}</code>.</p>"]
-        n_ok = sum(r["status"] in ("pass", "erratum") for r in p["claims"])
-        md += [f"{n_ok} of {len(p['claims'])} claims reproduced or documented.", "",
+        counts = count_text(p["claims"]) + "."
+        md += [counts, "",
                "| id | kind | quantity | source | paper | reproduced | abs err | tol | status |",
                "|---|---|---|---|---|---|---|---|---|"]
         rows_html = []
         for r in p["claims"]:
-            paper_val, reproduced = _paper_value(r), _reproduced_value(r)
+            paper_val, reproduced, kind = _paper_value(r), _reproduced_value(r), _kind_text(r)
             md.append("| " + " | ".join(_md_escape(x) for x in (
-                r["claim_id"], r["kind"], r["quantity"], r["source"], _short(paper_val),
+                r["claim_id"], kind, r["quantity"], r["source"], _short(paper_val),
                 _short(reproduced), r["abs_error"], r["tolerance"], r["status"])) + " |")
             note = f"<br><small>{html.escape(r['note'])}</small>" if r.get("note") else ""
             rows_html.append(
-                f"<tr class='{r['status'].replace(' ', '-')}'><td>{html.escape(r['claim_id'])}</td><td>{r['kind']}</td>"
+                f"<tr class='{r['status'].replace(' ', '-')}'><td>{html.escape(r['claim_id'])}</td><td>{html.escape(kind)}</td>"
                 f"<td>{html.escape(r['quantity'])}{note}</td><td>{html.escape(r['source'])}</td>"
                 f"<td class='v'>{html.escape(_short(paper_val))}</td><td class='v'>{html.escape(_short(reproduced))}</td>"
                 f"<td>{r['abs_error']}</td><td>{r['tolerance']}</td><td class='st'>{r['status']}</td></tr>")
-        body.append(f"<p>{n_ok} of {len(p['claims'])} claims reproduced or documented.</p>")
+        body.append(f"<p>{html.escape(counts)}</p>")
         body.append("<table class='claims'><tr><th>id</th><th>kind</th><th>quantity</th><th>source</th>"
                     "<th>paper</th><th>reproduced</th><th>abs err</th><th>tol</th><th>status</th></tr>"
                     + "".join(rows_html) + "</table>")

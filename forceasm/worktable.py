@@ -47,7 +47,8 @@ import numpy as np
 from scipy import optimize
 
 from forceasm import data
-from forceasm.conventions import check_rotation, matrix_to_rotvec, rodrigues_to_matrix, rotvec_to_matrix
+from forceasm.conventions import (check_rotation, matrix_to_rodrigues, matrix_to_rotvec, rodrigues_to_matrix,
+                                  rotvec_to_matrix)
 from forceasm.solvers import BrownResult, ConvergenceError, brown, deflation_roots
 from forceasm.validation import as_array, positive
 
@@ -848,6 +849,28 @@ def trajectory_points(points) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"trajectory point {i}: {name} = {p[i, j]:g} is outside INTRA's open interval "
                          f"({lower[j]:g}, {upper[j]:g})")
     return p[:, :3].copy(), p[:, 3:] / 1000.0
+
+
+def in_program_workspace(R, T) -> np.ndarray:
+    """Whether platform poses lie in the workspace the program accepts: INTRA's open box (§5.2.3, App. A).
+
+    The thesis counts only "physically allowable platform locations" among the FK roots
+    (§5.2.3); the only such set it defines is what INTRA lets the operator command:
+    −60 < x, y < 60, 260 < z < 320 (mm) and |1000ρ_i| < 200, ρ = 2 tan(δ/2)â. ``R``
+    (..., 3, 3) need not be exactly orthonormal (CORD4's frame is re-orthonormalised);
+    ``T`` (..., 3) in mm. Returns a bool array (...).
+
+    >>> bool(in_program_workspace(np.eye(3), [0.0, 0.0, 290.0])), bool(in_program_workspace(np.eye(3), [0, 0, 333.8]))
+    (True, False)
+    """
+    d = data.load(DATA_FILE)
+    R = as_array(R, "R", (..., 3, 3))
+    T = as_array(T, "T", (..., 3))
+    xy, (zlo, zhi), rho_limit = d["trajectory_xy_limit"], d["trajectory_z_range"], d["trajectory_rodrigues_limit"]
+    frames = np.asarray([_orthonormal_frame(r) for r in R.reshape(-1, 3, 3)]).reshape(R.shape)
+    rho = 1000.0 * matrix_to_rodrigues(frames)
+    return (np.all(np.abs(T[..., :2]) < xy, -1) & (T[..., 2] > zlo) & (T[..., 2] < zhi)
+            & np.all(np.abs(rho) < rho_limit, -1))
 
 
 @dataclass(frozen=True)

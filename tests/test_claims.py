@@ -3,11 +3,12 @@
 import ast
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from forceasm import ROOT, ledger, registry
+from forceasm import ROOT, ledger
 
-CLAIMS = [c for p in registry.papers() for c in ledger.load_claims(p)]
+CLAIMS = ledger.load_all()
 
 
 @pytest.mark.parametrize("claim", CLAIMS, ids=[f"{c.paper}:{c.id}" for c in CLAIMS])
@@ -36,3 +37,32 @@ def test_erratum_names_an_existing_test(claim):
     tree = ast.parse(file.read_text())
     names = {n.name for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
     assert name.split("::")[0].split("[")[0] in names, f"{claim.id}: {path} has no test {name}"
+
+
+PRINTED = [c for c in CLAIMS if c.kind == "printed"]
+
+
+@pytest.mark.parametrize("claim", PRINTED, ids=[f"{c.paper}:{c.id}" for c in PRINTED])
+def test_printed_claim_follows_the_tolerance_rule(claim):
+    """Every printed value is compared within half a unit of its last printed digit, unless the claim says why not.
+
+    test_claim evaluates it under that tolerance; here: a claim that opts out states why and
+    really needs more than the rule somewhere (otherwise the rule would do).
+    """
+    if claim.uses_rule:
+        return
+    assert claim.tolerance_why.strip(), claim.id
+    stated = claim.atol + claim.rtol * abs(np.asarray(claim.value, dtype=float))
+    assert np.any(stated > np.asarray(claim.printed_tol)), f"{claim.id}: the rule already allows {claim.printed_tol}"
+
+
+def test_errata_follow_the_rule_and_name_real_causes():
+    """An erratum's printed value lies outside the rule's tolerance of its corrected value; consequences chain to a cause."""
+    by_id = {c.id: c for c in ERRATA}
+    for c in ERRATA:
+        assert not ledger.within(c.corrected, c.value, c.printed_tol), f"{c.id}: a rounding difference is no erratum"
+        seen = {c.id}
+        while c.origin == "consequence":
+            c = by_id[c.follows]
+            assert c.id not in seen, f"errata {sorted(seen)} follow each other in a circle"
+            seen.add(c.id)

@@ -53,6 +53,17 @@ def test_erratum_o4_is_minus_1133():
     assert abs(L[3] @ p - (-0.133)) > 1.0
 
 
+def test_erratum_truncated_entries():
+    """-8/17 (Ex1 Gᵀ B_A) and -1/6 (Ex2 {3}B_a) are printed truncated, -0.470 and -0.166; rounding gives -0.471, -0.167."""
+    GB = np.asarray(recipes.ex1_GB())
+    Ba3 = np.asarray(recipes.ex2_Ba3())
+    for exact, printed in ((GB[1, 1], -0.470), (GB[3, 3], -0.470), (Ba3[1, 4], -0.166)):
+        assert exact in (pytest.approx(-8 / 17, abs=1e-12), pytest.approx(-1 / 6, abs=1e-12))
+        assert abs(exact - printed) > 0.0005  # outside half a unit of the last printed digit
+        assert np.trunc(exact * 1000) / 1000 == pytest.approx(printed, abs=1e-12)
+        assert round(exact, 3) != printed
+
+
 def test_erratum_rows_127_fix_first_row():
     """Rows 1–2 of G_μᵀ (Eq. 12) involve only a11, a12 and are independent, so as equalities a11 = a12 = 0."""
     G = recipes.ex1_condition_matrix()

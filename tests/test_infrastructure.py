@@ -2,6 +2,7 @@
 
 import math
 import subprocess
+from decimal import Decimal
 import sys
 import textwrap
 
@@ -37,7 +38,8 @@ def test_ledger_rejects_a_malformed_claim(tmp_path, monkeypatch):
     (paper / "claims.toml").write_text(textwrap.dedent("""
         [[claim]]
         id = "x"
-        kind = "printed"
+        kind = "derived"
+        evidence = "confirmation"
         quantity = "q"
         source = "Eq. 1"
         value = 1.0
@@ -52,14 +54,21 @@ def test_ledger_rejects_a_malformed_claim(tmp_path, monkeypatch):
 def test_evaluate_statuses(monkeypatch):
     monkeypatch.setattr(ledger, "resolve", lambda dotted: (lambda: math.tau))
 
-    def make(kind, value, corrected=None):
+    def make(kind, value, corrected=None, printed=None):
         return ledger.Claim(paper="p", id="i", kind=kind, quantity="q", source="s", value=value, unit="-",
-                            atol=1e-3, compute="math:tau", corrected=corrected, test="t::t")
+                            atol=1e-3, compute="math:tau", corrected=corrected, test="t::t",
+                            printed_tol=ledger.printed_tolerance(Decimal(printed or repr(value))))
 
     assert ledger.evaluate(make("printed", 6.2832)).status == "pass"
-    assert ledger.evaluate(make("printed", 6.3)).status == "fail"
+    assert ledger.evaluate(make("printed", 6.283)).status == "pass"   # 6.2832 rounds to the printed 6.283
+    assert ledger.evaluate(make("printed", 6.284)).status == "fail"   # the rule: half a unit of the last digit
+    assert ledger.evaluate(make("printed", 6.3)).status == "pass"
+    assert ledger.evaluate(make("printed", 6.30, printed="6.30")).status == "fail"
+    assert ledger.evaluate(make("derived", 6.3)).status == "fail"     # a derived claim uses its atol
     assert ledger.evaluate(make("erratum", 3.0, corrected=math.tau)).status == "erratum"
     assert ledger.evaluate(make("erratum", math.tau, corrected=math.tau)).status == "fail"
+    # a printed value within half a digit of ours can never be an erratum, even with a tight atol
+    assert ledger.evaluate(make("erratum", 6.28, corrected=math.tau)).status == "fail"
     assert ledger.max_abs_error([1, 2], [1, 2, 3]) == math.inf
 
 
@@ -113,7 +122,8 @@ def test_success_rate_wilson_interval_and_bad_input():
 
 
 def _rate_claim(kind, **fields):
-    return ledger.Claim(paper="p", id="i", kind=kind, quantity="q", source="s", compute="m:f", **fields)
+    return ledger.Claim(paper="p", id="i", kind=kind, evidence="confirmation", quantity="q", source="s",
+                        compute="m:f", **fields)
 
 
 @pytest.mark.parametrize("k, status", [(30, "pass"), (29, "pass"), (27, ledger.NOT_REPRODUCED), (0, ledger.NOT_REPRODUCED)])
@@ -149,7 +159,7 @@ def test_derived_claim_compares_a_success_rate_with_its_value(monkeypatch):
 def test_ledger_validates_outcome_fields(tmp_path, monkeypatch):
     paper = tmp_path / "papers" / "demo"
     paper.mkdir(parents=True)
-    entry = 'id = "x"\nkind = "outcome"\nquantity = "q"\nsource = "§1"\ncompute = "math:pi"\n'
+    entry = 'id = "x"\nkind = "outcome"\nevidence = "confirmation"\nquantity = "q"\nsource = "§1"\ncompute = "math:pi"\n'
     (paper / "claims.toml").write_text("[[claim]]\n" + entry)
     monkeypatch.setattr(ledger, "ROOT", tmp_path)
     (claim,) = ledger.load_claims("demo")
@@ -165,16 +175,113 @@ def test_ledger_validates_outcome_fields(tmp_path, monkeypatch):
 def test_report_shows_outcomes_and_counts_them(tmp_path, monkeypatch):
     from forceasm import report
 
-    def row(kind, status, **extra):
+    def row(kind, status, evidence="confirmation", origin="", follows="", **extra):
         return {"claim_id": "c", "kind": kind, "quantity": "q", "source": "s", "paper_value": "",
                 "reproduced_value": "0.9", "abs_error": "nan", "tolerance": "t", "status": status,
-                "corrected": "", "note": "", "n": "", "ci_low": "", "ci_high": ""} | extra
+                "corrected": "", "note": "", "n": "", "ci_low": "", "ci_high": "", "evidence": evidence,
+                "origin": origin, "follows": follows} | extra
 
-    rows = [row("printed", "pass"), row("outcome", ledger.NOT_REPRODUCED, n=30, ci_low="0.7438", ci_high="0.9654")]
+    rows = [row("printed", "pass"), row("derived", "pass", evidence="consistency"),
+            row("outcome", ledger.NOT_REPRODUCED, n=30, ci_low="0.7438", ci_high="0.9654"),
+            row("erratum", "erratum", origin="source"), row("erratum", "erratum", origin="ocr"),
+            row("erratum", "erratum", origin="consequence", follows="E-x"), row("derived", "fail")]
     papers = [{"paper": "demo", "info": {"title": "Demo"}, "claims": rows, "figures": []}]
-    assert report.summary_line(papers) == "1 of 2 claims reproduced, 0 errata documented, 1 not reproduced"
+    assert report.summary_line(papers) == (
+        "2 of 4 claims reproduced (1 confirmations, 1 consistency checks), 1 not reproduced, "
+        "3 errata documented (1 source errors, 1 OCR repairs, 1 consequences), 1 FAILING")
     monkeypatch.setattr(report, "BUILD", tmp_path)
     report.write(papers)
     md = (tmp_path / "report.md").read_text()
-    assert "| 27/30 = 0.9 [0.7438, 0.9654] |" in md and "1 of 2 claims reproduced or documented." in md
+    assert "| 27/30 = 0.9 [0.7438, 0.9654] |" in md
+    assert "| erratum (consequence of E-x) |" in md and "| derived · consistency |" in md
     assert "<tr class='not-reproduced'>" in (tmp_path / "report.html").read_text()
+
+
+def _ledger_error(tmp_path, monkeypatch, text):
+    paper = tmp_path / "papers" / "demo"
+    paper.mkdir(parents=True, exist_ok=True)
+    (paper / "claims.toml").write_text(textwrap.dedent(text))
+    monkeypatch.setattr(ledger, "ROOT", tmp_path)
+    with pytest.raises(ledger.LedgerError) as err:
+        ledger.load_claims("demo")
+    return str(err.value)
+
+
+PRINTED = """
+    [[claim]]
+    id = "x"
+    kind = "printed"
+    evidence = "{evidence}"
+    quantity = "q"
+    source = "Eq. 1"
+    value = 1.0
+    unit = "-"
+    compute = "math:pi"
+    {extra}
+    """
+ERRATUM = """
+    [[claim]]
+    id = "e1"
+    kind = "erratum"
+    evidence = "confirmation"
+    origin = "source"
+    quantity = "q"
+    source = "Eq. 1"
+    value = 1.0
+    corrected = 2.0
+    unit = "-"
+    atol = 0.01
+    compute = "math:pi"
+    test = "t::t"
+
+    [[claim]]
+    id = "e2"
+    kind = "erratum"
+    evidence = "confirmation"
+    {origin}
+    quantity = "q"
+    source = "Eq. 2"
+    value = 1.0
+    corrected = 2.0
+    unit = "-"
+    atol = 0.01
+    compute = "math:pi"
+    test = "t::t"
+    """
+
+
+def test_ledger_validates_evidence_origin_and_tolerance(tmp_path, monkeypatch):
+    def error(text):
+        return _ledger_error(tmp_path, monkeypatch, text)
+
+    assert "evidence must be one of" in error(PRINTED.format(evidence="proof", extra=""))
+    assert "must say whether the value is fitted" in error(PRINTED.format(evidence="consistency", extra='note = "ok"'))
+    assert "needs a tolerance_why" in error(PRINTED.format(evidence="confirmation", extra="atol = 0.1"))
+    assert "needs a tolerance_why" in error(PRINTED.format(evidence="confirmation", extra='tolerance_why = "w"'))
+    assert "missing ['origin']" in error(ERRATUM.format(origin=""))
+    assert "origin must be one of" in error(ERRATUM.format(origin='origin = "typo"'))
+    assert "names the erratum it follows" in error(ERRATUM.format(origin='origin = "consequence"'))
+    assert "names the erratum it follows" in error(ERRATUM.format(origin='origin = "ocr"\nfollows = "e1"'))
+    assert "not another erratum" in error(ERRATUM.format(origin='origin = "consequence"\nfollows = "e3"'))
+    (paper_dir := tmp_path / "papers" / "demo").mkdir(parents=True, exist_ok=True)
+    (paper_dir / "claims.toml").write_text(textwrap.dedent(ERRATUM.format(origin='origin = "consequence"\nfollows = "e1"')))
+    e1, e2 = ledger.load_claims("demo")
+    assert (e1.origin, e2.origin, e2.follows) == ("source", "consequence", "e1")
+    (paper_dir / "claims.toml").write_text(textwrap.dedent(PRINTED.format(
+        evidence="consistency", extra='note = "Consistency check (transcribed): read back from the data file."')))
+    (claim,) = ledger.load_claims("demo")
+    assert claim.evidence == "consistency" and claim.uses_rule and claim.printed_tol == pytest.approx(0.05)
+
+
+def test_printed_tolerance_rule():
+    D = Decimal
+    assert ledger.printed_tolerance([D("0.470"), D("-0.47"), 12, D("4.06e35"), True]) == [5e-4, 5e-3, 0.5, 5e32, 0.0]
+    assert ledger.printed_tolerance(D("2.5e-13")) == pytest.approx(5e-15)   # relative in scientific notation
+    assert ledger.printed_tolerance(D("0.7071067811865476")) == pytest.approx(0.7071067811865476e-12)
+    with pytest.raises(TypeError, match="a printed value must be"):
+        ledger.printed_tolerance("0.5")
+
+
+def test_claim_ids_are_unique_across_the_ledgers():
+    claims = ledger.load_all()
+    assert len({c.id for c in claims}) == len(claims)

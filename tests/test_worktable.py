@@ -382,8 +382,8 @@ def test_connectivity():
 # --------------------------------------------------------------------------- errata
 
 
-def test_erratum_second_feasible_root():
-    """'Only one feasible root for any ℓ_i' (§5.2.3) fails: a second, on-edge configuration passes every condition."""
+def test_on_edge_root_passes_cord4_but_is_no_allowable_location():
+    """A second, on-edge configuration passes every condition CORD4 imposes, but not the program's workspace (§5.2.3)."""
     legs = np.array([300.0] * 5 + [350.0])
     census = wt.root_census(legs, max_rotation_deg=90.0)
     roots = census.roots[census.feasible]
@@ -397,6 +397,8 @@ def test_erratum_second_feasible_root():
         heights.append(T[2])
     assert sorted(np.round(heights, 1)) == [193.3, 283.9]
     assert wt.is_feasible(roots, legs, max_rotation_deg=45.0).tolist().count(True) == 1
+    allowable = wt.in_program_workspace(R_all, T_all)
+    assert allowable.tolist() == [T[2] > 200 for T in T_all]  # only the assembled table (z = 283.9 mm)
     _, T_fk, _ = wt.forward_kinematics(legs)  # Brown from π/2 finds the assembled one
     assert T_fk[2] == pytest.approx(283.883146, abs=1e-5)
     with pytest.raises(ValueError, match="max_rotation_deg"):

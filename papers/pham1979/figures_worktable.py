@@ -87,9 +87,9 @@ def table_poses():
                 "the platform centroid it gives and by its normal's z component. Filled circles: the one feasible "
                 "root per set (jacks above the base, link CD up, normal up, rotation below 45°); the open square "
                 "is the on-edge root of (300, 300, 300, 300, 300, 350), which passes the same tests with CORD4's "
-                "90° bound (erratum T-E-one-feasible); crosses: the roots found from CORD4's guess π/2 by Brown's "
+                "90° bound but lies far outside the platform locations the program accepts (claim T-feasible-root); crosses: the roots found from CORD4's guess π/2 by Brown's "
                 "method with Brown–Gearhart deflation (all legs 300 mm). The thesis says 'up to nine roots … only "
-                "one feasible'; we find 64 real roots (128 for 350×6) and exactly one feasible for every set.",
+                "one feasible'; we find 64 real roots (128 for 350×6) and at most one allowable root for every set.",
         data=DATA)
 def fk_roots():
     fig, ax = plt.subplots(figsize=(9.0, 4.4))

@@ -260,6 +260,27 @@ def feasible_root_counts() -> list[int]:
     return [c.n_feasible for c in censuses()]
 
 
+def allowable_root_counts() -> list[int]:
+    """FK roots per census leg set that pass CORD4's conditions and lie in the program's workspace.
+
+    CORD4's conditions: jacks above the base, link CD up, platform normal up, δ < 90°;
+    the workspace is INTRA's box (:func:`forceasm.worktable.in_program_workspace`), the
+    thesis' "physically allowable platform locations" (§5.2.3). A leg set whose
+    assembled pose lies outside the box (350×6, the alternating sets) has none.
+    """
+    counts = []
+    for c in censuses():
+        upright = worktable.is_feasible(c.roots, c.legs, max_rotation_deg=90.0)
+        R, T = worktable.platform_pose(c.roots[upright], c.legs)
+        counts.append(int(np.count_nonzero(worktable.in_program_workspace(R, T))))
+    return counts
+
+
+def most_allowable_roots() -> int:
+    """The largest number of allowable FK roots of any census leg set ("only one of these roots is feasible")."""
+    return max(allowable_root_counts())
+
+
 def real_root_counts() -> list[int]:
     """Distinct real roots (mod 2π) of Eqs. 5.13–5.14 per census leg set."""
     return [len(c.roots) for c in censuses()]
