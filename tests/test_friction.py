@@ -64,6 +64,19 @@ def test_erratum_truncated_entries():
         assert round(exact, 3) != printed
 
 
+def test_erratum_at_most_r_per_diagonal_entry():
+    """§3.3 bounds the basis matrices per diagonal entry of P by r = 2; Example 2 has sub-cones of 5, 3, 5 edges."""
+    W, W_hat, mu = recipes.example2()
+    assert [len(e) for e in fr.subspace_edges(W, W_hat, mu)] == [5, 3, 5]
+    per_entry = np.zeros(3, dtype=int)
+    for A in recipes.ex2_basis():
+        P = fr.power_matrix(W, A)
+        rows = np.flatnonzero(np.abs(P).max(axis=1) > 1e-9)
+        assert len(rows) == 1                       # each basis matrix powers one row of P (Eq. 24)
+        per_entry += np.abs(np.diag(P)) > 1e-9
+    assert per_entry.max() == recipes.ex2_max_matrices_per_diagonal_entry() == 4 > 2
+
+
 def test_erratum_rows_127_fix_first_row():
     """Rows 1–2 of G_μᵀ (Eq. 12) involve only a11, a12 and are independent, so as equalities a11 = a12 = 0."""
     G = recipes.ex1_condition_matrix()

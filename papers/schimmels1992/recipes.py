@@ -318,3 +318,51 @@ def simulated_final_forces() -> np.ndarray:
 def fig2_singular_values() -> np.ndarray:
     """Singular values of the Fig. 2 W; the smallest measures how far it is from non-deterministic."""
     return fixtures.singular_values(_caption_W(FIG2, "fig2_wrenches"))
+
+
+# --------------------------------------------------------------------------- #
+# statements checked over many fixtures (coverage of Fig. 1, §VI, §VII.B and §VIII)
+# --------------------------------------------------------------------------- #
+
+
+def fig1_constraint_is_vy_plus_a_omega() -> bool:
+    """Fig. 1: a fixel at x = a pushing along +y allows exactly the twists with v_y + aω ≥ 0 (wᵀt, Eq. 1)."""
+    rng = np.random.default_rng(1)
+    for a in rng.uniform(-3.0, 3.0, 20):
+        w = fixtures.planar_wrench([a, 0.0], [0.0, 1.0])
+        twists = rng.normal(size=(200, 3))           # (v_x, v_y, ω)
+        if not np.allclose(twists @ w, twists[:, 1] + a * twists[:, 2], atol=1e-12):
+            return False
+    return True
+
+
+def every_deterministic_fixture_assembles() -> bool:
+    """§VI (and the abstract): every deterministic fixture is linearly force-assemblable — the §VI
+    design passes the necessary and sufficient conditions (19)/(20) on 100 random planar and 20
+    random spatial deterministic fixtures (the property test draws more)."""
+    for dim, seeds in ((3, range(100)), (6, range(20))):
+        for seed in seeds:
+            W = fixtures.random_fixture(dim, seed=seed)
+            v0, A = fixtures.design_admittance(W)
+            if not (fixtures.is_deterministic(W) and fixtures.check_force_assembly(W, v0, A).ok):
+                return False
+    return True
+
+
+def off_diagonal_alpha_forces() -> list[bool]:
+    """§VII.B: [with a diagonal α* the contact forces stay the same as fixels are added,
+    with α2 > 0 fixel 1 pushes harder with {1, 2} in contact than with {1} alone]."""
+    W = _W()
+    diagonal = fixtures.check_force_assembly(W, *fixtures.design_admittance(W))
+    coupled = fixtures.check_force_assembly(W, *fixtures.design_admittance(W, alpha=[1, 0.5, 0, 0, 1, 0, 0, 0, 1.0]))
+    same = all(np.allclose(phi, 1.0) for phi in diagonal.forces.values())
+    grows = bool(coupled.ok and coupled.forces[(0, 1)][0] > coupled.forces[(0,)][0])
+    return [bool(diagonal.ok and same), grows]
+
+
+def typical_max_friction_exceeds_0_15() -> bool:
+    """§VIII: 'a typical maximum coefficient of friction for a fixture is greater than 0.15' — the
+    median μ* (1994 Eq. 4) of 200 random deterministic planar fixtures."""
+    from papers.schimmels1994.recipes import random_mu_stars
+
+    return bool(np.median(random_mu_stars()) > 0.15)

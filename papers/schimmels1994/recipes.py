@@ -718,3 +718,99 @@ def _main() -> None:
 
 if __name__ == "__main__":
     _main()
+
+
+# --------------------------------------------------------------------------- #
+# statements checked over many fixtures (coverage of §3.2–§4 and the abstract)
+# --------------------------------------------------------------------------- #
+
+RANDOM_SEEDS = range(200)   # random planar fixtures of the statements below (seeds 0..199)
+_ROT90 = np.array([[0.0, -1.0], [1.0, 0.0]])
+
+
+def random_planar_fixture(seed: int, min_singular_value: float = 0.1) -> tuple[np.ndarray, np.ndarray]:
+    """``(W, Ŵ)`` of a random deterministic 3-fixel planar fixture: points in [−1, 1]², random unit
+    normals, tangents = normals rotated +90°; redrawn until the smallest singular value of W
+    reaches ``min_singular_value``."""
+    rng = np.random.default_rng(seed)
+    while True:
+        points = rng.uniform(-1, 1, (3, 2))
+        normals = rng.normal(size=(3, 2))
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        W = fixtures.wrench_matrix(points, normals)
+        if fixtures.singular_values(W)[-1] >= min_singular_value:
+            return W, fixtures.wrench_matrix(points, normals @ _ROT90.T)
+
+
+@lru_cache(maxsize=None)
+def random_mu_stars() -> np.ndarray:
+    """μ* (Eq. 4) of the random planar fixtures of :data:`RANDOM_SEEDS`."""
+    return np.array([fr.max_characteristic_friction(*random_planar_fixture(s)) for s in RANDOM_SEEDS])
+
+
+def ex1_observation2_split() -> list[int]:
+    """Observation 2: of the 3-row sets of ``G_μᵀ`` that are independent, how many have two rows with
+    first Kronecker factor ±w₁, and how many two with ±w₂ (row (k, i, j) has first factor w_i)."""
+    G, sets = _ex1_three_row_sets()
+    n = int(round(math.sqrt(G.shape[1])))
+    counts = [0] * n
+    for S in sets:
+        if np.linalg.matrix_rank(G[list(S)]) < 3:
+            continue
+        firsts = [(row // n) % n for row in S]
+        counts[max(range(n), key=firsts.count)] += 1
+    return counts
+
+
+def ex2_max_matrices_per_diagonal_entry() -> int:
+    """§3.3: the largest number of basis matrices whose power matrix P = WᵀAW has a non-zero entry
+    on one diagonal position (the paper says at most r = 2)."""
+    W = example2()[0]
+    P = np.array([fr.power_matrix(W, A) for A in ex2_basis()])
+    return int(np.max(np.sum(np.abs(np.diagonal(P, axis1=1, axis2=2)) > 1e-9, axis=0)))
+
+
+def ex2_cone_solid_angles(samples: int = 400_000, seed: int = 1994) -> list[float]:
+    """Fraction of all directions (a 3-D solid angle over 4π) inside each sub-cone {i}a of Example 2, μ = 0.25."""
+    W, W_hat, mu = example2()
+    d = np.random.default_rng(seed).normal(size=(samples, 3))
+    return [float(np.mean(np.all(d @ fr.subspace_conditions(W, W_hat, mu, i).T <= 0.0, axis=1))) for i in range(3)]
+
+
+def ex2_cone2_substantially_smaller() -> bool:
+    """§4.1 'the cone of {2}a is substantially smaller than that of {1}a', read as less than half its solid angle."""
+    sizes = ex2_cone_solid_angles()
+    return bool(sizes[1] < 0.5 * sizes[0])
+
+
+def result1_edges_below_mu_star() -> bool:
+    """Result 1: whenever Eq. (4) holds (μ < μ*), every sub-cone has a non-trivial edge — on Examples 1
+    and 2 and the random fixtures, at μ = 0.25, 0.5, 0.9 and 0.999 of min(μ*, 1)."""
+    cases = [example1()[:2], example2()[:2]] + [random_planar_fixture(s) for s in RANDOM_SEEDS[:50]]
+    for W, W_hat in cases:
+        mu_star = min(fr.max_characteristic_friction(W, W_hat), 1.0)
+        for fraction in (0.25, 0.5, 0.9, 0.999):
+            if min(len(e) for e in fr.subspace_edges(W, W_hat, fraction * mu_star)) == 0:
+                return False
+    return True
+
+
+def subcone_edges_exist_above_mu_star() -> bool:
+    """Whether some fixture keeps edges in every sub-cone at 1.05 μ* (the abstract says basis matrices
+    exist only below μ*); Example 2's {2} cone does collapse, random fixture 3 keeps all three."""
+    for W, W_hat in [example2()[:2]] + [random_planar_fixture(s) for s in RANDOM_SEEDS[:10]]:
+        mu = 1.05 * fr.max_characteristic_friction(W, W_hat)
+        if min(len(e) for e in fr.subspace_edges(W, W_hat, mu)) > 0:
+            return True
+    return False
+
+
+def z_matrix_lemma_holds(samples: int = 20_000, seed: int = 58) -> bool:
+    """A.58–A.60: for 3×3 Z-matrices with positive diagonal, det > 0 (A.59) implies every 2×2 principal
+    minor > 0 (A.60, and so on) and a non-negative inverse (φ ≥ 0 in A.1); random Z-matrices."""
+    rng = np.random.default_rng(seed)
+    M = -rng.exponential(1.0, (samples, 3, 3))
+    M[:, np.arange(3), np.arange(3)] = rng.exponential(3.0, (samples, 3))
+    M = M[np.linalg.det(M) > 0]
+    minors = np.stack([np.linalg.det(M[:, S][:, :, S]) for S in ([0, 1], [0, 2], [1, 2])], axis=1)
+    return bool(len(M) > samples // 4 and np.all(minors > 0) and np.all(np.linalg.inv(M) >= -1e-12))
