@@ -8,6 +8,7 @@ import pandas as pd
 
 from forceasm import data, worktable
 from forceasm.registry import figure
+from papers.pham1979 import recipes_worktable_sim as rws
 from sims import worktable as sim
 
 DATA = [sim.SIM_DATA, worktable.DATA_FILE]
@@ -117,17 +118,7 @@ def sim_pose_error():
                 "the '.01 mm' of §5.1 and reaches about 1.3 times it where the jacks' rounding errors add up.",
         data=DATA)
 def sim_quantisation():
-    d = data.load(sim.SIM_DATA)
-    step = d["quantisation_grid_step"]
-    axis = np.arange(-70.0, 70.0 + step / 2, step)
-    X, Y = np.meshgrid(axis, axis)
-    T = np.stack([X, Y, np.full_like(X, d["reference_height"])], -1)
-    R = np.broadcast_to(worktable.pose_from_generalised([0, 0, 0, *np.array(d["quantisation_tilt"]) * 1e-3])[0],
-                        X.shape + (3, 3))
-    ok = worktable.reachable(R, T)
-    position = np.full(X.shape, np.nan)
-    rotation = np.full(X.shape, np.nan)
-    position[ok], rotation[ok] = sim.quantisation_error(R[ok], T[ok])
+    X, Y, ok, position, rotation = rws.quantisation_slice()
     fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.4))
     for ax, values, scale, label in ((axes[0], position, 1e3, "position error (µm)"),
                                      (axes[1], rotation, 1e6, "rotation error (µrad)")):

@@ -352,3 +352,47 @@ def noise_study() -> pd.DataFrame:
                              "rotation_error_rad": float(bl.rotation_angle_between(R_est, R_true)),
                              "translation_error_mm": float(np.linalg.norm(t_est - t_true))})
     return pd.DataFrame(rows)
+
+
+def force_force_numerical_round_trip(poses: int = 100) -> float:
+    """The thesis' numerical force–force route (§3.3.2.1, Brown's method on nine equations) on random
+    poses, each started from the true rotation turned by a random 0.05 rad: max |R − R̂| over the
+    solutions it accepts (at least 90 % of the poses, else ``RuntimeError``).
+
+    The nine equations leave the signs of the unmatched force components free, so some starts
+    converge to wrong roots; the solver checks all of Eqs. 3.7–3.15 and rejects those.
+    """
+    from forceasm.solvers import ConvergenceError
+
+    cfg, rng, R, t = _round_trip_setup()
+    R, t = R[:poses], t[:poses]
+    f, lever = cfg["force_N"], cfg["lever_mm"]
+    a = bl.synthetic_force_pair(R, t, rng.normal(size=(poses, 3)) * f, rng.uniform(-lever, lever, (poses, 3)))
+    b = bl.synthetic_force_pair(R, t, rng.normal(size=(poses, 3)) * f, rng.uniform(-lever, lever, (poses, 3)))
+    axes = rng.normal(size=(poses, 3))
+    starts = Rotation.from_rotvec(0.05 * axes / np.linalg.norm(axes, axis=1, keepdims=True)).as_matrix() @ R
+    errors, rejected = [], 0
+    for k in range(poses):
+        try:
+            errors.append(np.abs(bl.force_force_numerical(a[0][k], b[0][k], a[2][k], b[2][k], starts[k]) - R[k]).max())
+        except (ValueError, ConvergenceError):
+            rejected += 1
+    if rejected > poses // 10:
+        raise RuntimeError(f"{rejected} of {poses} starts ended on wrong roots")
+    return float(max(errors))
+
+
+def moved_hand_round_trip() -> list[float]:
+    """[max |R − R̂|, max |t − t̂|/translation_mm] when B1 moves by a known (R_D, t_D) between the two
+    readings, compensated by Eqs. 3.19–3.48 and solved by the §4.1 closed form, on random poses."""
+    cfg, rng, R, t = _round_trip_setup()
+    n, f, lever, span = cfg["poses"], cfg["force_N"], cfg["lever_mm"], cfg["translation_mm"]
+    R_D = Rotation.random(n, random_state=rng).as_matrix()
+    t_D = rng.uniform(-span, span, (n, 3)) / 3.0
+    R_new = np.swapaxes(R_D, -1, -2) @ R
+    t_new = np.einsum("nji,nj->ni", R_D, t - t_D)
+    a = bl.synthetic_force_pair(R, t, rng.normal(size=(n, 3)) * f, rng.uniform(-lever, lever, (n, 3)))
+    b = bl.synthetic_force_pair(R_new, t_new, rng.normal(size=(n, 3)) * f, rng.uniform(-lever, lever, (n, 3)))
+    F1_star, M1_star = bl.hand_motion_compensated(R_D, t_D, b[0], b[1])
+    R_est, t_est = bl.force_force(a[0], a[1], F1_star, M1_star, a[2], a[3], b[2], b[3])
+    return _errors(R_est, t_est, R, t, span)

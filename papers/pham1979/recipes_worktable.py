@@ -281,6 +281,17 @@ def most_allowable_roots() -> int:
     return max(allowable_root_counts())
 
 
+def deflation_root_counts() -> list[int]:
+    """Roots Brown + Brown–Gearhart deflation reaches from CORD4's guess π/2, per census leg set."""
+    return [len(worktable.deflation_census(legs)) for legs in data.value(TABLE, "census_leg_sets")]
+
+
+def deflation_reaches_up_to_nine() -> bool:
+    """§5.2.3 'up to nine roots' by deflation: on every census leg set deflation stops at nine roots or
+    fewer, well short of the real roots the multistart census finds (64 or 128)."""
+    return all(0 < d <= 9 < len(c.roots) for d, c in zip(deflation_root_counts(), censuses()))
+
+
 def real_root_counts() -> list[int]:
     """Distinct real roots (mod 2π) of Eqs. 5.13–5.14 per census leg set."""
     return [len(c.roots) for c in censuses()]

@@ -139,3 +139,29 @@ def motor_steps_difference() -> float:
     """Largest |drive-chain steps − NULEG's steps before truncation|, jacks with the Hooke correction (|SCREW| > 1°)."""
     ours, nuleg, corrected = _motor_steps_both()
     return float(np.abs(ours - nuleg)[corrected].max())
+
+
+@lru_cache(maxsize=None)
+def quantisation_slice():
+    """Pose error with every jack at its nearest whole motor step over the reachable level slice
+    (z = reference height, 2.5 mm grid, data/pham1979/worktable_sim.toml): ``(X, Y, ok, position mm, rotation rad)``."""
+    d = data.load(sim.SIM_DATA)
+    step = d["quantisation_grid_step"]
+    axis = np.arange(-70.0, 70.0 + step / 2, step)
+    X, Y = np.meshgrid(axis, axis)
+    T = np.stack([X, Y, np.full_like(X, d["reference_height"])], -1)
+    R = np.broadcast_to(worktable.pose_from_generalised([0, 0, 0, *np.array(d["quantisation_tilt"]) * 1e-3])[0],
+                        X.shape + (3, 3))
+    ok = worktable.reachable(R, T)
+    position = np.full(X.shape, np.nan)
+    rotation = np.full(X.shape, np.nan)
+    position[ok], rotation[ok] = sim.quantisation_error(R[ok], T[ok])
+    return X, Y, ok, position, rotation
+
+
+def quantisation_of_the_order_of_0_01_mm() -> bool:
+    """§5.1: accuracy and repeatability 'of the same order of magnitude' as the .01 mm jack control —
+    the median and the largest platform position error from whole motor steps lie within a factor
+    of ten of 0.01 mm."""
+    position = quantisation_slice()[3]
+    return bool(0.001 <= np.nanmedian(position) and np.nanmax(position) <= 0.1)
