@@ -366,3 +366,21 @@ def typical_max_friction_exceeds_0_15() -> bool:
     from papers.schimmels1994.recipes import random_mu_stars
 
     return bool(np.median(random_mu_stars()) > 0.15)
+
+
+def fewest_fixels_for_form_closure() -> list[int]:
+    """§I.A: [planar, spatial] least number of frictionless fixels that can hold a part in form closure
+    (nothing detaches: not accessible). N fixels never can (every random N-fixel fixture, 200 seeds,
+    is accessible); N + 1 can (a random deterministic fixture plus a fixel opposing their sum)."""
+    out = []
+    for dim in (3, 6):
+        for seed in range(200):
+            if not fixtures.is_accessible(fixtures.random_fixture(dim, seed=seed)):
+                out.append(dim)
+                break
+        else:
+            W = fixtures.random_fixture(dim, seed=0)
+            w = -W.sum(axis=1)
+            closed = np.column_stack([W, w / np.linalg.norm(w[: dim // 2])])
+            out.append(dim + 1 if not fixtures.is_accessible(closed) else -1)
+    return out

@@ -814,3 +814,10 @@ def z_matrix_lemma_holds(samples: int = 20_000, seed: int = 58) -> bool:
     M = M[np.linalg.det(M) > 0]
     minors = np.stack([np.linalg.det(M[:, S][:, :, S]) for S in ([0, 1], [0, 2], [1, 2])], axis=1)
     return bool(len(M) > samples // 4 and np.all(minors > 0) and np.all(np.linalg.inv(M) >= -1e-12))
+
+
+def ex2_symmetric_part_nonzeros() -> int:
+    """§3.3: the most non-zero entries in the symmetric part of one basis matrix's power matrix P = WᵀAW
+    (a single non-zero row, so at most 2N − 1), over Example 2's basis."""
+    W = example2()[0]
+    return int(max(np.count_nonzero(np.abs(fr.symmetric_part(fr.power_matrix(W, A))) > 1e-9) for A in ex2_basis()))
