@@ -153,10 +153,17 @@ def summary_direction_deviation_deg() -> list[float]:
     return [angle(translation, direction), angle(rotation, direction)]
 
 
-def linearisation_error() -> float:
-    """Max |exact ram-length change − [a]Δd| (mm) for 200 small displacements (≤ 0.03 mm, 3e-4 rad), reference design."""
+def linearisation_error(scale: float = 1.0) -> float:
+    """Max |exact ram-length change − [a]Δd| (mm) for 200 small displacements (≤ 0.03 mm, 3e-4 rad,
+    times ``scale``), reference design."""
     b, h, _ = _reference()
     rng = np.random.default_rng(61)
-    d = np.hstack([rng.uniform(-0.03, 0.03, (200, 3)), rng.uniform(-3e-4, 3e-4, (200, 3))])
+    d = scale * np.hstack([rng.uniform(-0.03, 0.03, (200, 3)), rng.uniform(-3e-4, 3e-4, (200, 3))])
     exact = wrist.ram_lengths(b, h, d) - wrist.free_length(b, h)
     return float(np.abs(exact - d @ wrist.compatibility_matrix(b, h).T).max())
+
+
+def linearisation_order() -> float:
+    """How the error of Eq. 6.1 scales: log2 of its ratio when every displacement is halved (2 for a
+    first-order-exact relation, whose error is second order)."""
+    return float(np.log2(linearisation_error(1.0) / linearisation_error(0.5)))
