@@ -234,3 +234,33 @@ def sliding_region_lp_agreement() -> float:
         agree += pegs.in_sliding_region(x, y, lam, mu) == (not held)
         checked += 1
     return agree / checked
+
+
+# --------------------------------------------------------------------------- Ch. II §5 (2-D simulation)
+
+
+def residues_are_white() -> bool:
+    """Fig. II-11: the lateral innovations of the recursive estimator (one run at the middle noise level,
+    points 11…N) pass the Ljung–Box test for whiteness over lags 1…10 at the 1 % level."""
+    from scipy.stats import chi2
+
+    from papers.simunovic1979 import recipes as rc
+
+    noise = rc.simulation()["noise_levels"][1]
+    nu = rc.run_recursive(noise).innovation[10:, 1]
+    nu = nu - nu.mean()
+    n, lags = nu.size, np.arange(1, 11)
+    acf = np.array([np.sum(nu[: n - k] * nu[k:]) for k in lags]) / np.sum(nu**2)
+    q = n * (n + 2) * np.sum(acf**2 / (n - lags))
+    return bool(chi2.sf(q, lags.size) > 0.01)
+
+
+def degrades_at_a_tenth() -> bool:
+    """Ch. II §5 ('for √r/R > .1 the performance degrades'): at √r/R = 0.1 at least a quarter of the
+    Monte Carlo runs of the recursive estimator fail (their Newton solution of the contact diverges),
+    at the smallest noise of the sweep none does."""
+    from papers.simunovic1979 import recipes as rc
+
+    runs = rc.simulation()["monte_carlo_runs"]
+    failed = [rc.monte_carlo(noise, "recursive")["failures"] / runs for noise in (0.1, min(rc.simulation()["degradation_levels"]))]
+    return bool(failed[0] >= 0.25 and failed[1] == 0.0)
