@@ -1,6 +1,7 @@
 """The golden-value regression test: every claim of every ledger, evaluated."""
 
 import ast
+import re
 from pathlib import Path
 
 import numpy as np
@@ -66,3 +67,48 @@ def test_errata_follow_the_rule_and_name_real_causes():
             c = by_id[c.follows]
             assert c.id not in seen, f"errata {sorted(seen)} follow each other in a circle"
             seen.add(c.id)
+
+
+# --------------------------------------------------------------------------- coverage tables
+
+#: Papers whose coverage table is knowingly below the target, with the work that closes it.
+COVERAGE_PENDING = {"simunovic1979": "the App. F, RCSV6, geometry-header and Monte Carlo claims of issue 16"}
+COVERAGE_TARGET = 0.95
+
+
+def coverage_rows(paper: str) -> list[tuple[int, str]]:
+    """(number of statements, claim cell) of each row of the README's coverage table."""
+    text = (ROOT / "papers" / paper / "README.md").read_text(encoding="utf-8")
+    section = text.split("## Coverage", 1)[1].split("\n## ", 1)[0]
+    rows = []
+    for line in section.splitlines():
+        cells = [c.strip() for c in re.split(r"(?<!\\)\|", line.strip().strip("|"))]
+        if len(cells) < 3 or not cells[0][:1].isdigit():
+            continue
+        first, _, last = cells[0].partition("–")
+        rows.append((int(last or first) - int(first) + 1, cells[-1]))
+    return rows
+
+
+@pytest.mark.parametrize("paper", sorted({c.paper for c in CLAIMS}))
+def test_coverage_table(paper):
+    """Every claim a README's coverage table names exists; its stated count is right; it meets the target."""
+    ids = {c.id for c in CLAIMS if c.paper == paper}
+    rows = coverage_rows(paper)
+    assert rows, f"papers/{paper}/README.md has no coverage table"
+    covered = 0
+    for count, cell in rows:
+        if cell.startswith("not yet claimed"):
+            continue
+        named = re.findall(r"`([^`]+)`", cell)
+        assert named, f"{paper}: a covered row names no claim: {cell!r}"
+        missing = [n for n in named if n not in ids]
+        assert not missing, f"{paper}: the coverage table names claims that do not exist: {missing}"
+        covered += count
+    total = sum(count for count, _ in rows)
+    readme = (ROOT / "papers" / paper / "README.md").read_text(encoding="utf-8")
+    assert f"Coverage: {covered} of {total} checkable statements" in readme, (paper, covered, total)
+    if paper in COVERAGE_PENDING:
+        assert covered / total < COVERAGE_TARGET, f"{paper} reached the target: drop it from COVERAGE_PENDING"
+        pytest.xfail(f"{paper}: {covered}/{total} covered; pending {COVERAGE_PENDING[paper]}")
+    assert covered / total >= COVERAGE_TARGET, (paper, covered, total)

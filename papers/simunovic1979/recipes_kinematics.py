@@ -264,3 +264,23 @@ def degrades_at_a_tenth() -> bool:
     runs = rc.simulation()["monte_carlo_runs"]
     failed = [rc.monte_carlo(noise, "recursive")["failures"] / runs for noise in (0.1, min(rc.simulation()["degradation_levels"]))]
     return bool(failed[0] >= 0.25 and failed[1] == 0.0)
+
+
+# --------------------------------------------------------------------------- App. F
+
+
+def f28_prediction_error() -> float:
+    """F-28's marginal prediction [Σ11 − Σ12 Σ22⁻¹ Σ21, 0; 0, 0] of the information matrix against F-20's
+    M⁻¹ − M⁻¹G(Q⁻¹ + GᵀM⁻¹G)⁻¹GᵀM⁻¹ with G = [0; I] and Q⁻¹ → 0 (free pose components): the largest
+    difference over 50 random information matrices (5 × 5: three bias, two pose components)."""
+    rng = _rng(16)
+    G = np.vstack([np.zeros((3, 2)), np.eye(2)])
+    errors = []
+    for _ in range(50):
+        M = rng.normal(size=(5, 5))
+        info = np.linalg.inv(M @ M.T + np.eye(5))
+        f20 = info - info @ G @ np.linalg.inv(1e-13 * np.eye(2) + G.T @ info @ G) @ G.T @ info
+        f28 = np.zeros((5, 5))
+        f28[:3, :3] = info[:3, :3] - info[:3, 3:] @ np.linalg.solve(info[3:, 3:], info[3:, :3])
+        errors.append(np.abs(f20 - f28).max())
+    return float(max(errors))
