@@ -61,13 +61,14 @@ Statuses: ``pass``/``fail`` for printed and derived claims; ``erratum`` when the
 reproduced value matches ``corrected`` and not the printed ``value``, else ``fail``.
 
 Success rates. A compute callable may return a :class:`SuccessRate` (``k`` successes
-in ``n`` valid trials). A ``derived`` (or ``printed``) claim then compares the rate
-``k/n`` with ``value`` within ``atol``. A claim of kind ``outcome`` is a statement that
+in ``n`` valid trials). A ``derived`` claim then compares the rate ``k/n`` with
+``value`` within ``atol`` (a ``printed`` one under the rule above). A claim of kind ``outcome`` is a statement that
 something succeeds for which the source prints no rate ("consistently inserting")::
 
     [[claim]]
     id = "INS-drill-press-tilt"
     kind = "outcome"                     # no value, unit or atol
+    evidence = "confirmation"
     quantity = "simulated insertions from the drill-press misalignments"
     source = "§6.4"
     compute = "papers.pham1979.recipes_insertion:drill_press_success"   # returns a SuccessRate
@@ -88,8 +89,8 @@ import json
 import math
 import tomllib
 from dataclasses import dataclass
-from pathlib import Path
 from decimal import Decimal
+from pathlib import Path
 from typing import Any
 
 import numpy as np

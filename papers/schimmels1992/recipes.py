@@ -253,7 +253,7 @@ def eq20_as_printed(W, v0, A, contacts) -> np.ndarray:
 
 
 def e2_design() -> tuple[np.ndarray, np.ndarray]:
-    """(v0, A) of the E2 counter-example: ν = [2, 1, 1] and a design matrix with a cross term."""
+    """(v0, A) of the ERR-eq20-sign counter-example: ν = [2, 1, 1] and a design matrix with a cross term."""
     nu = np.array(data.value(COUNTER, "e2_approach_rates"))
     alpha = fixtures.design_coefficients(data.value(COUNTER, "e2_design_matrix"))
     return fixtures.design_admittance(_W(), nu=nu, alpha=alpha)
@@ -266,7 +266,7 @@ def e1_forces_all_in_contact() -> np.ndarray:
 
 
 def e2_contrary_rates_fixel_1_only() -> np.ndarray:
-    """Eq. (20) left side at C = {1} (fixels 2 and 3) for the E2 counter-example, corrected sign."""
+    """Eq. (20) left side at C = {1} (fixels 2 and 3) for the ERR-eq20-sign counter-example, corrected sign."""
     v0, A = e2_design()
     return fixtures.check_force_assembly(_W(), v0, A).contrary[(0,)]
 
