@@ -53,6 +53,30 @@ def test_erratum_o4_is_minus_1133():
     assert abs(L[3] @ p - (-0.133)) > 1.0
 
 
+def test_erratum_truncated_entries():
+    """-8/17 (Ex1 Gᵀ B_A) and -1/6 (Ex2 {3}B_a) are printed truncated, -0.470 and -0.166; rounding gives -0.471, -0.167."""
+    GB = np.asarray(recipes.ex1_GB())
+    Ba3 = np.asarray(recipes.ex2_Ba3())
+    for exact, printed in ((GB[1, 1], -0.470), (GB[3, 3], -0.470), (Ba3[1, 4], -0.166)):
+        assert exact in (pytest.approx(-8 / 17, abs=1e-12), pytest.approx(-1 / 6, abs=1e-12))
+        assert abs(exact - printed) > 0.0005  # outside half a unit of the last printed digit
+        assert np.trunc(exact * 1000) / 1000 == pytest.approx(printed, abs=1e-12)
+        assert round(exact, 3) != printed
+
+
+def test_erratum_at_most_r_per_diagonal_entry():
+    """§3.3 bounds the basis matrices per diagonal entry of P by r = 2; Example 2 has sub-cones of 5, 3, 5 edges."""
+    W, W_hat, mu = recipes.example2()
+    assert [len(e) for e in fr.subspace_edges(W, W_hat, mu)] == [5, 3, 5]
+    per_entry = np.zeros(3, dtype=int)
+    for A in recipes.ex2_basis():
+        P = fr.power_matrix(W, A)
+        rows = np.flatnonzero(np.abs(P).max(axis=1) > 1e-9)
+        assert len(rows) == 1                       # each basis matrix powers one row of P (Eq. 24)
+        per_entry += np.abs(np.diag(P)) > 1e-9
+    assert per_entry.max() == recipes.ex2_max_matrices_per_diagonal_entry() == 4 > 2
+
+
 def test_erratum_rows_127_fix_first_row():
     """Rows 1–2 of G_μᵀ (Eq. 12) involve only a11, a12 and are independent, so as equalities a11 = a12 = 0."""
     G = recipes.ex1_condition_matrix()
@@ -463,8 +487,8 @@ def test_reconstructed_geometry_is_unique():
     """Of the 3! labellings × 2³ normal signs of the three contacts, only the data file's reproduces Eqs. (27)–(29)."""
     from forceasm import ledger
 
-    printed = {c.id: np.array(c.value).T for c in ledger.load_claims("schimmels1994") if c.id.startswith("E2-Ba")}
-    printed = [printed[f"E2-Ba{i}"] for i in (1, 2, 3)]
+    printed = {c.id: np.array(c.value).T for c in ledger.load_claims("schimmels1994") if c.id.startswith("Ex2-Ba")}
+    printed = [printed[f"Ex2-Ba{i}"] for i in (1, 2, 3)]
     d = data.load(recipes.EX2)
     points, normals = np.array(d["contact_points"]), np.array(d["inward_normals"])
     matches = []
