@@ -80,6 +80,7 @@ def _counts(rows: list[dict]) -> dict:
         "confirmation": sum(r.get("evidence") == "confirmation" for r in passed),
         "consistency": sum(r.get("evidence") == "consistency" for r in passed),
         "not_reproduced": sum(r["status"] == ledger.NOT_REPRODUCED for r in rows),
+        "stale": sum(r["status"] == ledger.STALE for r in rows),
         "errata": len(errata),
         **{origin: sum(r.get("origin") == origin for r in errata) for origin in ledger.ORIGINS},
         "failing": sum(r["status"] == "fail" for r in rows),
@@ -94,6 +95,8 @@ def count_text(rows: list[dict]) -> str:
             f"{n['consistency']} consistency checks)")
     if n["not_reproduced"]:
         line += f", {n['not_reproduced']} not reproduced"
+    if n["stale"]:
+        line += f", {n['stale']} stale (regenerate their sweep tables)"
     line += (f", {n['errata']} errata documented ({n['source']} source errors, {n['ocr']} OCR repairs, "
              f"{n['consequence']} consequences)")
     return line + (f", {n['failing']} FAILING" if n["failing"] else "")

@@ -1074,8 +1074,9 @@ def sweep_cells() -> list[Cell]:
     - ``rigid``: the Unimate ±1.2 mm cell and a drill-press cell with the platform welded;
     - ``twin``: twin 12 mm pegs into twin holes (Ch. 7), Unimate ±1.0 mm, no tilt;
     - maps on the 12 × 25 mm peg, 20 µm, 1.5 mm lateral error, each for tilt towards and
-      away: ``tilt_height`` (tilt × L/D), ``tilt_stiffness`` (tilt × tilt stiffness at the
-      chosen lateral stiffness and b) and ``mu_tilt`` (μ × tilt).
+      away: ``tilt_height`` (tilt 1.5°/2.5° × L/D = 0.5 or the root), ``tilt_stiffness``
+      (2.5° tilt × tilt stiffness at the chosen lateral stiffness and b) and ``mu_tilt``
+      (2.5° tilt × μ).
     """
     d = fdata.load(DATA_FILE)
     n = int(d["trials_per_cell"])
@@ -1113,19 +1114,20 @@ def sweep_cells() -> list[Cell]:
         lateral_error_m=(1e-3, 1e-3), tilt_deg=(1.5, 1.5), rigid=True)
     add("twin_pegs", "twin", (("case", "twin 12 mm pegs, Unimate ±1.0 mm"),), **small,
         lateral_error_m=(0.0, 1e-3), lateral_mode="per_axis", tilt_deg=(0.0, 0.0), twin_spacing_m=d["twin_spacing"])
-    map_tilts = tilts
     lateral_error = dict(**small, lateral_error_m=(1.5e-3, 1.5e-3))
     for direction in ("towards", "away"):
-        for tilt in map_tilts:
-            for ld in (0.25, 0.5, 1.0, 25 / 12):
+        for tilt in tilts:
+            for ld in (0.5, 25 / 12):
                 add(f"tilt_height_{tilt:g}deg_{ld:.2f}_{direction}", "tilt_height",
                     (("tilt_deg", tilt), ("ld", ld), ("direction", direction)), **lateral_error,
                     tilt_deg=(tilt, tilt), tilt_direction=direction, mounting="ratio", compliance_ratio=ld)
+        for tilt in tilts[-1:]:
             for tilt_stiffness in (1.34, 5.35, 21.4, 85.7):
                 design = wrist_for_stiffness(d["lateral_stiffness"], tilt_stiffness, d["wrist_b"], d["ram_damping_ratio"])
                 add(f"tilt_stiffness_{tilt:g}deg_{tilt_stiffness:g}_{direction}", "tilt_stiffness",
                     (("tilt_deg", tilt), ("tilt_stiffness_N_m_per_rad", tilt_stiffness), ("direction", direction)),
                     wrist=design, **lateral_error, tilt_deg=(tilt, tilt), tilt_direction=direction)
+        for tilt in tilts[-1:]:
             for friction in d["friction_axis"]:
                 add(f"mu_tilt_{tilt:g}deg_{friction:g}_{direction}", "mu_tilt",
                     (("tilt_deg", tilt), ("mu", friction), ("direction", direction)), **lateral_error,
@@ -1222,18 +1224,22 @@ def engine_version() -> str:
 def model_hash() -> str:
     """Hash of what a trial's result depends on besides the trial and settings.
 
-    The code of this module and :mod:`sims.wrist` (their syntax trees without
-    docstrings, so that editing prose or comments changes nothing), the values of the
-    data files (not their reasons), the Drake version and the numbers this model takes
-    from :mod:`forceasm.wrist` (ram geometry and stiffness of a unit design).
+    The code that simulates a trial — this module down to the sweep section (which
+    opens with :class:`TrialSpace`) and :mod:`sims.wrist` — as syntax trees without
+    docstrings, so that editing prose, comments or the sweep cells changes nothing; the
+    values of the data files (not their reasons); the Drake version; and the numbers
+    this model takes from :mod:`forceasm.wrist` (ram geometry and stiffness of a unit design).
     """
     import ast
     import hashlib
 
     from forceasm import ROOT, wrist
 
-    def code(rel: str) -> str:
+    def code(rel: str, stop_at: str | None = None) -> str:
         tree = ast.parse((ROOT / rel).read_text(encoding="utf-8"))
+        names = [getattr(node, "name", None) for node in tree.body]
+        if stop_at is not None:
+            tree.body = tree.body[:names.index(stop_at)]
         for node in ast.walk(tree):
             body = getattr(node, "body", None)
             if isinstance(body, list) and body and isinstance(body[0], ast.Expr) and isinstance(
@@ -1242,8 +1248,8 @@ def model_hash() -> str:
         return ast.dump(tree)
 
     digest = hashlib.sha256(engine_version().encode())
-    for rel in ("sims/insertion.py", "sims/wrist.py"):
-        digest.update(code(rel).encode())
+    digest.update(code("sims/insertion.py", stop_at="TrialSpace").encode())
+    digest.update(code("sims/wrist.py").encode())
     for rel in (DATA_FILE, LANDED_FILE):
         digest.update(repr(sorted(fdata.load(rel).items())).encode())
     for array in (*wrist.ram_endpoints(1.0, 2.0), wrist.stiffness_matrix(1.0, 2.0, 3.0)):

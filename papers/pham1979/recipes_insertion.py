@@ -1,10 +1,12 @@
-"""Claim callables for the Drake insertion experiments of Pham (1979), §6.4 (Plates 6.1–6.2).
+"""Claim callables for the Drake insertion experiments of Pham (1979), §6.4 and Ch. 7.
 
-Every number here comes out of a Drake simulation (:mod:`sims.insertion`,
-:mod:`sims.wrist`); the ledger is ``claims_insertion.toml``. The reduced sweep is run
-once per process and its trials are cached under ``build/sims/insertion/`` (keyed by
-the trial, the settings and the model's source), so the claims, the figures and the
-tests share the runs.
+The success rates come from the full sweep (``python -m forceasm sweep insertion``),
+too long for ``make reproduce``: its tables are committed under
+``data/pham1979/results/`` with their provenance, and are used only while the model
+hash they record equals :func:`sims.insertion.model_hash` (otherwise the claims are
+``stale``). The few single trials here (the chamfer reaction, the traces) run in
+``make reproduce`` and are cached under ``build/sims/insertion/``. The ledger is
+``claims_insertion.toml``.
 """
 
 from __future__ import annotations
@@ -13,43 +15,142 @@ import math
 from functools import lru_cache
 
 import numpy as np
+import pandas as pd
 
+from forceasm import ROOT, pegs, results
 from forceasm import data as fdata
-from forceasm import pegs
+from forceasm.ledger import StaleResults, SuccessRate
 from sims import insertion as ins
-from sims.wrist import measured_stiffness_matrix
+from sims.wrist import measured_stiffness_matrix, stiffness_matrix_si
 
-#: mm-based units of Eq. 6.3: rows/cols [x, y, z] in N/mm, [θx, θy, θz] in N·mm/rad, N across.
-_SI_TO_MM = np.block([[np.full((3, 3), 1e-3), np.ones((3, 3))], [np.ones((3, 3)), np.full((3, 3), 1e3)]])
+RESULTS = ROOT / "data" / "pham1979" / "results"
 
 
 @lru_cache(maxsize=1)
-def reduced_sweep():
-    """``(trials, cells)`` DataFrames of the reduced sweep (the one ``make reproduce`` runs)."""
-    return ins.sweep(full=False)
+def sweep_tables() -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """``(trials, cells, provenance)`` of the committed full sweep, if it is current.
+
+    Raises :class:`forceasm.ledger.StaleResults` when the tables are missing or were made
+    by another model (their recorded hash differs from :func:`sims.insertion.model_hash`).
+    """
+    try:
+        meta, trials = results.read_table(RESULTS / "insertion_trials.csv")
+        _, cells = results.read_table(RESULTS / "insertion_cells.csv")
+    except FileNotFoundError as exc:
+        raise StaleResults(f"{exc}") from exc
+    if not results.is_current(meta, ins.model_hash()):
+        raise StaleResults(f"data/pham1979/results/insertion_*.csv were made by model {meta['model']}; the code is "
+                           f"model {ins.model_hash()}: rerun `python -m forceasm sweep insertion`")
+    trials["direction"] = [_direction(row) for row in trials.itertuples()]
+    return trials, cells, meta
 
 
-def _cell(name: str) -> dict:
-    """Success statistics of one reduced-sweep cell, running (or loading) only that cell's trials."""
-    cells = {c.name: c for c in ins.sweep_cells()}
-    if name not in cells:
-        raise KeyError(f"no sweep cell {name!r}; cells are {sorted(cells)}")
-    return ins.success_rate(ins.run_trials_cached(ins.cell_trials(cells[name], full=False)))
+def _direction(row) -> str:
+    """:func:`sims.insertion.direction_of` for a row of the trials table."""
+    if row.tilt_rad == 0 or (row.lateral_error_x_m == 0 and row.lateral_error_y_m == 0):
+        return "none"
+    error = math.atan2(row.lateral_error_y_m, row.lateral_error_x_m)
+    return "towards" if math.cos(row.tilt_azimuth_rad - error) < 0 else "away"
 
 
-def drake_wrist_stiffness() -> list[list[float]]:
-    """6×6 stiffness of the simulated device about O (N/mm, N, N·mm/rad) by finite differences in Drake."""
-    return (measured_stiffness_matrix(ins.wrist_from_data()) * _SI_TO_MM).tolist()
+def success(rows: pd.DataFrame) -> SuccessRate:
+    """Inserted runs over valid runs of ``rows`` (trials-table rows)."""
+    valid = rows.loc[rows["valid"].astype(bool)]
+    return SuccessRate(int((valid["outcome"] == "inserted").sum()), int(len(valid)))
 
 
-def unimate_success_rate_1_0mm() -> float:
-    """Success rate (valid runs) of the Plate 6.1 peg with ±1.0 mm per-axis robot error, no tilt."""
-    return float(_cell("unimate_1.0mm")["rate"])
+def _rows(*, cell: str | None = None, group: str | None = None, direction: str | None = None) -> pd.DataFrame:
+    trials = sweep_tables()[0]
+    mask = np.ones(len(trials), dtype=bool)
+    if cell is not None:
+        mask &= trials["cell"] == cell
+    if group is not None:
+        mask &= trials["group"] == group
+    if direction is not None:
+        mask &= trials["direction"] == direction
+    if not mask.any():
+        raise KeyError(f"no trials for cell={cell!r}, group={group!r}, direction={direction!r}")
+    return trials.loc[mask]
 
 
-def unimate_success_rate_1_2mm() -> float:
-    """Success rate (valid runs) of the Plate 6.1 peg with ±1.2 mm per-axis robot error, no tilt."""
-    return float(_cell("unimate_1.2mm")["rate"])
+def drill_press_tilt_success() -> SuccessRate:
+    """§6.4 drill-press trials: every cell of the ranges (12–50 mm, 12–24 µm, 1–2 mm, 1.5°–2.5°) pooled."""
+    return success(_rows(group="drill_press"))
+
+
+def drill_press_success_towards() -> SuccessRate:
+    """The drill-press trials whose peg leans towards the hole axis."""
+    return success(_rows(group="drill_press", direction="towards"))
+
+
+def drill_press_success_away() -> SuccessRate:
+    """The drill-press trials whose peg leans away from the hole axis."""
+    return success(_rows(group="drill_press", direction="away"))
+
+
+def unimate_repeat_success() -> SuccessRate:
+    """§6.4 repeat on the Unimate 2000B: Plate 6.1 peg, ±1 mm per axis, with the drill-press tilts."""
+    return success(_rows(cell="unimate_1.0mm_tilted"))
+
+
+def unimate_untilted_success() -> SuccessRate:
+    """The Unimate ±1 mm cell without tilt (positional error only)."""
+    return success(_rows(cell="unimate_1.0mm"))
+
+
+def unimate_pistons_success() -> SuccessRate:
+    """Ch. 1: ±1.2 mm repeatability, 0.02 mm diametral clearance (Plate 6.1 peg), no tilt."""
+    return success(_rows(cell="unimate_1.2mm"))
+
+
+def twin_pegs_success() -> SuccessRate:
+    """Ch. 7: twin 12 mm pegs into twin holes, Unimate ±1 mm per axis."""
+    return success(_rows(group="twin"))
+
+
+def rigid_unimate_success() -> SuccessRate:
+    """Baseline: the ±1.2 mm Unimate cell with the platform welded to the flange."""
+    return success(_rows(cell="unimate_1.2mm_rigid"))
+
+
+def invalid_fraction() -> float:
+    """Fraction of the full sweep's runs flagged invalid by the penetration bound."""
+    trials = sweep_tables()[0]
+    return float(1.0 - trials["valid"].astype(bool).mean())
+
+
+def cell_table(group: str | None = None) -> pd.DataFrame:
+    """Per-cell k/n with 95 % Wilson intervals (valid runs), from the trials table."""
+    trials = sweep_tables()[0]
+    rows = []
+    for name, cell in trials.groupby("cell", sort=False):
+        if group is not None and cell["group"].iloc[0] != group:
+            continue
+        rate = success(cell)
+        low, high = rate.wilson()
+        valid = cell.loc[cell["valid"].astype(bool)]
+        rows.append({"cell": name, "group": cell["group"].iloc[0], "inserted": rate.k, "n": rate.n,
+                     "invalid": int(len(cell) - len(valid)), "rate": rate.rate, "low": low, "high": high,
+                     **{o: int((valid["outcome"] == o).sum()) for o in ("jammed", "wedged", "missed")}})
+    return pd.DataFrame(rows)
+
+
+def drake_wrist_stiffness_error() -> float:
+    """Largest difference between the Drake rams' stiffness about O and Eq. 6.3, over the geometric scale.
+
+    Central differences of the six ``LinearSpringDamper`` rams of the chosen device against
+    ``(k/ℓ0²) diag(3b², 3b², 6h², b²h², b²h², 2b⁴)``, each entry divided by
+    ``sqrt(S_ii S_jj)`` so that the mixed-unit blocks compare fairly (off-diagonal zeros included).
+    """
+    design = ins.wrist_from_data()
+    measured, eq63 = measured_stiffness_matrix(design), stiffness_matrix_si(design)
+    scale = np.sqrt(np.outer(np.diag(eq63), np.diag(eq63)))
+    return float(np.max(np.abs(measured - eq63) / scale))
+
+
+def device_height_ratio() -> float:
+    """h/b of the chosen device: the work table's, rounded in the data file (Ch. 6 opening)."""
+    return float(fdata.load(ins.DATA_FILE)["wrist_h_over_b"])
 
 
 def clearance_ratio_plate_6_1() -> float:
@@ -95,16 +196,22 @@ def chamfer_rule_with_friction() -> list[float]:
     return [chamfer_reaction_ld(0.15), float(pegs.effective_length_ratio(math.pi / 4, 0.15))]
 
 
+def trace_trials() -> tuple[ins.Trial, ins.Trial]:
+    """A drill-press trial of the 12 × 25 mm peg (12 µm, 1.5 mm error, 1.5° tilt), leaning towards and away."""
+    d = fdata.load(ins.DATA_FILE)
+    base = dict(peg_diameter_m=0.012, peg_length_m=0.025, diametral_clearance_m=12e-6, lateral_error_m=(1.5e-3, 0.0),
+                tilt_rad=math.radians(1.5), friction=d["friction"], compliance_offset_m=0.025,
+                wrist=ins.wrist_from_data())
+    return (ins.Trial(**base, tilt_azimuth_rad=math.pi, label="trace: leaning towards the axis"),
+            ins.Trial(**base, tilt_azimuth_rad=0.0, label="trace: leaning away from the axis"))
+
+
 @lru_cache(maxsize=1)
 def trace_pair() -> tuple:
-    """A typical insertion and a wedge of the Plate 6.1 peg (1 mm lateral error, μ = 0.1), with traces.
+    """The two :func:`trace_trials` run with their traces (cached)."""
+    return tuple(ins.run_trials_cached(list(trace_trials()), keep_trace=True))
 
-    The same trial twice: no tilt (inserts), then 1.5° tilted towards the lateral error
-    (two-point contact at l ≈ 2(R − r)/θ ≈ 0.8 mm < μD = 5 mm: wedges).
-    """
-    d = fdata.load(ins.DATA_FILE)
-    D = d["plate_6_1_peg_diameter"]
-    clearance = d["plate_6_1_hole_diameter"] - D
-    trials = [ins.Trial(D, 0.05, clearance, (1e-3, 0.0), math.radians(tilt), 0.0, 0.1, 0.5 * D,
-                        ins.wrist_from_data(), label=f"trace tilt {tilt}°") for tilt in (0.0, 1.5)]
-    return tuple(ins.run_trials_cached(trials, keep_trace=True))
+
+def trace_outcomes() -> list[str]:
+    """[towards, away] outcomes of the traced pair."""
+    return [r.outcome for r in trace_pair()]
