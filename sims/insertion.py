@@ -531,16 +531,20 @@ class _Observer:
         """Deepest penetration up to the moment the outcome was decided.
 
         An inserted or missed run is decided at its end. A stuck run is decided when
-        the peg stopped advancing — the last step from which the tip went on less than
-        ``STUCK_PROGRESS_M`` deeper; pushing a wedged peg harder afterwards loads its two
-        contacts further (≈ F/2μ each) without changing the outcome.
+        the peg stopped advancing in contact — the first contact step from which the tip
+        went on less than ``STUCK_PROGRESS_M`` deeper; pushing a wedged peg harder
+        afterwards loads its two contacts further (≈ F/2μ each) without changing the outcome.
         """
         if not self.steps:
             return 0.0
         depth, pen = np.array(self.steps).T
         if self.s["outcome"] in ("wedged", "jammed"):
-            stopped = int(np.argmax(depth >= depth.max() - STUCK_PROGRESS_M))
-            return float(pen[:stopped + 1].max())
+            # The first step in contact from which the tip stays within STUCK_PROGRESS_M
+            # of its final depth; the contacts a step records are those of the state
+            # before it, so one more step is counted.
+            stopped = np.flatnonzero((depth >= depth.max() - STUCK_PROGRESS_M) & (pen > 0))
+            if len(stopped):
+                return float(pen[:stopped[0] + 2].max())
         return float(pen.max())
 
     @staticmethod
