@@ -54,6 +54,19 @@ def _run_insertion(executor, trials_per_cell: int | None) -> None:
     print(f"wrote {out / 'insertion_trials.csv'} and {out / 'insertion_cells.csv'}")
 
 
+def _run_fast_contact(executor, _trials_per_cell) -> None:
+    from forceasm import results
+    from sims import insertion as ins
+
+    frame = ins.configuration_comparison(ins.comparison_configurations(), executor=executor)
+    frame = frame.drop(columns=["cpu_s"])  # tables hold no machine-dependent numbers; `make bench` times trials
+    path = ROOT / "data" / "pham1979" / "results" / "fast_contact_comparison.csv"
+    results.write_table(path, frame, command="python -m forceasm sweep fast-contact", engine=ins.engine_version(),
+                        model=ins.model_hash())
+    same = frame.pivot(index="trial", columns="configuration", values="outcome")
+    print(f"same outcome on {(same['landed'] == same['fast']).sum()} of {len(same)} trials; wrote {path}")
+
+
 def _run_fixture_drake(executor, _trials_per_cell) -> None:
     from sims import fixture
 
@@ -87,6 +100,8 @@ def _run_worktable(_executor, _trials_per_cell) -> None:
 SWEEPS = {s.name: s for s in (
     Sweep("insertion", "Pham §6.4: compliant-wrist insertion cells (Drake) -> data/pham1979/results/",
           _insertion_size, _run_insertion, uses_executor=True, takes_trials_per_cell=True),
+    Sweep("fast-contact", "issue 14: landed vs fast Drake configuration on one trial of each landed cell",
+          lambda _: "104 Drake trials (52 at 0.05 ms, about 7 CPU s each)", _run_fast_contact, uses_executor=True),
     Sweep("fixture-drake", "S&P 1992/1994: Drake fixture misalignment and friction sweeps -> build/sims/fixture/",
           lambda _: "sweep_trials poses per cell (data/schimmels199*/drake_fixture.toml)", _run_fixture_drake,
           uses_executor=True),
