@@ -40,13 +40,18 @@ def _insertion_size(trials_per_cell: int | None) -> str:
     return f"{n} Drake trials in {len(cells)} cells"
 
 
-def _run_insertion(executor, trials_per_cell: int | None) -> None:
+def _run_insertion(executor, trials_per_cell: int | None, complete_cells_only: bool = False) -> None:
     from forceasm import results
     from sims import insertion as ins
 
-    trials, cells = ins.sweep(full=True, executor=executor, trials_per_cell=trials_per_cell)
+    trials, cells = ins.sweep(full=True, executor=executor, trials_per_cell=trials_per_cell,
+                              complete_cells_only=complete_cells_only)
     command = "python -m forceasm sweep insertion" + (
-        f" --trials-per-cell {trials_per_cell}" if trials_per_cell is not None else "")
+        f" --trials-per-cell {trials_per_cell}" if trials_per_cell is not None else "") + (
+        " --complete-cells-only" if complete_cells_only else "")
+    if complete_cells_only:
+        missing = sorted({c.name for c in ins.sweep_cells()} - set(cells["cell"]))
+        print(f"tabulated {len(cells)} complete cells; not yet run: {', '.join(missing) or 'none'}")
     out = ROOT / "data" / "pham1979" / "results"
     for name, frame in (("insertion_trials.csv", trials), ("insertion_cells.csv", cells)):
         results.write_table(out / name, frame, command=command, engine=ins.engine_version(), model=ins.model_hash())
@@ -139,6 +144,8 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
     parser.add_argument("--workers", type=int, metavar="N",
                         help="worker processes of the local pool or of --scheduler local (default: all cores)")
     parser.add_argument("--trials-per-cell", type=int, metavar="N", help="override each cell's trial count")
+    parser.add_argument("--complete-cells-only", action="store_true",
+                        help="insertion: run nothing, tabulate the cells whose trials are all cached")
     return parser
 
 
@@ -155,6 +162,11 @@ def run(args: argparse.Namespace) -> int:
         raise SystemExit(f"--workers must be a positive integer, got {args.workers}")
     if args.workers is not None and args.scheduler not in (None, "local"):
         raise SystemExit("--workers does not apply to a remote scheduler: its cluster sets the workers")
+    if args.complete_cells_only:
+        if sweep.name != "insertion":
+            raise SystemExit("--complete-cells-only applies to the insertion sweep")
+        _run_insertion(None, args.trials_per_cell, complete_cells_only=True)
+        return 0
     print(f"sweep {sweep.name}: {sweep.size(args.trials_per_cell)}", flush=True)
     started = time.perf_counter()
     if sweep.uses_executor:

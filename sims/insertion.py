@@ -1218,10 +1218,10 @@ def configuration_comparison(configurations: dict[str, SimSettings], *, executor
 
 
 def engine_version() -> str:
-    """``"drake <version>"`` of the installed pydrake."""
-    import pydrake
+    """``"drake <version>"`` of the installed Drake wheel (pydrake has no ``__version__``)."""
+    from importlib.metadata import version
 
-    return f"drake {getattr(pydrake, '__version__', 'unknown')}"
+    return f"drake {version('drake')}"
 
 
 @lru_cache(maxsize=1)
@@ -1286,12 +1286,21 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
 
 
 def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True,
-          trials_per_cell: int | None = None):
-    """Run every cell of :func:`sweep_cells`; returns ``(per-trial DataFrame, per-cell DataFrame)``."""
+          trials_per_cell: int | None = None, complete_cells_only: bool = False):
+    """Run every cell of :func:`sweep_cells`; returns ``(per-trial DataFrame, per-cell DataFrame)``.
+
+    ``complete_cells_only`` runs nothing: it tabulates the cells whose every trial is in
+    the result cache (an interrupted sweep's finished part) and skips the others.
+    """
     import pandas as pd
 
     cells = sweep_cells()
     per_cell = [cell_trials(c, full=full, trials_per_cell=trials_per_cell) for c in cells]
+    if complete_cells_only:
+        settings = settings_from_data()
+        done = [all(_cache_path(t, settings, False).is_file() for t in trials) for trials in per_cell]
+        cells = [c for c, ok in zip(cells, done) if ok]
+        per_cell = [trials for trials, ok in zip(per_cell, done) if ok]
     flat = [t for trials in per_cell for t in trials]
     runner = run_trials_cached if cached else run_trials
     results = runner(flat, executor=executor)
