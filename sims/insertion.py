@@ -266,8 +266,8 @@ def wrist_from_data() -> WristDesign:
     chosen lateral stiffness (Eq. 6.3), so the tilt stiffness is ``lateral·h²/3``.
 
     >>> w = wrist_from_data()
-    >>> round(w.h_m * 1e3, 2), round(w.ram_stiffness_N_per_m), round(stiffness_matrix_si(w)[3, 3], 2)
-    (46.28, 5848, 5.35)
+    >>> round(w.h_m * 1e3, 2), round(w.ram_stiffness_N_per_m), round(float(stiffness_matrix_si(w)[3, 3]), 2)
+    (46.28, 5847, 5.35)
     """
     d = fdata.load(DATA_FILE)
     b, lateral = d["wrist_b"], d["lateral_stiffness"]

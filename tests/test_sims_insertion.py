@@ -143,3 +143,82 @@ def test_bad_spaces_and_settings_raise():
         ins.TrialSpace((0.01, 0.01), (0.02, 0.02), (1e-5, 1e-5), (0, 1e-3), (0, 0), (0.1, 0.1), lateral_mode="x")
     with pytest.raises(ValueError, match="n_segments"):
         replace(SETTINGS, n_segments=4)
+
+
+def test_device_is_the_work_table_miniaturised():
+    """Ch. 6: the device's h/b is the work table's (data rounds forceasm.wrist.worktable_height_ratio)."""
+    from forceasm import data, wrist
+
+    assert data.load(ins.DATA_FILE)["wrist_h_over_b"] == pytest.approx(wrist.worktable_height_ratio(), abs=5e-4)
+    S = np.diag(stiffness_matrix_si(WRIST))
+    assert S[0] == pytest.approx(data.load(ins.DATA_FILE)["lateral_stiffness"], rel=1e-12)
+    assert S[3] == pytest.approx(S[0] * WRIST.h_m**2 / 3, rel=1e-12)  # Eq. 6.3: S_θθ/S_xx = h²/3
+
+
+def test_hanging_start_has_the_trial_misalignment():
+    """With initial_pose = 'hanging' the peg starts at the trial's tilt and tip offset, gravity sag included."""
+    trial = small_trial(peg_diameter_m=0.05, peg_length_m=0.1, compliance_offset_m=0.1,
+                        tilt_rad=math.radians(2.0), tilt_azimuth_rad=0.7)
+    errors = {}
+    for pose in ("hanging", "rest"):
+        model, _, ctx = ins._initialised_simulator(trial, replace(SETTINGS, initial_pose=pose))
+        X = model.plant.EvalBodyPoseInWorld(ctx, model.peg)
+        tip = X.multiply([0.0, 0.0, -0.5 * trial.peg_length_m])
+        errors[pose] = (abs(math.acos(X.rotation().matrix()[2, 2]) - trial.tilt_rad),
+                        float(np.hypot(*(tip[:2] - trial.lateral_error_m))))
+    # The 1.5 kg peg sags 0.3° on the soft device; hanging removes that to second order.
+    assert errors["rest"][0] > math.radians(0.1) and errors["rest"][1] > 1e-4
+    assert errors["hanging"][0] < 0.02 * errors["rest"][0] and errors["hanging"][1] < 0.02 * errors["rest"][1]
+
+
+def test_tilt_direction_is_relative_to_the_lateral_error():
+    space = ins.TrialSpace((0.012, 0.012), (0.025, 0.025), (2e-5, 2e-5), (1e-3, 2e-3), (1.5, 2.5), (0.05, 0.05),
+                           mounting="root")
+    for direction in ("towards", "away"):
+        trials = ins.sample_trials(replace(space, tilt_direction=direction), 20, seed=1, wrist=WRIST)
+        assert {ins.direction_of(t) for t in trials} == {direction}
+        assert all(t.compliance_offset_m == t.peg_length_m for t in trials)  # O at the peg's root
+    uniform = ins.sample_trials(space, 40, seed=1, wrist=WRIST)
+    assert {ins.direction_of(t) for t in uniform} == {"towards", "away"}
+
+
+def test_twin_pegs_insert_and_their_holes_must_not_overlap():
+    trial = small_trial(compliance_offset_m=0.025, friction=0.05, lateral_error_m=(0.6e-3, -0.4e-3),
+                        twin_spacing_m=0.04)
+    result = ins.run_trial(trial, SETTINGS)
+    assert result.outcome == "inserted" and result.valid
+    with pytest.raises(ValueError, match="twin_spacing_m"):
+        ins.run_trial(replace(trial, twin_spacing_m=0.02), SETTINGS)
+
+
+def test_coarse_steps_with_fine_impact_windows_keep_the_outcome_of_the_fine_step():
+    """The fast configuration refines the impacts and agrees with the fine step throughout (outcome, force)."""
+    trial = small_trial()
+    fast = ins.run_trial(trial, SETTINGS)
+    fine = ins.run_trial(trial, replace(SETTINGS, time_step_s=SETTINGS.fine_time_step_s * 2.5,
+                                        fine_time_step_s=None))
+    assert fast.timing["refinements"] >= 1 and fast.timing["coarse_steps"] < fine.timing["coarse_steps"] / 10
+    assert fast.outcome == fine.outcome == "inserted" and fast.valid and fine.valid
+    assert fast.insertion_time_s == pytest.approx(fine.insertion_time_s, abs=5e-3)
+    assert fast.peak_force_N == pytest.approx(fine.peak_force_N, rel=0.1)
+
+
+def test_joint_wrist_matches_the_rams_at_the_same_step():
+    """The implicit PD-joint device is Eq. 6.3 linearised: same outcome and forces as the six rams."""
+    trial = small_trial()
+    rams = ins.run_trial(trial, replace(SETTINGS, wrist_model="rams", time_step_s=5e-5, fine_time_step_s=None))
+    joints = ins.run_trial(trial, replace(SETTINGS, time_step_s=5e-5, fine_time_step_s=None))
+    assert rams.outcome == joints.outcome == "inserted"
+    assert joints.insertion_time_s == pytest.approx(rams.insertion_time_s, abs=2e-3)
+    assert joints.peak_force_N == pytest.approx(rams.peak_force_N, rel=0.05)
+
+
+def test_refinement_settings_are_checked():
+    with pytest.raises(ValueError, match="whole multiple"):
+        replace(SETTINGS, fine_time_step_s=3e-5)
+    with pytest.raises(ValueError, match="refine_fraction"):
+        replace(SETTINGS, refine_fraction=1.5)
+    with pytest.raises(ValueError, match="initial_pose"):
+        replace(SETTINGS, initial_pose="floating")
+    with pytest.raises(ValueError, match="tilt_direction"):
+        ins.TrialSpace((0.01, 0.01), (0.02, 0.02), (1e-5, 1e-5), (0, 1e-3), (0, 0), (0.1, 0.1), tilt_direction="up")
