@@ -59,6 +59,19 @@ def _run_insertion(executor, trials_per_cell: int | None, complete_cells_only: b
     print(f"wrote {out / 'insertion_trials.csv'} and {out / 'insertion_cells.csv'}")
 
 
+def _run_insertion_landed(executor, _trials_per_cell) -> None:
+    from forceasm import results
+    from sims import insertion as ins
+
+    settings = ins.comparison_configurations()["fast"]
+    _, cells = ins.sweep(full=True, executor=executor, cells=ins.landed_cells(), settings=settings)
+    path = ROOT / "data" / "pham1979" / "results" / "insertion_landed_cells.csv"
+    results.write_table(path, cells, command="python -m forceasm sweep insertion-landed",
+                        engine=ins.engine_version(), model=ins.model_hash())
+    print(cells.to_string(index=False))
+    print(f"wrote {path}")
+
+
 def _run_fast_contact(executor, _trials_per_cell) -> None:
     from forceasm import results
     from sims import insertion as ins
@@ -105,6 +118,8 @@ def _run_worktable(_executor, _trials_per_cell) -> None:
 SWEEPS = {s.name: s for s in (
     Sweep("insertion", "Pham §6.4: compliant-wrist insertion cells (Drake) -> data/pham1979/results/",
           _insertion_size, _run_insertion, uses_executor=True, takes_trials_per_cell=True),
+    Sweep("insertion-landed", "issue 14: the landed model's 52 cells at the fast configuration (its speed check)",
+          lambda _: "750 Drake trials", _run_insertion_landed, uses_executor=True),
     Sweep("fast-contact", "issue 14: landed vs fast Drake configuration on one trial of each landed cell",
           lambda _: "104 Drake trials (52 at 0.05 ms, about 7 CPU s each)", _run_fast_contact, uses_executor=True),
     Sweep("fixture-drake", "S&P 1992/1994: Drake fixture misalignment and friction sweeps -> build/sims/fixture/",

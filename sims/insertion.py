@@ -1286,24 +1286,25 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
 
 
 def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True,
-          trials_per_cell: int | None = None, complete_cells_only: bool = False):
-    """Run every cell of :func:`sweep_cells`; returns ``(per-trial DataFrame, per-cell DataFrame)``.
+          trials_per_cell: int | None = None, complete_cells_only: bool = False, cells: list[Cell] | None = None,
+          settings: SimSettings | None = None):
+    """Run every cell of ``cells`` (default :func:`sweep_cells`); returns ``(per-trial, per-cell)`` DataFrames.
 
     ``complete_cells_only`` runs nothing: it tabulates the cells whose every trial is in
     the result cache (an interrupted sweep's finished part) and skips the others.
     """
     import pandas as pd
 
-    cells = sweep_cells()
+    cells = sweep_cells() if cells is None else cells
+    settings = settings_from_data() if settings is None else settings
     per_cell = [cell_trials(c, full=full, trials_per_cell=trials_per_cell) for c in cells]
     if complete_cells_only:
-        settings = settings_from_data()
         done = [all(_cache_path(t, settings, False).is_file() for t in trials) for trials in per_cell]
         cells = [c for c, ok in zip(cells, done) if ok]
         per_cell = [trials for trials, ok in zip(per_cell, done) if ok]
     flat = [t for trials in per_cell for t in trials]
     runner = run_trials_cached if cached else run_trials
-    results = runner(flat, executor=executor)
+    results = runner(flat, settings, executor=executor)
     rows, summary, start = [], [], 0
     for cell, trials in zip(cells, per_cell):
         mine = results[start:start + len(trials)]
