@@ -1,6 +1,7 @@
 """Benchmarks of the Drake insertion simulation (Pham 1979, §6.4; ``python -m forceasm bench``).
 
-Speeds are CPU-time based (``time.process_time``), which is steadier than wall time on
+The trials of the fast-contact issue use the device it measured (the landed, tilt-stiff one);
+the last row is the Ch. 6 model's own Plate 6.1 trial. Speeds are CPU-time based (``time.process_time``), which is steadier than wall time on
 shared cores; Drake runs single-threaded. Each trial is run once untimed first, so the
 one-off import of pydrake is not charged to it; the best of three runs is reported, and
 the per-trial cost split (set-up, plant steps, observation) is printed.
@@ -14,19 +15,27 @@ from sims import insertion as ins
 
 
 def bench_trial() -> ins.Trial:
-    """The 12 mm bench trial: 12 mm × 25 mm peg, 20 µm diametral clearance, 1 mm lateral error, μ = 0.1."""
-    return ins.Trial(0.012, 0.025, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.1, 0.006, ins.wrist_from_data(), label="bench")
+    """The 12 mm bench trial of the fast-contact issue: 12 × 25 mm peg, 20 µm, 1 mm error, μ = 0.1, landed device."""
+    return ins.Trial(0.012, 0.025, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.1, 0.006, ins.landed_wrist(), label="bench")
 
 
 def plate_trial() -> ins.Trial:
-    """The Plate 6.1 peg: 50.00 mm × 50 mm into 50.02 mm, 1 mm lateral error, μ = 0.1, O at the L/D = 0.5 point."""
-    return ins.Trial(0.05, 0.05, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.1, 0.025, ins.wrist_from_data(), label="plate")
+    """The Plate 6.1 peg of that issue: 50.00 × 50 mm into 50.02 mm, O at L = D/2, 1 mm, μ = 0.1, landed device."""
+    return ins.Trial(0.05, 0.05, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.1, 0.025, ins.landed_wrist(), label="plate")
+
+
+def plate_trial_ch6() -> ins.Trial:
+    """The Plate 6.1 peg as the Ch. 6 model carries it: 50.00 × 100 mm at the root of the soft device, 1 mm, μ = 0.05."""
+    return ins.Trial(0.05, 0.1, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.05, 0.1, ins.wrist_from_data(), label="plate, Ch. 6")
+
+
+TRIALS = {"bench": bench_trial, "plate": plate_trial, "plate, Ch. 6": plate_trial_ch6}
 
 
 @lru_cache(maxsize=None)
 def _measure(which: str) -> tuple[float, float]:
     """``(simulated s per CPU s, CPU s per trial)``, best of three after a warm-up run."""
-    trial = bench_trial() if which == "bench" else plate_trial()
+    trial = TRIALS[which]()
     ins.run_trial(trial)
     best = None
     for _ in range(3):
@@ -62,3 +71,10 @@ def bench_trial_seconds():
            unit="x real time", target=2.0, better="higher")
 def bench_plate_real_time_factor():
     return _measure("plate")[0]
+
+
+@benchmark("insertion: Plate 6.1 peg on the Ch. 6 device at its root, simulated seconds per CPU second",
+           unit="x real time", target=1.0, better="higher")
+def bench_plate_ch6_real_time_factor():
+    """The headline model's heaviest trial: the soft device's impacts make it refine 13 times (MuJoCo: ≈ 1×)."""
+    return _measure("plate, Ch. 6")[0]
