@@ -113,12 +113,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from forceasm.pegs import effective_length_ratio, in_sliding_region, wedging_ratio
+from forceasm.pegs import effective_length_ratio, in_sliding_region, wedging_possible, wedging_ratio
 from forceasm.validation import as_array
 
 __all__ = [
     "TILT_DIRECTIONS", "OUTCOMES", "MODES", "signed_tilt", "misses_chamfer",
-    "chamfer_moment_arm", "wedging_lambda", "wedging_condition", "wrench_in_sliding_region",
+    "chamfer_moment_arm", "chamfer_turn", "wedging_lambda", "wedging_condition", "wrench_in_sliding_region",
     "Profile", "profile", "predict_outcome", "SuccessMap", "success_boundary",
     "default_target_depth",
 ]
@@ -138,7 +138,7 @@ _WEDGE_PAIRS = {(1, 5), (3, 4), (1, 3)}
 MODES = (("free", ()),) + tuple((f[0], (i,)) for i, f in enumerate(_FEATURES)) + tuple(
     (_FEATURES[i][0] + "," + _FEATURES[j][0], (i, j)) for i, j in _PAIRS)
 _MODE_INDEX = {feats: k for k, (_, feats) in enumerate(MODES)}
-_NEWTON_STEPS = 16
+_NEWTON_STEPS = 10
 
 
 # --------------------------------------------------------------------------- #
@@ -177,8 +177,8 @@ def default_target_depth(peg_diameter):
     (``data/pham1979/insertion.toml``): past ``l = μD`` for every μ ≤ 0.2, so no later
     two-point contact can wedge (B-7).
 
-    >>> float(default_target_depth(0.05))
-    0.01
+    >>> round(float(default_target_depth(0.05)), 12), float(default_target_depth(0.012))
+    (0.01, 0.003)
     """
     return np.maximum(0.2 * _check(peg_diameter, "peg_diameter", positive=True), 3e-3)
 
@@ -223,25 +223,54 @@ def chamfer_moment_arm(peg_diameter, centre_height, mu=0.0):
     return (D / 2 * (1 + mu) - L * (1 - mu)) / SQRT2
 
 
+def chamfer_turn(peg_diameter, diametral_clearance, lateral_stiffness, angular_stiffness, centre_height,
+                 lateral_error, mu=0.0):
+    """First-order change of tilt across the chamfer (rad; < 0 = away). Vectorised.
+
+    The reaction's line crosses the axis at ``L* = D·`` :func:`forceasm.pegs.effective_length_ratio`
+    above the tip, so it acts as a lateral force ``F`` there; the tip must move in by
+    ``δ = e0 − c`` (from the error to the clearance), the centre O moves ``F/K_x`` and the
+    peg turns by ``Δθ = F (L* − L)/K_θ``. Eliminating ``F``::
+
+        Δθ = −δ (L − L*) / (K_θ/K_x + L (L − L*))
+
+    (the push's moment ``f L θ`` and terms of order θ² are dropped). For a soft tilt
+    (``K_θ ≪ K_x L²``) the peg pivots about O: ``Δθ → −δ/L``; at ``L = L*`` it does not
+    turn (Pham's rule). :func:`profile` computes the full, exact crossing.
+
+    >>> round(float(np.degrees(chamfer_turn(0.012, 12e-6, 7500.0, 5.0, 0.025, 1e-3, 0.1))), 3)
+    -0.908
+    """
+    D = _check(peg_diameter, "peg_diameter", positive=True)
+    c = _check(diametral_clearance, "diametral_clearance", positive=True) / 2
+    kx = _check(lateral_stiffness, "lateral_stiffness", positive=True)
+    kt = _check(angular_stiffness, "angular_stiffness", positive=True)
+    L = _check(centre_height, "centre_height", nonnegative=True)
+    e0 = _check(lateral_error, "lateral_error", nonnegative=True)
+    neutral = D * effective_length_ratio(np.pi / 4, mu)
+    travel = np.maximum(e0 - c, 0.0)
+    return -travel * (L - neutral) / (kt / kx + L * (L - neutral))
+
+
 def wedging_lambda(contact_spacing, peg_diameter, mu):
     """Whitney's ``λ = l/(μD)`` for two-point contact at axial spacing ``l``; the same
     number as App. B's ``λ = l/(2rμ)`` (Eqs. B-7, B-9) with ``D = 2r``
     (:func:`forceasm.pegs.wedging_ratio`). ``inf`` for μ = 0.
 
-    >>> float(wedging_lambda(0.6e-3, 0.012, 0.1))
+    >>> round(float(wedging_lambda(0.6e-3, 0.012, 0.1)), 12)
     0.5
     """
     return wedging_ratio(contact_spacing, np.asarray(peg_diameter) / 2, mu)
 
 
 def wedging_condition(contact_spacing, peg_diameter, mu):
-    """Wedging is possible: two-point contact at ``l < μD`` (``λ < 1``, Eq. B-7). Vectorised.
+    """Wedging is possible: two-point contact at ``l ≤ μD`` (``λ ≤ 1``, Eq. B-7;
+    :func:`forceasm.pegs.wedging_possible` with ``r = D/2``). Vectorised.
 
-    >>> wedging_condition([1.19e-3, 1.2e-3, 1.21e-3], 0.012, 0.1)
-    array([ True, False, False])
+    >>> wedging_condition([1.19e-3, 1.21e-3], 0.012, 0.1)
+    array([ True, False])
     """
-    result = np.asarray(wedging_lambda(contact_spacing, peg_diameter, mu)) < 1.0
-    return bool(result) if result.ndim == 0 else result
+    return wedging_possible(contact_spacing, np.asarray(peg_diameter) / 2, mu)
 
 
 def wrench_in_sliding_region(f1, f2, m3, peg_diameter, contact_spacing, mu):
@@ -295,9 +324,9 @@ class _Cases:
         _, kind, s = _FEATURES[k]
         r, R, cos, sin = self.r, self.R, np.cos(theta), np.sin(theta)
         if kind == "chamfer":  # corner (s r, 0) on the chamfer s·y = R − z
-            return -s / SQRT2 * np.ones_like(theta), (R - z + s * r * sin - r * cos) / SQRT2
+            return -s / SQRT2 + 0 * theta, (R - z + s * r * sin - r * cos) / SQRT2
         if kind == "bore":
-            return -s * np.ones_like(theta), R - r * cos
+            return -s + 0 * theta, R - r * cos
         return -s * cos, R * cos + s * z * sin - r  # mouth edge (sR, 0) off the side s·r
 
     def gap(self, k, y, theta, z):
@@ -330,9 +359,9 @@ class _Cases:
         _, kind, s = _FEATURES[k]
         mu = self.mu
         if kind == "chamfer":
-            return -s * (1 - mu) / SQRT2 * np.ones_like(theta), -(1 + mu) / SQRT2 * np.ones_like(theta)
+            return -s * (1 - mu) / SQRT2 + 0 * theta, -(1 + mu) / SQRT2 + 0 * theta
         if kind == "bore":
-            return -s * np.ones_like(theta), -mu * np.ones_like(theta)
+            return -s + 0 * theta, -mu + 0 * theta
         cos, sin = np.cos(theta), np.sin(theta)
         return -s * cos - mu * sin, s * sin - mu * cos
 
@@ -359,8 +388,7 @@ def _newton(residual, theta, steps=_NEWTON_STEPS, step=1e-8):
         if not np.any(np.abs(delta) > 1e-12):
             break
     value = residual(theta)
-    scale = 1 + np.abs(residual(theta + 1e-4))
-    ok = np.isfinite(theta) & (np.abs(theta) < 0.6) & (np.abs(value) <= 1e-7 * scale)
+    ok = np.isfinite(theta) & (np.abs(theta) < 0.6) & (np.abs(value) <= 1e-7 * (1 + 1e-4 * np.abs(slope)))
     return np.where(ok, theta, np.nan)
 
 
@@ -537,7 +565,7 @@ def _run(cases: _Cases, n_chamfer=120, n_bore=120):
         normals[step, index], pushes[step, index] = normal, push
         lam = _wedge_lambda(sub, mode, z, theta)
         lams[step, index] = lam
-        stuck, wedged = mode < 0, lam < 1
+        stuck, wedged = mode < 0, lam <= 1  # Eq. B-7
         outcome[index[stuck]] = OUTCOMES.index("jammed")
         outcome[index[wedged]] = OUTCOMES.index("wedged")
         moving = ~stuck
@@ -665,10 +693,13 @@ MAPS = {"tilt_centre_height": ("centre_height", "tilt"),
 
 @dataclass(frozen=True)
 class SuccessMap:
-    """Predicted outcomes over a design map: ``outcome[i, j]`` at ``(x[i], y[j])``;
-    ``boundary[i]`` the y half-way between the last inserted and the first failing
-    value of column i (``nan`` if the column does not change), ``failure[i]`` the
-    outcome beyond it."""
+    """Predicted outcomes over a design map: ``outcome[i, j]`` at ``(x[i], y[j])``.
+
+    ``inserted`` is ``outcome == "inserted"`` (contour it at 0.5 to draw the
+    boundary); ``lower[i]`` / ``upper[i]``: the y half-way between the grid values at
+    the lower and upper edges of the first inserted run of column i (``nan`` where the
+    run reaches the end of the grid, or the column has none) — the success window is
+    a band, not a half-plane, because the chamfer turns the peg by a finite angle."""
 
     kind: str
     x_name: str
@@ -676,24 +707,26 @@ class SuccessMap:
     x: np.ndarray
     y: np.ndarray
     outcome: np.ndarray
-    boundary: np.ndarray
-    failure: np.ndarray
+    inserted: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
 
 
 def success_boundary(kind, x, y, **params) -> SuccessMap:
-    """Predicted-outcome grid and success boundary for one design map of issue 15.
+    """Predicted-outcome grid and success window for one design map of issue 15.
 
     ``kind``: ``"tilt_centre_height"`` (x = ``centre_height`` L in m, y = ``tilt`` in
     rad), ``"tilt_angular_stiffness"`` (x = ``angular_stiffness`` K_θ in N·m/rad,
     y = ``tilt``) or ``"mu_tilt"`` (x = ``tilt``, y = ``mu``); ``params`` are the other
-    arguments of :func:`predict_outcome` (SI). The boundary is read along y, the
-    second axis, for each x.
+    arguments of :func:`predict_outcome` (SI). The window is read along y for each x.
 
-    >>> m = success_boundary("tilt_centre_height", [0.006, 0.025], np.radians([0.5, 1.5, 2.5]),
+    >>> m = success_boundary("tilt_centre_height", [0.006, 0.025], np.radians([0.5, 1.0, 1.5, 2.0]),
     ...     peg_diameter=0.012, diametral_clearance=12e-6, chamfer_width=2.5e-3, lateral_stiffness=7500.0,
     ...     angular_stiffness=5.0, lateral_error=1e-3, tilt_direction="towards", mu=0.1)
     >>> m.outcome.tolist()
-    [['wedged', 'wedged', 'wedged'], ['inserted', 'inserted', 'inserted']]
+    [['inserted', 'wedged', 'wedged', 'wedged'], ['wedged', 'inserted', 'inserted', 'wedged']]
+    >>> np.degrees(m.lower).round(2).tolist(), np.degrees(m.upper).round(2).tolist()
+    ([nan, 0.75], [0.75, 1.75])
     """
     if kind not in MAPS:
         raise ValueError(f"kind must be one of {tuple(MAPS)}, got {kind!r}")
@@ -707,17 +740,20 @@ def success_boundary(kind, x, y, **params) -> SuccessMap:
         raise ValueError("x and y must not be empty")
     if np.any(np.diff(y) <= 0):
         raise ValueError("y must increase strictly")
-    grid = predict_outcome(**{x_name: x[:, None], y_name: y[None, :]}, **params)
-    grid = np.broadcast_to(grid, (x.size, y.size))
-    boundary, failure = np.full(x.size, np.nan), np.full(x.size, "", dtype=object)
-    for i, column in enumerate(grid):
-        ok = column == "inserted"
-        change = np.flatnonzero(ok[:-1] != ok[1:])
-        if change.size:
-            j = change[0]
-            boundary[i] = 0.5 * (y[j] + y[j + 1])
-            failure[i] = column[j + 1] if ok[j] else column[j]
-    return SuccessMap(kind, x_name, y_name, x, y, np.asarray(grid), boundary, failure.astype(str))
+    grid = np.broadcast_to(predict_outcome(**{x_name: x[:, None], y_name: y[None, :]}, **params),
+                           (x.size, y.size))
+    inserted = grid == "inserted"
+    lower, upper = np.full(x.size, np.nan), np.full(x.size, np.nan)
+    for i, column in enumerate(inserted):
+        if not column.any():
+            continue
+        first = int(np.argmax(column))
+        last = first + (int(np.argmin(column[first:])) if not column[first:].all() else column.size - first) - 1
+        if first > 0:
+            lower[i] = 0.5 * (y[first - 1] + y[first])
+        if last < column.size - 1:
+            upper[i] = 0.5 * (y[last] + y[last + 1])
+    return SuccessMap(kind, x_name, y_name, x, y, np.array(grid), inserted, lower, upper)
 
 
 __all__ += ["MAPS"]
