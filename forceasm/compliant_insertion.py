@@ -76,18 +76,24 @@ Phases and outcomes
    on the peg's side.
 4. *Two-point contact* (``A+B−`` or ``A−B+``, Fig. B-3): the geometry fixes ``θ`` at
    the depth (:func:`forceasm.pegs.two_point_tilt`); the normal forces follow from
-   the two balances. **Wedged**: two-point contact on opposite walls is first made at
-   an axial contact spacing ``l < μD`` — Whitney's wedging geometry, ``λ = l/(μD) < 1``,
+   the two balances. *Wedging condition*: two-point contact on opposite walls at an
+   axial contact spacing ``l ≤ μD`` — Whitney's wedging geometry, ``λ = l/(μD) ≤ 1``,
    which is App. B's ``λ = l/(2rμ)`` (Eqs. B-7, B-9) with ``D = 2r`` (B-7 writes the
    hole radius ``R`` — the same to first order in the clearance ratio). There the
-   friction cones overlap and App. B's Fig. B-4 wedge can hold any push; this is the
-   criterion of possible wedging (Whitney's, and the Drake model's classification),
-   not a proof that the wedge forms (Ch. III: for λ < 1 the sliding condition is
-   necessary, not sufficient). **Jammed**: at some depth no mode slides — the wrench
-   the support applies lies outside the sliding region of Fig. B-7 (Eqs. B-8, B-10;
-   :func:`wrench_in_sliding_region`), e.g. the push through O's offset
-   ``L sin θ`` passes outside the cone-intersection point I of B-9 — or the push
-   needed exceeds ``force_limit``. **Inserted**: the tip reaches ``target_depth``.
+   friction cones overlap and App. B's Fig. B-4 wedge can hold any push, but the
+   sliding solution exists too (Ch. III: for λ < 1 the sliding condition is necessary,
+   not sufficient). *Jamming condition*: no mode slides — the wrench the support
+   applies lies outside the sliding region of Fig. B-7 (Eqs. B-8, B-10;
+   :func:`wrench_in_sliding_region`), e.g. the push through O's offset ``L sin θ``
+   passes outside the cone-intersection point I of B-9 — or the push needed exceeds
+   ``force_limit`` (in two-point contact the couple ``N l`` must turn the peg against
+   ``K_θ``, so the push grows like ``2μ K_θ |θ − θ0| / l``).
+
+   Outcomes (``wedge_rule="sliding"``, the default, the Drake trials' classification):
+   **wedged** — the peg stops (jamming condition) in two-point contact at λ ≤ 1;
+   **jammed** — it stops otherwise; **inserted** — the tip reaches ``target_depth``.
+   ``wedge_rule="whitney"`` counts every first two-point contact at λ ≤ 1 as wedged
+   (the conservative reading: the wedge can form there).
 
 Not modelled: the peg's chamfer (a square-edged tip), contacts of the chamfer's outer
 edges on the peg's side, the axial spring and gravity, dynamics (impacts, the drop of
@@ -103,7 +109,9 @@ root of a 25 mm peg, μ = 0.1:
 ...               tilt=np.radians(1.5))
 >>> str(predict_outcome(centre_height=0.025, tilt_direction="towards", **common))
 'inserted'
->>> str(predict_outcome(centre_height=0.006, tilt_direction="towards", **common))   # L = D/2
+>>> str(predict_outcome(centre_height=0.025, tilt_direction="away", **common))
+'wedged'
+>>> str(predict_outcome(centre_height=0.006, tilt_direction="towards", wedge_rule="whitney", **common))  # L = D/2
 'wedged'
 """
 
@@ -119,7 +127,7 @@ from forceasm.validation import as_array
 __all__ = [
     "TILT_DIRECTIONS", "OUTCOMES", "MODES", "signed_tilt", "misses_chamfer",
     "chamfer_moment_arm", "chamfer_turn", "wedging_lambda", "wedging_condition", "wrench_in_sliding_region",
-    "Profile", "profile", "predict_outcome", "SuccessMap", "success_boundary",
+    "Profile", "profile", "predict_outcome", "WEDGE_RULES", "SuccessMap", "success_boundary",
     "default_target_depth",
 ]
 
@@ -434,7 +442,7 @@ def _solve_pair(cases, i, j, z, guess):
 
 def _accept(cases, z, y, theta, features, normals):
     """Is the mode's solution admissible: gaps closed on their features, open gaps
-    non-negative, normal forces ≥ 0, push within the limit? Returns (ok, push)."""
+    non-negative, normal forces ≥ 0? Returns (ok, push)."""
     tol = 1e-9 * cases.R
     ok = np.isfinite(theta) & np.isfinite(y)
     for k in features:
@@ -450,7 +458,7 @@ def _accept(cases, z, y, theta, features, normals):
     for k, normal in zip(features, normals):
         ok &= normal >= -1e-9 * (1 + np.abs(normal))
         push = push - normal * cases.force_direction(k, theta)[1]
-    return ok & (push <= cases.force_limit), push
+    return ok, push
 
 
 def _neighbours(m):
@@ -538,8 +546,13 @@ def _cases(peg_diameter, diametral_clearance, chamfer_width, lateral_stiffness, 
                   target=target, force_limit=limit), shape
 
 
-def _run(cases: _Cases, n_chamfer=120, n_bore=120):
+def _run(cases: _Cases, n_chamfer=120, n_bore=120, wedge_rule="sliding"):
     """Follow every case down its depth schedule until it is inserted or stops.
+
+    ``wedge_rule="whitney"``: a case stops, wedged, at the first two-point contact with
+    λ ≤ 1; ``"sliding"``: it follows the sliding solution while one exists and counts
+    as wedged only if it stops (no mode, or the push over the limit) in two-point
+    contact at λ ≤ 1.
 
     Returns the depth schedule and, per step and case, y, θ, mode (−1 stuck), normal
     forces, push and the wedge ratio λ = l/(μD) (in wedge-capable two-point contact),
@@ -554,6 +567,7 @@ def _run(cases: _Cases, n_chamfer=120, n_bore=120):
     missed = np.atleast_1d(misses_chamfer(2 * cases.r, 2 * (cases.R - cases.r), cases.w, cases.e0, cases.theta0))
     outcome[missed] = OUTCOMES.index("missed")
     prev_theta, prev_mode = cases.theta0.copy(), np.zeros(n, dtype=int)
+    last_lam = np.full(n, np.nan)
     active = ~missed
     for step in range(n_steps):
         if not active.any():
@@ -565,7 +579,12 @@ def _run(cases: _Cases, n_chamfer=120, n_bore=120):
         normals[step, index], pushes[step, index] = normal, push
         lam = _wedge_lambda(sub, mode, z, theta)
         lams[step, index] = lam
-        stuck, wedged = mode < 0, lam <= 1  # Eq. B-7
+        stuck = (mode < 0) | (push > sub.force_limit)  # no mode slides, or the drive gives up
+        if wedge_rule == "whitney":
+            wedged = lam <= 1  # Eq. B-7: the wedge can form, whatever the push
+        else:
+            last_lam[index[mode >= 0]] = lam[mode >= 0]
+            wedged = stuck & (last_lam[index] <= 1)
         outcome[index[stuck]] = OUTCOMES.index("jammed")
         outcome[index[wedged]] = OUTCOMES.index("wedged")
         moving = ~stuck
@@ -636,12 +655,20 @@ _PARAMETER_DOC = """
     ``mu`` Coulomb friction (< 1); ``target_depth`` (m, default
     :func:`default_target_depth`); ``force_limit`` (N) on the push, beyond which the peg
     counts as jammed (default 100 N, the Drake trials' stuck threshold; ``np.inf`` for
-    none)."""
+    none); ``n_steps`` depth steps (half across the chamfer and the mouth, half
+    geometric to the target); ``wedge_rule``: ``"sliding"`` (default) lets the peg
+    follow the sliding solution while one exists and counts it wedged if it stops
+    (no sliding mode, or the push over ``force_limit``) in two-point contact at λ ≤ 1
+    — the Drake trials' classification (stuck, opposite walls, ``l < μD``);
+    ``"whitney"`` counts it wedged at its first two-point contact with λ ≤ 1, where a
+    wedge *can* form (B-7), the conservative reading. The two bracket what a dynamic
+    simulation may do (Ch. III: for λ < 1 the sliding condition is necessary, not
+    sufficient)."""
 
 
 def profile(*, peg_diameter, diametral_clearance, chamfer_width, lateral_stiffness, angular_stiffness,
             centre_height, lateral_error, tilt, tilt_direction, mu, target_depth=None,
-            force_limit=100.0, n_steps=240) -> Profile:
+            force_limit=100.0, n_steps=240, wedge_rule="sliding") -> Profile:
     """θ, y and the contact state against depth for one insertion (to plot beside a
     Drake trace).
     """
@@ -650,12 +677,22 @@ def profile(*, peg_diameter, diametral_clearance, chamfer_width, lateral_stiffne
                           target_depth, force_limit)
     if shape != ():
         raise ValueError("profile takes scalar parameters (one insertion); use predict_outcome for grids")
-    depths, ys, thetas, modes, normals, pushes, lams, outcome = _run(cases, *_split_steps(n_steps))
+    depths, ys, thetas, modes, normals, pushes, lams, outcome = _run(cases, *_split_steps(n_steps),
+                                                                     _wedge_rule(wedge_rule))
     m = modes[:, 0]
     keep = m >= -1  # the depths reached (the last row is the stuck one, if any)
     contact = np.array([MODES[k][0] if k >= 0 else "stuck" for k in m[keep]], dtype=str)
     return Profile(depths[keep, 0], ys[keep, 0], thetas[keep, 0], contact, normals[keep, 0], pushes[keep, 0],
                    lams[keep, 0], OUTCOMES[outcome[0]])
+
+
+WEDGE_RULES = ("whitney", "sliding")
+
+
+def _wedge_rule(rule):
+    if rule not in WEDGE_RULES:
+        raise ValueError(f"wedge_rule must be one of {WEDGE_RULES}, got {rule!r}")
+    return rule
 
 
 def _split_steps(n_steps):
@@ -667,7 +704,7 @@ def _split_steps(n_steps):
 
 def predict_outcome(*, peg_diameter, diametral_clearance, chamfer_width, lateral_stiffness,
                     angular_stiffness, centre_height, lateral_error, tilt, tilt_direction, mu,
-                    target_depth=None, force_limit=100.0, n_steps=240):
+                    target_depth=None, force_limit=100.0, n_steps=240, wedge_rule="sliding"):
     """Predicted outcome, "inserted" / "wedged" / "jammed" / "missed" (module
     docstring, phases 1–4); a string for scalar input, an array of strings shaped like
     the broadcast parameters otherwise (vectorised: one pass over the depths for every
@@ -676,7 +713,7 @@ def predict_outcome(*, peg_diameter, diametral_clearance, chamfer_width, lateral
     cases, shape = _cases(peg_diameter, diametral_clearance, chamfer_width, lateral_stiffness,
                           angular_stiffness, centre_height, lateral_error, tilt, tilt_direction, mu,
                           target_depth, force_limit)
-    outcome = _run(cases, *_split_steps(n_steps))[-1]
+    outcome = _run(cases, *_split_steps(n_steps), _wedge_rule(wedge_rule))[-1]
     labels = np.array(OUTCOMES)[outcome].reshape(shape)
     return str(labels) if shape == () else labels
 
@@ -722,7 +759,7 @@ def success_boundary(kind, x, y, **params) -> SuccessMap:
 
     >>> m = success_boundary("tilt_centre_height", [0.006, 0.025], np.radians([0.5, 1.0, 1.5, 2.0]),
     ...     peg_diameter=0.012, diametral_clearance=12e-6, chamfer_width=2.5e-3, lateral_stiffness=7500.0,
-    ...     angular_stiffness=5.0, lateral_error=1e-3, tilt_direction="towards", mu=0.1)
+    ...     angular_stiffness=5.0, lateral_error=1e-3, tilt_direction="towards", mu=0.1, wedge_rule="whitney")
     >>> m.outcome.tolist()
     [['inserted', 'wedged', 'wedged', 'wedged'], ['wedged', 'inserted', 'inserted', 'wedged']]
     >>> np.degrees(m.lower).round(2).tolist(), np.degrees(m.upper).round(2).tolist()

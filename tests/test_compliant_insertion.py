@@ -14,10 +14,11 @@ from forceasm import pegs
 
 SETTINGS = settings(max_examples=12, deadline=None, derandomize=True)
 
-#: A 12 mm drill-press peg (12 µm diametral clearance) on a rotationally soft device, SI.
+#: A 12 mm drill-press peg (12 µm diametral clearance) on a rotationally soft device, SI;
+#: Whitney's wedging rule (wedged at the first two-point contact with λ ≤ 1).
 SMALL = dict(peg_diameter=0.012, diametral_clearance=12e-6, chamfer_width=2.5e-3, lateral_stiffness=7500.0,
              angular_stiffness=5.0, centre_height=0.025, lateral_error=1e-3, tilt=np.radians(1.5),
-             tilt_direction="towards", mu=0.1)
+             tilt_direction="towards", mu=0.1, wedge_rule="whitney")
 
 
 def with_(**changes):
@@ -43,6 +44,7 @@ def with_(**changes):
     (dict(target_depth=0.0), "target_depth"),
     (dict(force_limit=0.0), "force_limit"),
     (dict(n_steps=5), "n_steps"),
+    (dict(wedge_rule="maybe"), "wedge_rule"),
 ])
 def test_bad_input_raises_value_error_naming_the_argument(changes, words):
     with pytest.raises(ValueError, match=words):
@@ -54,7 +56,7 @@ def test_profile_and_map_reject_bad_input():
         ci.profile(**with_(tilt=[0.01, 0.02]))
     with pytest.raises(ValueError, match="kind"):
         ci.success_boundary("tilt_tilt", [0.01], [0.01])
-    params = {k: v for k, v in SMALL.items() if k not in ("centre_height", "tilt")}
+    params = {k: v for k, v in SMALL.items() if k not in ("centre_height", "tilt", "wedge_rule")}
     with pytest.raises(ValueError, match="centre_height"):
         ci.success_boundary("tilt_centre_height", [0.01], [0.01], **dict(params, centre_height=0.01))
     with pytest.raises(ValueError, match="increase"):
@@ -209,11 +211,30 @@ def test_profile_is_continuous_within_a_contact_mode_and_ends_where_the_peg_stop
 def test_success_map_band():
     m = ci.success_boundary("tilt_centre_height", [0.006, 0.025], np.radians([0.5, 1.0, 1.5, 2.0]),
                             **{k: v for k, v in SMALL.items() if k not in ("centre_height", "tilt")})
+    assert m.outcome.tolist()[1] == ["wedged", "inserted", "inserted", "wedged"]
     assert m.outcome.shape == (2, 4) and m.inserted.tolist()[1] == [False, True, True, False]
     assert np.degrees(m.lower[1]) == pytest.approx(0.75) and np.degrees(m.upper[1]) == pytest.approx(1.75)
     mu_map = ci.success_boundary("mu_tilt", np.radians([1.0]), [0.0, 0.1],
                                  **{k: v for k, v in SMALL.items() if k not in ("mu", "tilt")})
     assert mu_map.outcome.shape == (1, 2)
+
+
+def test_sliding_rule_follows_the_sliding_solution_through_a_possible_wedge():
+    """The Plate 6.1 peg (50.00 mm in 50.02 mm) at its root (L = 50 mm) on the soft
+    device, 1 mm and 1.5° towards: two-point contact comes at λ ≈ 0.3 < 1, where
+    Whitney's rule calls it wedged; the sliding solution goes on with a push of a few
+    newtons, and the sliding rule (the Drake trials' classification) inserts it. On
+    the 64 N·m/rad device the couple needed to turn the peg against K_θ in two-point
+    contact drives the push past 100 N at λ < 1: wedged by either rule."""
+    plate = with_(peg_diameter=0.05, diametral_clearance=20e-6, centre_height=0.05)
+    whitney, sliding = ci.profile(**plate), ci.profile(**dict(plate, wedge_rule="sliding"))
+    assert (whitney.outcome, sliding.outcome) == ("wedged", "inserted")
+    first = np.flatnonzero(np.isfinite(sliding.lam))[0]
+    assert sliding.lam[first] < 1 and whitney.lam[-1] == sliding.lam[first]
+    assert np.nanmax(sliding.push) < 20.0
+    stiff = ci.profile(**dict(plate, wedge_rule="sliding", angular_stiffness=64.0))
+    assert stiff.outcome == "wedged" and stiff.push[-1] > 100.0 and stiff.lam[-1] <= 1
+    assert ci.predict_outcome(**dict(plate, angular_stiffness=64.0)) == "wedged"
 
 
 # --------------------------------------------------------------------------- properties
