@@ -147,6 +147,10 @@ MODES = (("free", ()),) + tuple((f[0], (i,)) for i, f in enumerate(_FEATURES)) +
     (_FEATURES[i][0] + "," + _FEATURES[j][0], (i, j)) for i, j in _PAIRS)
 _MODE_INDEX = {feats: k for k, (_, feats) in enumerate(MODES)}
 _NEWTON_STEPS = 10
+#: Largest tilt change accepted between depth steps (rad): the contact changes at the
+#: mouth turn the peg by up to ≈ 2° in one step; a mode solution further away is another
+#: branch of the closure equations, not reachable quasi-statically.
+_MAX_TURN_PER_STEP = 0.06
 
 
 # --------------------------------------------------------------------------- #
@@ -500,6 +504,7 @@ def _step(cases, z, prev_theta, prev_mode):
                 else:
                     y, theta, normals = _solve_pair(sub, *feats, z[rows], guess)
                 good, push = _accept(sub, z[rows], y, theta, feats, normals)
+                good &= np.abs(theta - prev_theta[rows]) <= _MAX_TURN_PER_STEP  # no leap to a far branch
                 take = good & left
                 at = index[take]
                 y_out[at], t_out[at], mode_out[at], push_out[at] = y[take], theta[take], m, push[take]

@@ -237,6 +237,16 @@ def test_sliding_rule_follows_the_sliding_solution_through_a_possible_wedge():
     assert ci.predict_outcome(**dict(plate, angular_stiffness=64.0)) == "wedged"
 
 
+def test_no_leap_to_a_far_branch_of_the_closure_equations():
+    """Regression: a 0.35° tilt towards at L = D/2 rides on the mouth edge B+ until its
+    tilt passes zero and the peg lies flat on the wall (A+bore,B+); the two-point
+    closure A−ch,B+ also has a root there, at −14° and 0.5 mm off the axis, which the
+    peg cannot reach in one step and must not be taken."""
+    prof = ci.profile(**with_(tilt=np.radians(0.35), centre_height=0.006, wedge_rule="sliding"))
+    assert prof.outcome == "inserted"
+    assert "A+bore,B+" in set(prof.contact) and np.abs(prof.tilt).max() < np.radians(0.5)
+
+
 # --------------------------------------------------------------------------- properties
 
 

@@ -1,6 +1,6 @@
 """Quasi-static predictions (forceasm.compliant_insertion) for the §6.4 drill-press
-ranges: the table quoted in THEORY_NOTES.md. Run ``python -m papers.pham1979.theory_table``
-(about a minute on one core); prints a Markdown table of outcomes per cell.
+ranges: the tables quoted in THEORY_NOTES.md. Run ``python -m papers.pham1979.theory_table``
+[sliding|whitney]`` (about 10 s of CPU); prints a Markdown table of outcomes per cell.
 
 Every value below is a choice for the theory, the same as the Drake trials where those
 have one (data/pham1979/insertion.toml): 45° chamfer 2.5 mm wide, lateral stiffness
@@ -27,7 +27,7 @@ TILT_STIFFNESS = (5.0, 64.0)
 COMMON = dict(chamfer_width=2.5e-3, lateral_stiffness=7500.0)
 
 
-def outcomes(direction: str, centre: str):
+def outcomes(direction: str, centre: str, wedge_rule: str = "sliding"):
     """Outcome array over (D, length, clearance, e0, tilt, μ, K_θ) for one tilt direction
     and centre placement ("root": L = the peg's length; "half_d": L = D/2, length axis
     of size 1)."""
@@ -42,13 +42,13 @@ def outcomes(direction: str, centre: str):
         tilt=np.radians(TILTS_DEG)[None, None, None, None, :, None, None],
         mu=np.array(MUS)[None, None, None, None, None, :, None],
         angular_stiffness=np.array(TILT_STIFFNESS)[None, None, None, None, None, None, :],
-        tilt_direction=direction, **COMMON)
+        tilt_direction=direction, wedge_rule=wedge_rule, **COMMON)
 
 
-def main():
+def main(wedge_rule: str = "sliding"):
     rows = []
     for centre, direction in itertools.product(("root", "half_d"), ("towards", "away")):
-        grid = outcomes(direction, centre)
+        grid = outcomes(direction, centre, wedge_rule)
         for k, kt in enumerate(TILT_STIFFNESS):
             for m, mu in enumerate(MUS):
                 cell = grid[..., m, k]
@@ -63,4 +63,6 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    main(*sys.argv[1:])
