@@ -133,6 +133,35 @@ def test_wedged_profile_stops_at_first_two_point_contact_below_mu_d():
             assert first == len(prof.depth) - 1  # the peg stops there
 
 
+def test_two_point_sliding_wrench_is_on_the_lp_boundary_of_the_exact_contacts():
+    """Independent statics check: in two-point contact (A+ on the wall, B- on the peg's
+    side) the support's wrench with the push the model reports is exactly at the edge
+    of what the friction cones of forceasm.pegs.two_point_contacts can hold (the B-10
+    sliding line at finite tilt): a little less push is held, a little more slides. At
+    the first two-point contact the exact wedge test (B-5) agrees with λ ≤ 1."""
+    R, r, L, kx, kt = 0.006006, 0.006, 0.025, 7500.0, 5.0
+    theta0 = SMALL["tilt"]
+    prof = ci.profile(**with_(target_depth=0.01))
+    rows = np.flatnonzero(prof.contact == "A+bore,B-")
+    assert rows.size > 20
+    for i in rows[::8]:
+        y, theta, push = prof.lateral[i], prof.tilt[i], prof.push[i]
+        lateral = -kx * (y - L * np.sin(theta) - (1e-3 - L * np.sin(theta0)))
+        contacts = pegs.two_point_contacts(theta, R, r, 0.1)
+        assert contacts.depth == pytest.approx(prof.depth[i], rel=1e-9)
+
+        def held(scale):  # the wrench at the tip, in the tip frame of forceasm.pegs
+            f2 = -scale * push * np.sin(theta) + lateral * np.cos(theta)
+            f1 = scale * push * np.cos(theta) + lateral * np.sin(theta)
+            return pegs.contact_forces_lp([f1, f2, -L * f2 - kt * (theta - theta0)], contacts) is not None
+
+        assert held(1 - 1e-3) and not held(1 + 1e-3)
+    first = rows[0]
+    assert not pegs.wedging_possible_exact(prof.tilt[first], R, r, 0.1) and prof.lam[first] > 1
+    wedged = ci.profile(**with_(centre_height=0.006))
+    assert wedged.lam[-1] <= 1 and pegs.wedging_possible_exact(wedged.tilt[-1], R, r, 0.1)
+
+
 def test_bore_phase_agrees_with_pegs_insertion_force_profile_when_untilted():
     """Untilted at rest, once in the bore the state is that of
     forceasm.pegs.insertion_force_profile (its small-angle model of the bore alone)."""
