@@ -473,7 +473,9 @@ def _neighbours(m):
     return [n for n in range(1, len(MODES)) if len(set(MODES[n][1]) - near) <= 1]
 
 
-#: _NEAR[m]: previous modes from which mode m is tried first; _ALL[m]: every mode.
+#: Stages of the mode search, as masks [mode, previous mode]: the previous mode itself,
+#: then its neighbours, then every mode.
+_SAME = np.eye(len(MODES), dtype=bool)
 _NEAR = np.array([[m in _neighbours(p) for p in range(len(MODES))] for m in range(len(MODES))])
 _ALL = np.ones_like(_NEAR)
 
@@ -481,16 +483,17 @@ _ALL = np.ones_like(_NEAR)
 def _step(cases, z, prev_theta, prev_mode):
     """Equilibrium at depth ``z`` for every case: (y, θ, mode, normals[2], push).
 
-    Free first; then the modes next to the previous one (fewest contacts first, as
-    listed in MODES); then every mode. A case with no admissible mode is stuck
-    (mode −1)."""
+    Free first; then the previous mode while it stays admissible (a contact is lost
+    when its normal force would turn negative, gained when a gap would close); then
+    the modes next to the previous one (fewest contacts first, as listed in MODES);
+    then every mode. A case with no admissible mode is stuck (mode −1)."""
     n = z.shape[0]
     y_out, t_out = cases.e0.copy(), cases.theta0.copy()
     mode_out, normals_out, push_out = np.full(n, -1), np.full((n, 2), np.nan), np.zeros(n)
     ok, _ = _accept(cases, z, y_out, t_out, (), ())
     mode_out[ok] = 0
     pending = ~ok
-    for stage in (_NEAR, _ALL):
+    for stage in (_SAME, _NEAR, _ALL):
         for m in range(1, len(MODES)):
             rows = pending & stage[m][prev_mode]
             if not rows.any():
@@ -557,7 +560,7 @@ def _run(cases: _Cases, n_chamfer=120, n_bore=120, wedge_rule="sliding"):
     ``wedge_rule="whitney"``: a case stops, wedged, at the first two-point contact with
     λ ≤ 1; ``"sliding"``: it follows the sliding solution while one exists and counts
     as wedged only if it stops (no mode, or the push over the limit) in two-point
-    contact at λ ≤ 1.
+    contact at λ ≤ 1 — held as that contact begins counts too.
 
     Returns the depth schedule and, per step and case, y, θ, mode (−1 stuck), normal
     forces, push and the wedge ratio λ = l/(μD) (in wedge-capable two-point contact),
@@ -572,7 +575,6 @@ def _run(cases: _Cases, n_chamfer=120, n_bore=120, wedge_rule="sliding"):
     missed = np.atleast_1d(misses_chamfer(2 * cases.r, 2 * (cases.R - cases.r), cases.w, cases.e0, cases.theta0))
     outcome[missed] = OUTCOMES.index("missed")
     prev_theta, prev_mode = cases.theta0.copy(), np.zeros(n, dtype=int)
-    last_lam = np.full(n, np.nan)
     active = ~missed
     for step in range(n_steps):
         if not active.any():
@@ -585,17 +587,36 @@ def _run(cases: _Cases, n_chamfer=120, n_bore=120, wedge_rule="sliding"):
         lam = _wedge_lambda(sub, mode, z, theta)
         lams[step, index] = lam
         stuck = (mode < 0) | (push > sub.force_limit)  # no mode slides, or the drive gives up
+        held = mode < 0
+        if held.any():  # held where two-point contact would begin: λ of that contact
+            lam[held] = _held_wedge_lambda(_subset(sub, held), z[held], prev_theta[index[held]])
+            lams[step, index[held]] = lam[held]
         if wedge_rule == "whitney":
             wedged = lam <= 1  # Eq. B-7: the wedge can form, whatever the push
-        else:
-            last_lam[index[mode >= 0]] = lam[mode >= 0]
-            wedged = stuck & (last_lam[index] <= 1)
+        else:  # stopped in (or entering) two-point contact at λ ≤ 1
+            wedged = stuck & (lam <= 1)
         outcome[index[stuck]] = OUTCOMES.index("jammed")
         outcome[index[wedged]] = OUTCOMES.index("wedged")
         moving = ~stuck
         prev_theta[index[moving]], prev_mode[index[moving]] = theta[moving], mode[moving]
         active[index[stuck | wedged]] = False
     return depths, ys, thetas, modes, normals, pushes, lams, outcome
+
+
+def _held_wedge_lambda(cases, z, prev_theta):
+    """λ of the wedge-capable two-point contact a stuck peg is in (geometry closed, the
+    normal forces of no sliding solution), nan if none: the jamming condition met as
+    two-point contact begins."""
+    lam = np.full(z.shape, np.nan)
+    for pair in _WEDGE_PAIRS:
+        y, theta, normals = _solve_pair(cases, *pair, z, prev_theta)
+        ok = np.isfinite(theta) & (np.abs(theta - prev_theta) <= _MAX_TURN_PER_STEP)
+        for k in pair:
+            ok &= cases.on_feature(k, y, theta, z)
+        if ok.any():
+            mode = np.where(ok, _MODE_INDEX[pair], -1)
+            lam = np.where(ok & np.isnan(lam), _wedge_lambda(cases, mode, z, theta), lam)
+    return lam
 
 
 def _wedge_lambda(cases, mode, z, theta):
