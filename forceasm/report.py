@@ -52,7 +52,9 @@ def render_figure(recipe: FigureRecipe) -> dict:
     import numpy as np
 
     np.random.seed(0)  # recipes must seed their own generators; this guards the global one
-    fig, tables = recipe.func()
+    fig, tables, *extra = recipe.func()
+    # An optional third item, {label: path under build/}, lists files the figure links to (replays).
+    links = {label: str(Path(path).resolve().relative_to(BUILD.resolve())) for label, path in (extra[0] if extra else {}).items()}
     if hasattr(tables, "to_csv"):
         tables = {"": tables}
     fig_dir = BUILD / "figures" / recipe.paper
@@ -67,7 +69,7 @@ def render_figure(recipe: FigureRecipe) -> dict:
     return {"id": recipe.id, "title": recipe.title, "caption": recipe.caption,
             "png": str((fig_dir / f"{recipe.id}.png").relative_to(BUILD)),
             "svg": str((fig_dir / f"{recipe.id}.svg").relative_to(BUILD)),
-            "csv": csvs, "chosen": chosen_parameters(recipe.data)}
+            "csv": csvs, "chosen": chosen_parameters(recipe.data), "links": links}
 
 
 def _counts(rows: list[dict]) -> dict:
@@ -173,6 +175,10 @@ def write(papers: list[dict]) -> None:
             uri = "data:image/png;base64," + base64.b64encode(png).decode("ascii")
             body += [f"<figure id='{p['paper']}-{f['id']}'><img src='{uri}' alt='{html.escape(f['title'])}'>",
                      f"<figcaption><b>{html.escape(f['title'])}.</b> {html.escape(f['caption'])}"]
+            if f.get("links"):
+                md.append("Linked: " + ", ".join(f"[{label}]({path})" for label, path in f["links"].items()))
+                body.append("<br>Linked: " + ", ".join(f"<a href='{html.escape(path)}'>{html.escape(label)}</a>"
+                                                      for label, path in f["links"].items()))
             if f["csv"]:
                 md.append("Data: " + ", ".join(f"`build/{c}`" for c in f["csv"]))
                 body.append("<br><small>Data: " + ", ".join(html.escape(c) for c in f["csv"]) + "</small>")

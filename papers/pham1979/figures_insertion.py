@@ -14,11 +14,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from forceasm import compliant_insertion as qs
 from forceasm.ledger import StaleResults
 from forceasm.registry import figure
 from papers.pham1979 import recipes_insertion as ri
 
 DATA = ["pham1979/insertion.toml"]
+_QS_NOTE = ("Blue 'QS a/b' under each count: the planar quasi-static prediction for the cell's parameters "
+            "(forceasm.compliant_insertion, tilt in the plane of the lateral error) under the sliding / Whitney "
+            "wedge rule; ✓ inserted, w wedged, j jammed, m missed. ")
 _SWEEP_NOTE = ("From the committed full sweep (data/pham1979/results/insertion_*.csv, "
                "`python -m forceasm sweep insertion`, 30 trials per cell); each cell: inserted/valid, "
                "j/w/m = jammed/wedged/missed, 'inv' = runs flagged by the penetration bound (not counted).")
@@ -64,15 +68,51 @@ def _map(ax, cells: pd.DataFrame, x: str, y: str, xlabel: str, ylabel: str, xfmt
     return image
 
 
+#: Letters of the quasi-static predictions printed in each map cell.
+_QS_MARK = {"inserted": "✓", "wedged": "w", "jammed": "j", "missed": "m"}
+
+
+def quasi_static_prediction(trials: pd.DataFrame, wedge_rule: str) -> str:
+    """The planar quasi-static outcome (:mod:`forceasm.compliant_insertion`) of a cell's common parameters.
+
+    A map cell's trials share everything but the lateral error's azimuth, which the
+    planar model does not have; the device is the cell's, the stuck threshold the Drake one.
+    """
+    from sims import insertion as ins
+
+    row = trials.iloc[0]
+    design = ins.WristDesign(row["wrist_b_m"], row["wrist_h_m"], row["wrist_k_N_per_m"])
+    stiffness = np.diag(ins.stiffness_matrix_si(design))
+    return str(qs.predict_outcome(
+        peg_diameter=row["peg_diameter_m"], diametral_clearance=row["diametral_clearance_m"],
+        chamfer_width=ins.settings_from_data().chamfer_width_m, lateral_stiffness=stiffness[0],
+        angular_stiffness=stiffness[3], centre_height=row["compliance_offset_m"],
+        lateral_error=float(np.hypot(row["lateral_error_x_m"], row["lateral_error_y_m"])), tilt=row["tilt_rad"],
+        tilt_direction=row["direction"], mu=row["friction"], force_limit=ins.settings_from_data().force_limit_N,
+        wedge_rule=wedge_rule))
+
+
+def _with_predictions(cells: pd.DataFrame) -> pd.DataFrame:
+    trials = ri.sweep_tables()[0]
+    by_cell = {name: group for name, group in trials.groupby("cell")}
+    return cells.assign(**{f"qs_{rule}": [quasi_static_prediction(by_cell[c], rule) for c in cells["cell"]]
+                           for rule in qs.WEDGE_RULES})
+
+
 def _direction_maps(group: str, x: str, y: str, xlabel: str, ylabel: str, **fmt):
     try:
-        cells = _cells(group)
+        cells = _with_predictions(_cells(group))
     except StaleResults as exc:
         return _stale_figure(exc)
-    fig, axes = plt.subplots(1, 2, figsize=(9.6, 3.6), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(9.6, 3.8), sharey=True)
     for ax, direction in zip(axes, ("towards", "away")):
-        image = _map(ax, cells.loc[cells["direction"] == direction], x, y, xlabel, ylabel if ax is axes[0] else "",
-                     **fmt)
+        mine = cells.loc[cells["direction"] == direction]
+        image = _map(ax, mine, x, y, xlabel, ylabel if ax is axes[0] else "", **fmt)
+        xs, ys = sorted(mine[x].unique()), sorted(mine[y].unique())
+        for _, row in mine.iterrows():  # the quasi-static outcome, sliding / Whitney rule, under the counts
+            ax.text(xs.index(row[x]), ys.index(row[y]) - 0.36,
+                    f"QS {_QS_MARK[row['qs_sliding']]}/{_QS_MARK[row['qs_whitney']]}", ha="center", va="center",
+                    fontsize=7, color="navy")
         ax.set_title(f"peg leaning {direction} the hole axis", fontsize=9)
     fig.colorbar(image, ax=axes, label="success rate")
     return fig, {"cells": cells}
@@ -109,7 +149,7 @@ def ins_drill_press():
 @figure("ins-2", title="Success against initial tilt and compliance-centre height, per tilt direction (Drake)",
         caption="12 × 25 mm peg, 20 µm clearance, 1.5 mm lateral error, μ = 0.05, the Ch. 6 device; the compliance "
                 "centre O at L = 0.5 D (Fig. 6.10d's large-peg rule) or at the peg's root (L = 25 mm, the "
-                "thesis' mounting). " + _SWEEP_NOTE, data=DATA)
+                "thesis' mounting). " + _QS_NOTE + _SWEEP_NOTE, data=DATA)
 def ins_tilt_height():
     return _direction_maps("tilt_height", "tilt_deg", "ld", "initial tilt (deg)", "compliance-centre height L/D",
                            yfmt="{:.2f}")
@@ -119,7 +159,7 @@ def ins_tilt_height():
         caption="12 × 25 mm peg mounted at the platform, 20 µm, 1.5 mm lateral error, 2.5° tilt, μ = 0.05; Fig. 6.5 "
                 "devices of b = 40 mm and 7.5 N/mm lateral stiffness whose height h = √(3 S_θ/S_x) gives tilt "
                 "stiffness 1.3–86 N·m/rad about O (Eq. 6.3; 5.35 is the work table's proportion). "
-                + _SWEEP_NOTE, data=DATA)
+                + _QS_NOTE + _SWEEP_NOTE, data=DATA)
 def ins_tilt_stiffness():
     return _direction_maps("tilt_stiffness", "tilt_stiffness_N_m_per_rad", "tilt_deg",
                            "tilt stiffness about O (N·m/rad)", "initial tilt (deg)")
@@ -127,7 +167,7 @@ def ins_tilt_stiffness():
 
 @figure("ins-4", title="Success against friction, per tilt direction (Drake, 2.5° tilt)",
         caption="12 × 25 mm peg mounted at the platform, 20 µm, 1.5 mm lateral error, 2.5° tilt, the Ch. 6 device; "
-                "μ from 0 to dry steel (0.2). " + _SWEEP_NOTE, data=DATA)
+                "μ from 0 to dry steel (0.2). " + _QS_NOTE + _SWEEP_NOTE, data=DATA)
 def ins_mu_tilt():
     return _direction_maps("mu_tilt", "mu", "tilt_deg", "friction μ", "initial tilt (deg)")
 
@@ -170,7 +210,11 @@ def ins_outcomes():
         caption="The 12 × 25 mm drill-press peg (12 µm clearance, 1.5 mm lateral error, 1.5° tilt, μ = 0.05) on the "
                 "Ch. 6 device, mounted at the platform, once leaning towards the hole axis and once away. Top: the "
                 "peg's tilt from the hole axis; middle: offset of the tip centre from the axis; bottom: axial "
-                "contact force; against the tip depth below the bore's top edge (negative: on the chamfer).",
+                "contact force (dashed: the quasi-static push); against the tip depth below the bore's top edge "
+                "(negative: on the chamfer). Solid: Drake; dashed: the planar quasi-static model of "
+                "forceasm.compliant_insertion for the same device, mounting and errors (sliding rule). "
+                "Linked below: a 3-D replay of each trial (Meshcat, one offline HTML file each, the trial re-simulated at "
+                "a single 0.05 ms step).",
         data=DATA)
 def ins_traces():
     fig, (top, middle, bottom) = plt.subplots(3, 1, figsize=(6.4, 6.6), sharex=True)
@@ -179,14 +223,22 @@ def ins_traces():
         t = result.trace
         depth_mm = 1e3 * t["depth_m"]
         label = f"{result.trial.label.split(': ')[1]}: {result.outcome}"
-        top.plot(depth_mm, np.degrees(t["tilt_rad"]), color=colour, label=label)
+        top.plot(depth_mm, np.degrees(t["tilt_rad"]), color=colour, label=f"Drake, {label}")
         middle.plot(depth_mm, 1e3 * t["tip_lateral_m"], color=colour)
         bottom.plot(depth_mm, t["axial_force_N"], color=colour, lw=0.8)
         tables[result.trial.label] = pd.DataFrame(dict(t))
+        model = ri.quasi_static_trace(result.trial)
+        top.plot(1e3 * model.depth, np.degrees(np.abs(model.tilt)), "--", color=colour,
+                 label=f"quasi-static: {model.outcome}")
+        middle.plot(1e3 * model.depth, 1e3 * np.abs(model.lateral), "--", color=colour)
+        bottom.plot(1e3 * model.depth, model.push, "--", color=colour, lw=0.8)
+        tables[f"{result.trial.label}, quasi-static"] = pd.DataFrame(
+            {"depth_m": model.depth, "tilt_rad": model.tilt, "tip_lateral_m": model.lateral, "push_N": model.push,
+             "contact": model.contact})
     top.set_ylabel("tilt (deg)")
     middle.set_ylabel("tip offset (mm)")
     middle.set_yscale("symlog", linthresh=0.01)
     bottom.set_ylabel("axial force (N)")
     bottom.set_xlabel("tip depth below the bore's top edge (mm)")
     top.legend(fontsize=7)
-    return fig, tables
+    return fig, tables, ri.trace_replays()

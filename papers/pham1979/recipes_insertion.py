@@ -212,6 +212,29 @@ def trace_pair() -> tuple:
     return tuple(ins.run_trials_cached(list(trace_trials()), keep_trace=True))
 
 
-def trace_outcomes() -> list[str]:
-    """[towards, away] outcomes of the traced pair."""
-    return [r.outcome for r in trace_pair()]
+def quasi_static_trace(trial: ins.Trial):
+    """:func:`forceasm.compliant_insertion.profile` for a traced trial (its device, mounting and errors)."""
+    from forceasm import compliant_insertion as qs
+
+    settings = ins.settings_from_data()
+    stiffness = np.diag(stiffness_matrix_si(trial.wrist))
+    return qs.profile(peg_diameter=trial.peg_diameter_m, diametral_clearance=trial.diametral_clearance_m,
+                      chamfer_width=settings.chamfer_width_m, lateral_stiffness=stiffness[0],
+                      angular_stiffness=stiffness[3], centre_height=trial.compliance_offset_m,
+                      lateral_error=float(np.hypot(*trial.lateral_error_m)), tilt=trial.tilt_rad,
+                      tilt_direction=ins.direction_of(trial), mu=trial.friction,
+                      force_limit=settings.force_limit_N)
+
+
+def trace_replays() -> dict:
+    """Write the Meshcat replays of the traced trials under ``build/replays/``: ``{label: path}``."""
+    from forceasm import BUILD
+    from sims.replay import replay_html
+
+    links = {}
+    for trial in trace_trials():
+        name = trial.label.split(": ")[1].replace(" ", "_")
+        replay = replay_html(trial, BUILD / "replays" / f"pham1979_{name}.html")
+        links[f"replay, {trial.label.split(': ')[1]} ({replay['outcome']})"] = replay["path"]
+    return links
+
