@@ -214,7 +214,7 @@ def ins_outcomes():
                 "(negative: on the chamfer). Solid: Drake; dashed: the planar quasi-static model of "
                 "forceasm.compliant_insertion for the same device, mounting and errors (sliding rule). "
                 "Linked below: a 3-D replay of each trial (Meshcat, one offline HTML file each, the trial re-simulated at "
-                "a single 0.05 ms step).",
+                "a single 0.1 ms step).",
         data=DATA)
 def ins_traces():
     fig, (top, middle, bottom) = plt.subplots(3, 1, figsize=(6.4, 6.6), sharex=True)

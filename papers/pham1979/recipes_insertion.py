@@ -234,7 +234,7 @@ def trace_replays() -> dict:
     links = {}
     for trial in trace_trials():
         name = trial.label.split(": ")[1].replace(" ", "_")
-        replay = replay_html(trial, BUILD / "replays" / f"pham1979_{name}.html")
+        replay = replay_html(trial, BUILD / "replays" / f"pham1979_{name}.html", replay_time_step_s=1e-4)
         links[f"replay, {trial.label.split(': ')[1]} ({replay['outcome']})"] = replay["path"]
     return links
 
