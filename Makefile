@@ -11,7 +11,7 @@ STAMP   := $(VENV)/.installed
 PAPERS  := schimmels1992 schimmels1994 simunovic1979 pham1979
 LIB     := $(shell find forceasm sims -name '*.py' -o -name '*.mplstyle')
 
-.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-worktable sweep-fixture-drake unimate-experiment
+.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-worktable sweep-fixture-drake sweep-fast-contact unimate-experiment
 .DELETE_ON_ERROR:
 .SECONDEXPANSION:
 
@@ -44,7 +44,7 @@ bench: $(STAMP)
 	$(PY) -m forceasm bench
 
 # Long sweeps, outside `make reproduce` (minutes to hours; progress on the terminal).
-sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-bias sweep-worktable sweep-insertion
+sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-bias sweep-worktable sweep-insertion sweep-fast-contact
 
 sweep-fixtures: $(STAMP)
 	$(PY) -m forceasm sweep fixtures
@@ -63,6 +63,10 @@ sweep-worktable: $(STAMP)
 
 sweep-insertion: $(STAMP)
 	$(PY) -m forceasm sweep insertion
+
+sweep-fast-contact: $(STAMP)
+	$(PY) -m forceasm sweep fast-contact
+	$(PY) -m forceasm sweep insertion-landed
 
 unimate-experiment: $(STAMP)
 	$(PY) -m sims.unimate
