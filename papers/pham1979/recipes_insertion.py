@@ -68,8 +68,15 @@ def _rows(*, cell: str | None = None, group: str | None = None, direction: str |
         mask &= trials["group"] == group
     if direction is not None:
         mask &= trials["direction"] == direction
+    if group is not None:  # a pooled rate needs every cell of its group, not the part a sweep finished
+        expected = {c.name for c in ins.sweep_cells() if c.group == group}
+        missing = sorted(expected - set(trials.loc[trials["group"] == group, "cell"]))
+        if missing:
+            raise StaleResults(f"the committed sweep lacks {len(missing)} of the {len(expected)} {group!r} cells "
+                               f"({', '.join(missing[:3])}…): finish `python -m forceasm sweep insertion`")
     if not mask.any():
-        raise KeyError(f"no trials for cell={cell!r}, group={group!r}, direction={direction!r}")
+        raise StaleResults(f"the committed sweep has no trials for cell={cell!r}, group={group!r}, "
+                           f"direction={direction!r}: run `python -m forceasm sweep insertion`")
     return trials.loc[mask]
 
 
