@@ -627,33 +627,114 @@ class RecursiveEstimate:
         return np.cumsum(self.nis) / np.arange(1, self.nis.size + 1)
 
 
+def _dependent_candidates(dh: np.ndarray, k_h: int) -> list[np.ndarray]:
+    """Sets of ``k_h`` components of x ordered by decreasing |det| of their minor of ``∂h/∂x`` (zero minors left out)."""
+    if k_h == 1:
+        size = np.abs(dh[0])
+        first = int(np.argmax(size))
+        rest = [i for i in np.argsort(-size, kind="stable") if i != first and size[i] > 0]
+        return [np.array([first])] + [np.array([i]) for i in rest]
+    pairs = _PAIRS.get((dh.shape[1], k_h))
+    if pairs is None:
+        pairs = _PAIRS[(dh.shape[1], k_h)] = np.array(list(itertools.combinations(range(dh.shape[1]), k_h)))
+    dets = np.abs(np.linalg.det(dh[:, pairs].transpose(1, 0, 2)))
+    order = np.argsort(-dets, kind="stable")
+    return [pairs[i] for i in order if dets[i] > 1e-12 * dets[order[0]]]
+
+
+_PAIRS: dict[tuple[int, int], np.ndarray] = {}
+
+
 def _dependent_components(dh: np.ndarray, k_h: int) -> np.ndarray:
     """The ``k_h`` components of x whose minor of ``∂h/∂x`` has the largest |det| (App. F §2, ZHOFX)."""
-    if k_h == 1:
-        return np.array([int(np.argmax(np.abs(dh[0])))])
-    pairs = list(itertools.combinations(range(dh.shape[1]), k_h))
-    dets = np.abs(np.linalg.det(np.stack([dh[:, list(p)] for p in pairs])))
-    return np.array(pairs[int(np.argmax(dets))])
+    return _dependent_candidates(dh, k_h)[0]
 
 
 def _solve_dependent(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: float, max_iter: int):
-    """Newton iteration on ``x[dep]`` so that ``h(x) = 0`` with the free components fixed (F‑29, ZHOFX)."""
+    """Newton iteration on ``x[dep]`` so that ``h(x) = 0`` with the free components fixed (F‑29, ZHOFX).
+
+    Each step is halved until it reduces ``max |h|`` (a damped Newton method), so an
+    overshoot on the curved constraint cannot run away. Returns ``(x, steps)``, or
+    ``(None, steps)`` when the line ``x[free] = const`` does not reach ``h = 0`` from
+    here (the step stalls or the minor is singular): along some directions C‑3 has
+    no real root, e.g. ``x1`` at a small offset ``x2``.
+    """
+    if dep.size == 1:
+        return _solve_dependent_scalar(model, x, int(dep[0]), tol, max_iter)
+    h, dh = model.constraint_point(x)
+    size = float(np.max(np.abs(h)))
     for it in range(1, max_iter + 1):
-        h, dh = model.constraint_point(x)
-        if dep.size == 1:  # scalar Newton step: the planar case, called in bulk
-            i = int(dep[0])
-            step = float(h[0]) / float(dh[0, i])
-            x[i] -= step
-            if abs(step) <= tol * (1.0 + abs(x[i])):
-                return x, it
-            continue
-        step = np.linalg.solve(dh[:, dep], h)
-        x[dep] -= step
+        try:
+            step = np.linalg.solve(dh[:, dep], h)
+        except np.linalg.LinAlgError:
+            return None, it
+        if not np.all(np.isfinite(step)):
+            return None, it
         if np.all(np.abs(step) <= tol * (1.0 + np.abs(x[dep]))):
+            x[dep] -= step
             return x, it
+        t = 1.0
+        while True:
+            trial = x.copy()
+            trial[dep] -= t * step
+            h_t, dh_t = model.constraint_point(trial)
+            size_t = float(np.max(np.abs(h_t)))
+            if size_t < size:
+                break
+            t *= 0.5
+            if t < 1e-3:
+                return None, it
+        x, h, dh, size = trial, h_t, dh_t, size_t
+    return None, max_iter
+
+
+def _solve_dependent_scalar(model: ContactModel, x: np.ndarray, i: int, tol: float, max_iter: int):
+    """:func:`_solve_dependent` for one dependent component (the planar case, called in bulk): plain floats."""
+    h, dh = model.constraint_point(x)
+    value, slope = float(h[0]), float(dh[0, i])
+    for it in range(1, max_iter + 1):
+        if slope == 0.0 or not math.isfinite(value / slope):
+            return None, it
+        step = value / slope
+        xi = float(x[i])
+        if abs(step) <= tol * (1.0 + abs(xi)):
+            x[i] = xi - step
+            return x, it
+        t = 1.0
+        while True:
+            x[i] = xi - t * step
+            h, dh = model.constraint_point(x)
+            if abs(float(h[0])) < abs(value):
+                break
+            t *= 0.5
+            if t < 1e-3:
+                x[i] = xi
+                return None, it
+        value, slope = float(h[0]), float(dh[0, i])
+    return None, max_iter
+
+
+def _onto_contact(model: ContactModel, x: np.ndarray, tol: float, max_iter: int):
+    """Put ``x`` on ``h = 0`` by solving its dependent components (ZHOFX): ``(x, dep, Newton steps)``.
+
+    The dependent set is the one with the largest minor of ``∂h/∂x`` at ``x`` (the
+    thesis' choice). If its Newton solution fails (no root along those components
+    nearby) the next-largest minor is tried, and so on: any set is a valid
+    parameterisation, since the free components carry no prior information (F‑23).
+    Raises :class:`ContactModelError` only when no set reaches the constraint.
+    """
+    _, dh = model.constraint_point(x)
+    steps = 0
+    for dep in _dependent_candidates(dh, model.k_h):
+        solved, used = _solve_dependent(model, x.copy(), dep, tol, max_iter)
+        steps += used
+        if solved is not None:
+            return solved, dep, steps
+    h, _ = model.constraint_point(x)
     raise ContactModelError(
-        f"the dependent components {dep.tolist()} did not converge onto h(x) = 0 in {max_iter} Newton steps "
-        f"(last step {np.max(np.abs(step)):.3g}); the measurement is far from the contact model"
+        f"no choice of {model.k_h} dependent component(s) reaches h(x) = 0 by Newton's method from "
+        f"x = {np.array2string(np.asarray(x), precision=4)} (|h| = {np.max(np.abs(h)):.3g}); "
+        "the measurement is far from the contact model"
     )
 
 
@@ -750,7 +831,6 @@ def recursive_estimator(
     info_b = info_0 = np.linalg.inv(P0)
     cov_b = P0.copy()
     b0_mean = b.copy()
-    all_idx = range(kx)
     free_of: dict[tuple, np.ndarray] = {}
 
     out = RecursiveEstimate(
@@ -763,14 +843,9 @@ def recursive_estimator(
         b_prior, info_prior = b.copy(), info_b
         if linearize == "measurement" and k > 0:
             x = np.array(model.state_from_measurement(z[k], b), dtype=float)
-        _, dh = model.constraint_point(x)
-        dep = _dependent_components(dh, kh)
-        key = tuple(dep.tolist())
-        free = free_of.get(key)
-        if free is None:
-            free = free_of[key] = np.array([i for i in all_idx if i not in key])
-        x, newton_steps = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
+        x, dep, newton_steps = _onto_contact(model, x, newton_tol, newton_max_iter)
         for it in range(iterations):
+            free = _free_components(free_of, dep, kx)
             nu = z[k] - model.measure(b, x)
             Hb, Jx = model.measure_jacobians(b, x)
             _, dh = model.constraint_point(x)
@@ -793,12 +868,12 @@ def recursive_estimator(
             delta_p = Ainv @ (RinvHp.T @ (nu - Hb @ delta_b))
             b = b + delta_b
             x[free] += delta_p
-            x, more = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
+            x, dep, more = _onto_contact(model, x, newton_tol, newton_max_iter)
             newton_steps += more
         if relinearize:
             b, info_b, cov_b = _gauss_newton_step(z[: k + 1], Rn[: k + 1], model, b, b0_mean, info_0)
             x = np.array(model.state_from_measurement(z[k], b), dtype=float)
-            x, more = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
+            x, dep, more = _onto_contact(model, x, newton_tol, newton_max_iter)
             newton_steps += more
         out.bias[k], out.bias_cov[k], out.state[k] = b, cov_b, x
         out.residual[k] = z[k] - model.measure(b, x)
@@ -806,6 +881,15 @@ def recursive_estimator(
     if check_fit is not None:
         _check_fit(out.nis, kh, check_fit, "recursive_estimator")
     return out
+
+
+def _free_components(cache: dict, dep: np.ndarray, k_x: int) -> np.ndarray:
+    """The components of x not in ``dep`` (cached per dependent set)."""
+    key = tuple(dep.tolist())
+    free = cache.get(key)
+    if free is None:
+        free = cache[key] = np.setdiff1d(np.arange(k_x), dep)
+    return free
 
 
 def _gauss_newton_step(z, Rn, model: ContactModel, b, b_prior, info_prior):
