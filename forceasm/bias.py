@@ -786,7 +786,10 @@ def recursive_estimator(
         first linearisations (see the efficiency study in the paper README).
     iterations : int
         Gauss–Newton passes per point; 1 is the thesis' EKF, more re-linearise (an
-        iterated EKF, our extension).
+        iterated EKF, our extension). The passes of an iterated filter are damped:
+        each step is halved until it lowers the point's cost
+        ``(b − b̂(n−1))ᵀ Λ_b (b − b̂(n−1)) + νᵀ R⁻¹ ν``, so that a pass never
+        overshoots on the curved contact while the bias is still poorly known.
     linearize : {"measurement", "previous"}
         Where the free components start at each point: ``"previous"`` is the thesis
         (``Z`` and ``H`` evaluated at ``x̂(n−1|n−1)``, App. F §2); ``"measurement"``
@@ -866,9 +869,17 @@ def recursive_estimator(
                 out.nis[k] = nu @ W @ nu - gradient @ cov_b @ gradient
             delta_b = cov_b @ (gradient - info_prior @ (b - b_prior))
             delta_p = Ainv @ (RinvHp.T @ (nu - Hb @ delta_b))
-            b = b + delta_b
-            x[free] += delta_p
-            x, dep, more = _onto_contact(model, x, newton_tol, newton_max_iter)
+            if iterations == 1:
+                b = b + delta_b
+                x[free] += delta_p
+                x, dep, more = _onto_contact(model, x, newton_tol, newton_max_iter)
+                newton_steps += more
+                continue
+            step = _damped_point_step(model, z[k], Rinv[k], b_prior, info_prior, b, x, free, delta_b, delta_p,
+                                      newton_tol, newton_max_iter)
+            if step is None:
+                break
+            b, x, dep, more = step
             newton_steps += more
         if relinearize:
             b, info_b, cov_b = _gauss_newton_step(z[: k + 1], Rn[: k + 1], model, b, b0_mean, info_0)
@@ -892,12 +903,39 @@ def _free_components(cache: dict, dep: np.ndarray, k_x: int) -> np.ndarray:
     return free
 
 
+def _damped_point_step(model, z, Rinv, b_prior, info_prior, b, x, free, delta_b, delta_p, tol, max_iter):
+    """One damped pass of the iterated filter at one point: ``(b, x, dep, Newton steps)``, or ``None`` if no fraction
+    of the Gauss–Newton step ``(δb, δp)`` lowers ``(b − b_prior)ᵀ Λ (b − b_prior) + νᵀ R⁻¹ ν`` (converged)."""
+
+    def cost(bv, xv):
+        nu, db = z - model.measure(bv, xv), bv - b_prior
+        return float(nu @ Rinv @ nu + db @ info_prior @ db)
+
+    current = cost(b, x)
+    t, steps = 1.0, 0
+    while t >= 1e-3:
+        trial = x.copy()
+        trial[free] += t * delta_p
+        try:
+            trial, dep, more = _onto_contact(model, trial, tol, max_iter)
+        except ContactModelError:
+            trial = None
+        if trial is not None:
+            steps += more
+            if cost(b + t * delta_b, trial) <= current:
+                return b + t * delta_b, trial, dep, steps
+        t *= 0.5
+    return None
+
+
 def _gauss_newton_step(z, Rn, model: ContactModel, b, b_prior, info_prior):
     """One Gauss–Newton step on ``Σ hᵀ (J R Jᵀ)⁻¹ h + (b − b_prior)ᵀ Λ0 (b − b_prior)`` over the points given.
 
     The weights ``(J R Jᵀ)⁻¹`` depend on ``b`` too; differentiating the whitened
     residuals (not freezing the weights) makes the fixed point the minimiser of the
-    smooth estimator's ML cost.
+    smooth estimator's ML cost. The step is not damped: halving it until the cost
+    falls made the filter stall in early valleys (the 99th percentile of the error
+    over the bound rose from 2.4 to 5 in a 150-case random study).
     """
     e = _whitened_residuals(z, Rn, model, b, "ml")
     Je = _central_jacobian(lambda v: _whitened_residuals(z, Rn, model, v, "ml"), b)

@@ -286,6 +286,43 @@ def test_relinearized_recursive_removes_the_ekf_error_floor():
     assert np.allclose(np.sqrt(np.diag(relin.cov)), bound, rtol=0.02)   # the prior and linearisation point: ~0.3 %
 
 
+def test_iterated_relinearized_filter_of_the_issue_runs():
+    """Issue 16: iterations=3 with relinearize=True raised ContactModelError on 120 C-26 points, √r = 0.002
+    (the dependent component was kept from before the update, along which C-3 had no root)."""
+    for seed in range(4):
+        x, z = simulated(0.002, n=120, seed=seed)
+        est = B.estimate_bias_2d(z, 0.002**2, C, iterations=3, relinearize=True, full_output=True)
+        bound = np.sqrt(np.diag(B.constrained_bias_crb(x, BIAS, 0.002**2, B.PlanarContactModel(C))))
+        assert np.all(np.abs(est.estimate - BIAS) < 5 * bound)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(noise=st.floats(5e-4, 0.01), rho=st.floats(0.8, 1.5), start=st.floats(0.05, 0.3), sweep=st.floats(0.3, 0.6),
+       n=st.integers(50, 150), iterations=st.integers(1, 3), relinearize=st.booleans(),
+       linearize=st.sampled_from(["measurement", "previous"]), seed=st.integers(0, 2**16))
+def test_every_recursive_option_works_on_valid_data(noise, rho, start, sweep, n, iterations, relinearize, linearize,
+                                                    seed):
+    """Every documented option combination, over noise levels and C-26 trajectories: no exception, states on the
+    contact, a positive covariance (that only shrinks for the EKF), no divergence (each component within 2.5 prior
+    σ: the EKF variants keep an error floor of several bounds) and, re-linearised, an error near the bound.
+    ρ ≥ 0.8: below it the surface curves so strongly that the plain EKF can lose the contact at small noise
+    (README, "What we chose")."""
+    x = B.pivot_contact_points(np.linspace(start, start + sweep, n), rho, C)
+    z = x + BIAS + np.random.default_rng(seed).normal(scale=noise, size=x.shape)
+    model = B.PlanarContactModel(C)
+    est = B.recursive_estimator(z, noise**2, model, b0=np.zeros(3), b0_cov=0.01 * np.eye(3), iterations=iterations,
+                                relinearize=relinearize, linearize=linearize)
+    assert np.max(np.abs(B.contact_residual_2d(est.state, C))) < 1e-9
+    assert np.all(np.linalg.eigvalsh(est.cov) > 0)
+    error = np.abs(est.estimate - BIAS)
+    bound = np.sqrt(np.diag(B.constrained_bias_crb(x, BIAS, noise**2, model)))
+    assert np.all(error < 0.25), error   # no divergence: within 2.5 prior σ (the EKF variants keep an error floor)
+    if not relinearize:   # information only accumulates (the relinearised filter recomputes it at each new b)
+        assert np.all(np.diff(np.trace(est.bias_cov, axis1=1, axis2=2)) <= 1e-12)
+    else:
+        assert np.all(error < 6 * bound), error / bound
+
+
 def test_smooth_ml_estimate_and_covariance():
     x, z = simulated(0.001)
     est = B.estimate_bias_2d(z, 1e-6, C, method="smooth", full_output=True)
