@@ -457,6 +457,10 @@ class ContactModel:
         """``(∂x/∂z, ∂x/∂b)`` of :meth:`state_from_measurement`."""
         raise NotImplementedError
 
+    def bias_from_measurement(self, z, x) -> np.ndarray:  # pragma: no cover
+        """``b`` with ``g(b, x) = z`` (RCSV6's start: ``x^{RH} = XXX(ZRP, XPH)``)."""
+        raise NotImplementedError
+
     def constraint(self, x) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
         """``(h, ∂h/∂x)`` with shapes ``(..., k_h)`` and ``(..., k_h, k_x)``."""
         raise NotImplementedError
@@ -492,6 +496,9 @@ class PlanarContactModel(ContactModel):
 
     def state_from_measurement(self, z, b):
         return np.asarray(z) - np.asarray(b)
+
+    def bias_from_measurement(self, z, x):
+        return np.asarray(z) - np.asarray(x)
 
     def state_jacobians(self, z, b):
         eye = np.broadcast_to(np.eye(3), np.shape(z)[:-1] + (3, 3))
@@ -543,6 +550,9 @@ class TwoPointContactModel(ContactModel):
 
     def state_from_measurement(self, z, b):
         return kin.compose_x(kin.invert_x(b), z)
+
+    def bias_from_measurement(self, z, x):
+        return kin.compose_x(z, kin.invert_x(x))
 
     def state_jacobians(self, z, b):
         _, dx_dbinv, dx_dz = kin.compose_x_jacobians(kin.invert_x(b), z)
@@ -738,6 +748,29 @@ def _onto_contact(model: ContactModel, x: np.ndarray, tol: float, max_iter: int)
     )
 
 
+#: RCSV6's initial covariance, ``Σ(0|0) = 10·R(first)`` (``SNN(I,J)=R(I,J)*10.``, printed ``SWN``)
+RCSV6_COVARIANCE_FACTOR = 10.0
+
+
+def rcsv6_start(z, R, model: ContactModel, x_first=None) -> tuple[np.ndarray, np.ndarray]:
+    """The thesis' start of the recursive estimator (RCSV6): ``(b0, Σ0)``.
+
+    The pose of the first point is taken as ``x_first`` (default 0: the listing's
+    ``x^{HP}(0) = 0``, or a pose the user typed in), the bias as the one that explains
+    the first measurement with it, ``x^{RH}(0) = XXX(z(1), x^{PH})``, and its covariance
+    as ``10 R(1)``. Nothing says how far the first pose is from ``x_first``: with
+    ``x_first = 0`` the prior is off by the whole first pose, many of its own σ.
+
+    >>> b0, P0 = rcsv6_start([[0.1, 0.2, 0.3]] * 3, 1e-4, PlanarContactModel(0.012))
+    >>> b0, np.diag(P0)
+    (array([0.1, 0.2, 0.3]), array([0.001, 0.001, 0.001]))
+    """
+    z = _measurements(z, model)
+    Rn = _measurement_covariances(R, z.shape[0], model.k_z)
+    x0 = np.zeros(model.k_x) if x_first is None else as_array(x_first, "x_first", (model.k_x,))
+    return np.asarray(model.bias_from_measurement(z[0], x0), dtype=float), RCSV6_COVARIANCE_FACTOR * Rn[0]
+
+
 def recursive_estimator(
     z,
     R,
@@ -781,9 +814,10 @@ def recursive_estimator(
         Measurement and contact model (:class:`PlanarContactModel`, :class:`TwoPointContactModel`).
     b0, b0_cov : array_like
         Prior mean and covariance of the bias. The thesis (RCSV6) starts from the
-        first measurement and a pose the user supplies, with ``Σ(0|0) = 10 R``. An
-        EKF started far from the truth with little noise locks in the errors of its
-        first linearisations (see the efficiency study in the paper README).
+        first measurement and a pose the user supplies, with ``Σ(0|0) = 10 R``:
+        :func:`rcsv6_start`. An EKF started far from the truth with little noise
+        locks in the errors of its first linearisations (see the efficiency study
+        in the paper README).
     iterations : int
         Gauss–Newton passes per point; 1 is the thesis' EKF, more re-linearise (an
         iterated EKF, our extension). The passes of an iterated filter are damped:
@@ -1154,7 +1188,9 @@ def estimate_bias_2d(
     b0_std: float = 0.1,
     cost: str = "ml",
     iterations: int = 1,
+    linearize: str = "measurement",
     relinearize: bool = False,
+    start: str = "prior",
     full_output: bool = False,
 ):
     """Bias ``(b1, b2, b6)`` of a peg kept in two-point contact, from ``z(n) = x(n) + b + v(n)`` (Ch. II).
@@ -1179,8 +1215,13 @@ def estimate_bias_2d(
         Smooth estimator's cost (see :func:`smooth_cost_terms`). The default is the
         maximum-likelihood weighting; ``"thesis"`` is L″ as coded in LKFCT, which is
         biased under noise (see the paper README).
-    iterations, relinearize
-        Options of :func:`recursive_estimator` (defaults: the thesis' EKF).
+    iterations, linearize, relinearize
+        Options of :func:`recursive_estimator` (``iterations=1`` is the thesis' EKF;
+        ``linearize="previous"`` its linearisation point).
+    start : {"prior", "rcsv6"}
+        Recursive estimator's start: the prior ``b0``, ``b0_std`` (default), or the
+        thesis' RCSV6 start from the first measurement with ``Σ(0|0) = 10 r I``
+        (:func:`rcsv6_start`; ``b0`` and ``b0_std`` are then not used).
     full_output : bool
         Return the :class:`RecursiveEstimate` / :class:`SmoothEstimate` instead.
 
@@ -1202,8 +1243,13 @@ def estimate_bias_2d(
     z = _measurements(z, model)
     b0 = np.zeros(3) if b0 is None else as_array(b0, "b0", (3,))
     if method == "recursive":
-        b0_std = positive(b0_std, "b0_std")
-        est = recursive_estimator(z, r, model, b0=b0, b0_cov=b0_std**2 * np.eye(3), iterations=iterations,
+        if start == "rcsv6":
+            b0, b0_cov = rcsv6_start(z, r, model)
+        elif start == "prior":
+            b0_cov = positive(b0_std, "b0_std") ** 2 * np.eye(3)
+        else:
+            raise ValueError(f"start must be 'prior' or 'rcsv6', got {start!r}")
+        est = recursive_estimator(z, r, model, b0=b0, b0_cov=b0_cov, iterations=iterations, linearize=linearize,
                                   relinearize=relinearize)
     elif method == "smooth":
         est = smooth_estimator(z, r, model, b0=b0, cost=cost)

@@ -5,9 +5,12 @@ value from the models in :mod:`forceasm.bias` / :mod:`forceasm.kinematics` and t
 parameters in ``data/simunovic1979/``. The Monte Carlo runs are cached so that the
 claims and the figures share them.
 
-Long sweep (not part of ``make reproduce``)::
+Long sweep (not part of ``make reproduce``; ``make sweep-bias``)::
 
     python -m papers.simunovic1979.recipes --sweep     # efficiency vs N and noise, 200 runs per cell
+
+It writes ``data/simunovic1979/results/bias_2d_efficiency.csv``, which the claims and
+the efficiency figure read.
 """
 
 from __future__ import annotations
@@ -53,12 +56,23 @@ def simulated_measurements(noise: float, run: int = 0, n_points: int | None = No
     return x, y, y + v
 
 
+#: the recursive variants of the efficiency study: options of :func:`forceasm.bias.estimate_bias_2d`
+RECURSIVE_VARIANTS = {
+    "recursive-thesis": {"linearize": "previous"},            # the thesis' EKF: Z, H at x̂(n−1|n−1) (App. F §2)
+    "recursive": {},                                           # linearised at x(z(n), b̂(n−1)) (F-15)
+    "recursive-iterated": {"iterations": 3},                   # iterated EKF (ours)
+    "recursive-relinearized": {"relinearize": True},           # all past points re-linearised (ours)
+    "recursive-rcsv6": {"linearize": "previous", "start": "rcsv6"},  # the thesis' EKF with RCSV6's start
+}
+SMOOTH_VARIANTS = ("smooth-ml", "smooth-thesis")
+
+
 def run_recursive(noise: float, run: int = 0, n_points: int | None = None,
-                  relinearize: bool = False) -> B.RecursiveEstimate:
+                  variant: str = "recursive") -> B.RecursiveEstimate:
     p = simulation()
     _, _, z = simulated_measurements(noise, run, n_points)
-    return B.estimate_bias_2d(z, noise**2, p["clearance_ratio"], b0_std=p["prior_std"], relinearize=relinearize,
-                              full_output=True)
+    return B.estimate_bias_2d(z, noise**2, p["clearance_ratio"], b0_std=p["prior_std"], full_output=True,
+                              **RECURSIVE_VARIANTS[variant])
 
 
 def run_smooth(noise: float, run: int = 0, cost: str = "ml", n_points: int | None = None) -> B.SmoothEstimate:
@@ -89,17 +103,16 @@ def appendix_c_bound(noise: float, n_points: int | None = None) -> np.ndarray:
 def monte_carlo(noise: float, estimator: str, n_points: int | None = None, runs: int | None = None) -> dict:
     """Final bias errors over Monte Carlo runs: ``{"errors": (runs, 3), "rms": (3,), "failures": int, "nis": float}``.
 
-    ``estimator`` is ``"recursive"`` (the thesis' EKF), ``"recursive-relinearized"`` (our extension),
-    ``"smooth-ml"`` or ``"smooth-thesis"``. A run whose
-    estimator raises (diverges) counts as a failure and is left out of the RMS.
+    ``estimator`` is a key of :data:`RECURSIVE_VARIANTS` or ``"smooth-ml"`` / ``"smooth-thesis"``.
+    A run whose estimator raises (diverges) counts as a failure and is left out of the RMS.
     """
     p = simulation()
     runs = p["monte_carlo_runs"] if runs is None else runs
     errors, nis, failures = [], [], 0
     for k in range(runs):
         try:
-            if estimator.startswith("recursive"):
-                est = run_recursive(noise, k, n_points, relinearize=estimator == "recursive-relinearized")
+            if estimator in RECURSIVE_VARIANTS:
+                est = run_recursive(noise, k, n_points, estimator)
                 nis.append(est.nis[20:].mean())
             else:
                 est = run_smooth(noise, k, estimator.split("-")[1], n_points)
@@ -290,14 +303,65 @@ def contact_forms_max_residual() -> float:
 # --------------------------------------------------------------------------- #
 
 
-def sweep(runs: int = 200) -> None:  # pragma: no cover - manual command
-    """Efficiency of the estimators against N and noise (printed table; not part of reproduce)."""
-    for n in (25, 50, 100, 200):
+EFFICIENCY_TABLE = "simunovic1979/results/bias_2d_efficiency.csv"
+SWEEP_POINTS = (25, 50, 100, 200)
+SWEEP_RUNS = 200
+
+
+def rms_interval(errors: np.ndarray, *, level: float = 0.95, resamples: int = 2000, seed: int = 0) -> np.ndarray:
+    """Percentile-bootstrap interval of the RMS of ``errors`` (runs × components): ``(2, components)``.
+
+    The errors of the EKF variants are biased and not Gaussian, so no χ² interval.
+    """
+    errors = np.asarray(errors, dtype=float)
+    idx = np.random.default_rng(seed).integers(0, errors.shape[0], (resamples, errors.shape[0]))
+    rms = np.sqrt(np.mean(errors[idx] ** 2, axis=1))
+    return np.quantile(rms, [(1 - level) / 2, (1 + level) / 2], axis=0)
+
+
+def provenance(command: str) -> str:
+    """The first comment line of a committed results table: command, commit, Drake version, date."""
+    import datetime
+    import subprocess
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                                check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        commit = "unknown"
+    try:
+        drake = version("drake")
+    except PackageNotFoundError:
+        drake = "absent"
+    today = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
+    return f"# command: {command}; commit: {commit}; drake: {drake}; date: {today}"
+
+
+def sweep(runs: int = SWEEP_RUNS, out=None) -> None:  # pragma: no cover - manual command
+    """Efficiency of every estimator against N and noise, ``runs`` seeds per cell, written as a CSV with provenance."""
+    import pandas as pd
+
+    rows = []
+    for n in SWEEP_POINTS:
         for noise in simulation()["noise_levels"]:
             bound = surface_bound(noise, n)
-            names = ("recursive", "recursive-relinearized", "smooth-ml", "smooth-thesis")
-            cells = [monte_carlo(noise, est, n, runs)["rms"] / bound for est in names]
-            print(f"N={n:4d} √r={noise:<6g} " + "  ".join(f"{name}: {np.round(v, 2)}" for name, v in zip(names, cells)))
+            for est in (*RECURSIVE_VARIANTS, *SMOOTH_VARIANTS):
+                mc = monte_carlo(noise, est, n, runs)
+                row = {"N": n, "sqrt_r": noise, "estimator": est, "runs": runs, "failures": mc["failures"],
+                       "nis": mc["nis"]}
+                low, high = rms_interval(mc["errors"]) / bound if len(mc["errors"]) > 1 else (np.full(3, np.nan),) * 2
+                for k, name in enumerate(("b1", "b2", "b6")):
+                    row |= {f"bound_{name}": bound[k], f"ratio_{name}": mc["rms"][k] / bound[k],
+                            f"ratio_{name}_low": low[k], f"ratio_{name}_high": high[k]}
+                rows.append(row)
+                print(f"N={n:4d} √r={noise:<6g} {est:24s} ratio {np.round(mc['rms'] / bound, 2)} "
+                      f"failures {mc['failures']}", flush=True)
+    path = data.DATA / EFFICIENCY_TABLE if out is None else out
+    path.parent.mkdir(parents=True, exist_ok=True)
+    header = provenance(f"python -m papers.simunovic1979.recipes --sweep --runs {runs}")
+    path.write_text(header + "\n" + pd.DataFrame(rows).to_csv(index=False, float_format="%.6g"), encoding="utf-8")
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":  # pragma: no cover
