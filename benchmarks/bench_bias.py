@@ -42,9 +42,50 @@ def bench_recursive_per_point():
     return recursive_ms_per_point()
 
 
-@benchmark("bias.recursive_estimator speed-up over the thesis", unit="x", target=10.0, better="higher")
+def _data_3d(n_points: int = 150):
+    """The experiment's geometry without Drake: peg poses of the Unimate sweep (tilt and azimuth ranges of
+    ``unimate5000.toml``), the true hole off by ``true_bias``, z^RP with R at the 20th pose, 0.1 mm / 1 mrad noise."""
+    import numpy as np
+
+    from forceasm import data
+    from forceasm import kinematics as K
+    from forceasm import unimate as um
+    from sims import unimate as su
+
+    tilt = np.linspace(*data.value(um.DATA_FILE, "tilt_range"), n_points)
+    azimuth = np.linspace(*data.value(um.DATA_FILE, "azimuth_range"), n_points)
+    T_H_P = su.contact_pose_in_hole(tilt, azimuth)
+    radius, c = su.hole_geometry()
+    model = B.TwoPointContactModel(radius, c)
+    T_H_R = T_H_P[19] @ K.transform_from_x(np.asarray(data.value(um.DATA_FILE, "true_bias")))
+    b_true = K.x_from_transform(T_H_R)
+    sd = np.r_[np.full(3, 0.1), np.full(3, 1e-3)]
+    z = model.measure(b_true, K.x_from_transform(np.linalg.inv(T_H_P)))
+    z = z + np.random.default_rng(1979).normal(size=z.shape) * sd
+    prior = np.diag(np.r_[np.full(3, 25.0), np.full(3, 4e-4)])
+    return z, np.diag(sd**2), model, K.x_from_transform(T_H_P[19]), prior
+
+
+def recursive_3d_ms_per_point() -> float:
+    z, R, model, b0, prior = _data_3d()
+    return 1e3 * _best(lambda: B.recursive_estimator(z, R, model, b0=b0, b0_cov=prior)) / z.shape[0]
+
+
+@benchmark("bias.recursive_estimator (3-D, per point)", unit="ms/point", target=0.2)
+def bench_recursive_3d_per_point():
+    """The App. F EKF with TPC6D (k_h = 2) on 150 points of the Unimate experiment's geometry, best CPU time of 5."""
+    return recursive_3d_ms_per_point()
+
+
+@benchmark("bias.recursive_estimator (3-D) speed-up over the thesis", unit="x", target=1e4, better="higher")
+def bench_recursive_3d_speedup():
+    """2.5 s per point (Ch. II §6) over our 3-D time per point: the estimator the experiment used."""
+    return THESIS_MS_PER_POINT / recursive_3d_ms_per_point()
+
+
+@benchmark("bias.recursive_estimator (2-D) speed-up over the thesis", unit="x", target=10.0, better="higher")
 def bench_recursive_speedup():
-    """2.5 s per point (Ch. II §6) divided by our time per point."""
+    """2.5 s per point (Ch. II §6) divided by our 2-D time per point."""
     return THESIS_MS_PER_POINT / recursive_ms_per_point()
 
 

@@ -271,6 +271,83 @@ def tpc6d(x_hp, radius: float, c: float, *, full_output: bool = False):
     return (h, dh, branch) if full_output else (h, dh)
 
 
+def _rotation_and_right_jacobian(f1: float, f2: float, f3: float):
+    """``A = R(φ)ᵀ`` and ``J_r(φ)`` of one rotation vector as nested tuples of floats (the scalar path of TPC6D)."""
+    t2 = f1 * f1 + f2 * f2 + f3 * f3
+    if t2 < kin.SMALL_ANGLE**2:
+        sinc, k2 = 1.0 - t2 / 6.0, 0.5 - t2 / 24.0                      # sin t/t, (1 − cos t)/t²
+        c_outer, c_skew = 1.0 / 6.0 - t2 / 120.0, -0.5 + t2 / 24.0
+    else:
+        t = math.sqrt(t2)
+        sinc, k2 = math.sin(t) / t, (1.0 - math.cos(t)) / t2
+        c_outer, c_skew = (1.0 - sinc) / t2, -k2
+    o11, o12, o13, o22, o23, o33 = f1 * f1, f1 * f2, f1 * f3, f2 * f2, f2 * f3, f3 * f3
+    # R = I + sinc [φ]× + k2 ([φ]×² = φφᵀ − t² I); A = Rᵀ
+    A = ((1.0 + k2 * (o11 - t2), sinc * f3 + k2 * o12, -sinc * f2 + k2 * o13),
+         (-sinc * f3 + k2 * o12, 1.0 + k2 * (o22 - t2), sinc * f1 + k2 * o23),
+         (sinc * f2 + k2 * o13, -sinc * f1 + k2 * o23, 1.0 + k2 * (o33 - t2)))
+    J = ((sinc + c_outer * o11, c_outer * o12 - c_skew * f3, c_outer * o13 + c_skew * f2),
+         (c_outer * o12 + c_skew * f3, sinc + c_outer * o22, c_outer * o23 - c_skew * f1),
+         (c_outer * o13 - c_skew * f2, c_outer * o23 + c_skew * f1, sinc + c_outer * o33))
+    return A, J
+
+
+def _cross_columns(v, J):
+    """``[v]× J`` for 3-vectors and 3×3 nested tuples, column by column (``out[j]`` = ``v × J[:, j]``)."""
+    v0, v1, v2 = v
+    (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = J
+    return ((v1 * c0 - v2 * b0, v2 * a0 - v0 * c0, v0 * b0 - v1 * a0),
+            (v1 * c1 - v2 * b1, v2 * a1 - v0 * c1, v0 * b1 - v1 * a1),
+            (v1 * c2 - v2 * b2, v2 * a2 - v0 * c2, v0 * b2 - v1 * a2))
+
+
+def tpc6d_point(x_hp, radius: float, c: float) -> tuple[np.ndarray, np.ndarray, int]:
+    """:func:`tpc6d` for one pose in plain floats: ``(h (2,), dh (2, 6), branch)``; no input checks.
+
+    The recursive estimator evaluates the constraint some ten times per point (Newton
+    steps onto the contact); numpy's per-call cost on 3-vectors dominated it. The
+    test suite checks it against :func:`tpc6d` in every branch.
+    """
+    r1, r2, r3, f1, f2, f3 = x_hp.tolist() if isinstance(x_hp, np.ndarray) else map(float, x_hp)
+    A, J = _rotation_and_right_jacobian(f1, f2, f3)
+    inv = 1.0 / radius
+    p = (-(A[0][0] * r1 + A[0][1] * r2 + A[0][2] * r3), -(A[1][0] * r1 + A[1][1] * r2 + A[1][2] * r3),
+         -(A[2][0] * r1 + A[2][1] * r2 + A[2][2] * r3))
+    a = (A[0][0], A[1][0], A[2][0])
+    pJ, aJ = _cross_columns(p, J), _cross_columns(a, J)   # ∂p/∂φ = [p]× J_r, ∂a1/∂φ = [a1]× J_r (DBDX)
+    b = (p[0] * inv, p[1] * inv, p[2] * inv)
+    cos_t = a[0]
+    sin_t = math.sqrt(max(1.0 - cos_t * cos_t, 0.0))
+    rho = math.sqrt(b[1] * b[1] + b[2] * b[2])
+    U = rho * rho - b[0] * b[0] - c * (2.0 - c)
+    toward = a[2] * b[2] + a[1] * b[1]
+    inside = rho - 1.0 + (1.0 - c) * cos_t
+    safe_rho = rho if rho > 0 else 1.0
+    if toward <= 0:
+        branch, h1, d_b, d_a = TPC6D_TILT_AWAY, toward, (0.0, a[1], a[2]), (0.0, b[1], b[2])
+    elif inside <= 0:
+        branch, h1 = TPC6D_INSIDE, inside
+        d_b, d_a = (0.0, b[1] / safe_rho, b[2] / safe_rho), (1.0 - c, 0.0, 0.0)
+    else:
+        radial = 2.0 * (sin_t + b[0] * cos_t / safe_rho)
+        branch, h1 = TPC6D_CONTACT, sin_t * U + 2.0 * b[0] * cos_t * rho
+        d_b = (2.0 * (cos_t * rho - sin_t * b[0]), radial * b[1], radial * b[2])
+        d_a = (2.0 * b[0] * rho - cos_t * U / (sin_t if sin_t > 0 else 1.0), 0.0, 0.0)
+    h2 = -a[2] * b[1] + a[1] * b[2]
+    # ∂b/∂r = −A/R, ∂b/∂φ = [p]× J_r/R, ∂a1/∂r = 0, ∂a1/∂φ = [a1]× J_r
+    g1 = (d_b[0] * inv, d_b[1] * inv, d_b[2] * inv)
+    g2 = (0.0, -a[2] * inv, a[1] * inv)
+    dh = np.empty((2, 6))
+    for k in range(3):
+        dh[0, k] = -(g1[0] * A[0][k] + g1[1] * A[1][k] + g1[2] * A[2][k])
+        dh[1, k] = -(g2[1] * A[1][k] + g2[2] * A[2][k])
+        col_p, col_a = pJ[k], aJ[k]
+        dh[0, 3 + k] = (g1[0] * col_p[0] + g1[1] * col_p[1] + g1[2] * col_p[2]
+                        + d_a[0] * col_a[0] + d_a[1] * col_a[1] + d_a[2] * col_a[2])
+        dh[1, 3 + k] = g2[1] * col_p[1] + g2[2] * col_p[2] + b[2] * col_a[1] - b[1] * col_a[2]
+    return np.array([h1, h2]), dh, branch
+
+
 # --------------------------------------------------------------------------- #
 # Appendix C: Fisher information and the Cramér–Rao bound (C-26 ... C-52)
 # --------------------------------------------------------------------------- #
@@ -469,6 +546,18 @@ class ContactModel:
         """:meth:`constraint` for one pose ``(k_x,)``; models may override it with a faster unchecked version."""
         return self.constraint(x)
 
+    def measure_point(self, b, x) -> np.ndarray:
+        """:meth:`measure` for one pose; models may override it with a faster unchecked version."""
+        return self.measure(b, x)
+
+    def linearize_point(self, b, x) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(g, ∂g/∂b, ∂g/∂x)`` for one pose (the recursive estimator's linearisation)."""
+        return (self.measure(b, x), *self.measure_jacobians(b, x))
+
+    def state_point(self, z, b) -> np.ndarray:
+        """:meth:`state_from_measurement` for one measurement, as a new float array."""
+        return np.array(self.state_from_measurement(z, b), dtype=float)
+
 
 _EYE3 = np.eye(3)
 
@@ -516,6 +605,64 @@ class PlanarContactModel(ContactModel):
         return np.array([h]), np.array([dh])
 
 
+def _rotation_point(phi) -> np.ndarray:
+    """``R(φ)`` of one rotation vector (3×3), by Rodrigues' formula."""
+    A, _ = _rotation_and_right_jacobian(float(phi[0]), float(phi[1]), float(phi[2]))
+    return np.array(A).T
+
+
+def _right_jacobian_point(phi) -> np.ndarray:
+    """``J_r(φ)`` of one rotation vector (3×3), as :func:`forceasm.kinematics.right_jacobian`."""
+    return np.array(_rotation_and_right_jacobian(float(phi[0]), float(phi[1]), float(phi[2]))[1])
+
+
+def _right_jacobian_inv_point(phi) -> np.ndarray:
+    """``J_r(φ)⁻¹`` of one rotation vector (3×3), as :func:`forceasm.kinematics.right_jacobian_inv` (A‑56)."""
+    phi = np.asarray(phi, dtype=float)
+    t2 = float(phi @ phi)
+    if t2 < kin.SMALL_ANGLE**2:
+        a, c_outer = 1.0 - t2 / 12.0, (1.0 + t2 / 60.0) / 12.0
+    else:
+        t = math.sqrt(t2)
+        a = 0.5 * t / math.tan(0.5 * t)
+        c_outer = (1.0 - a) / t2
+    f1, f2, f3 = phi.tolist()
+    out = c_outer * np.outer(phi, phi)
+    out[0, 0] += a
+    out[1, 1] += a
+    out[2, 2] += a
+    out[0, 1] -= 0.5 * f3
+    out[0, 2] += 0.5 * f2
+    out[1, 0] += 0.5 * f3
+    out[1, 2] -= 0.5 * f1
+    out[2, 0] -= 0.5 * f2
+    out[2, 1] += 0.5 * f1
+    return out
+
+
+def _rotvec_point(R: np.ndarray) -> np.ndarray:
+    """Rotation vector (|φ| ≤ π) of one rotation matrix; scipy only near π, where the axis needs the symmetric part."""
+    cos_angle = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    if cos_angle > 1.0 - 1e-8:   # |φ| < 1.4e-4: φ ≈ (1 + |φ|²/6) vee(R − Rᵀ)/2
+        half = 0.5 * axis
+        return half * (1.0 + (half @ half) / 6.0)
+    if cos_angle < -0.99:
+        return kin.dcm_to_rotvec(R.T)
+    angle = math.acos(min(1.0, cos_angle))
+    return axis * (0.5 * angle / math.sin(angle))
+
+
+def _compose_point(x12, x23):
+    """``compose_x`` of one pair: ``(x13, R12, R23, R13)``."""
+    R12, R23 = _rotation_point(x12[3:]), _rotation_point(x23[3:])
+    R13 = R23 @ R12
+    x13 = np.empty(6)
+    x13[:3] = x23[:3] + R23 @ x12[:3]
+    x13[3:] = _rotvec_point(R13)
+    return x13, R12, R23, R13
+
+
 class TwoPointContactModel(ContactModel):
     """The 3‑D problem of App. F: ``z^{RP} = x^{RP}(x^{HP}, x^{RH}) + v`` (F‑1), ``h`` = TPC6D (D‑7).
 
@@ -560,6 +707,37 @@ class TwoPointContactModel(ContactModel):
 
     def constraint(self, x):
         return tpc6d(x, self.radius, self.c)
+
+    def constraint_point(self, x):
+        h, dh, _ = tpc6d_point(x, self.radius, self.c)
+        return h, dh
+
+    # one-pose versions of compose_x and its Jacobians (A-70 ... A-75) on 3×3 arrays: no scipy, no checks
+    def measure_point(self, b, x):
+        return _compose_point(b, x)[0]
+
+    def linearize_point(self, b, x):
+        A12, J12 = _rotation_and_right_jacobian(*b[3:].tolist())
+        A23, J23 = _rotation_and_right_jacobian(*x[3:].tolist())
+        R12, R23 = np.array(A12).T, np.array(A23).T
+        z = np.empty(6)
+        z[:3] = x[:3] + R23 @ b[:3]
+        z[3:] = _rotvec_point(R23 @ R12)
+        J23 = np.array(J23)
+        Jinv13 = _right_jacobian_inv_point(z[3:])
+        d12 = np.zeros((6, 6))
+        d12[:3, :3] = R23
+        d12[3:, 3:] = Jinv13 @ np.array(J12)
+        d23 = np.eye(6)
+        r1, r2, r3 = b[:3].tolist()
+        d23[:3, 3:] = -R23 @ np.array([[0.0, -r3, r2], [r3, 0.0, -r1], [-r2, r1, 0.0]]) @ J23
+        d23[3:, 3:] = Jinv13 @ R12.T @ J23
+        return z, d12, d23
+
+    def state_point(self, z, b):
+        R = _rotation_point(b[3:])
+        inverse_b = np.concatenate([-(R.T @ b[:3]), -b[3:]])
+        return _compose_point(inverse_b, z)[0]
 
 
 # --------------------------------------------------------------------------- #
@@ -637,19 +815,29 @@ class RecursiveEstimate:
         return np.cumsum(self.nis) / np.arange(1, self.nis.size + 1)
 
 
-def _dependent_candidates(dh: np.ndarray, k_h: int) -> list[np.ndarray]:
-    """Sets of ``k_h`` components of x ordered by decreasing |det| of their minor of ``∂h/∂x`` (zero minors left out)."""
+def _dependent_candidates(dh: np.ndarray, k_h: int):
+    """Sets of ``k_h`` components of x by decreasing |det| of their minor of ``∂h/∂x`` (zero minors left out).
+
+    A generator: the first (the thesis' choice) costs one vectorised determinant; the
+    others are ordered only if it fails.
+    """
     if k_h == 1:
         size = np.abs(dh[0])
-        first = int(np.argmax(size))
-        rest = [i for i in np.argsort(-size, kind="stable") if i != first and size[i] > 0]
-        return [np.array([first])] + [np.array([i]) for i in rest]
-    pairs = _PAIRS.get((dh.shape[1], k_h))
-    if pairs is None:
-        pairs = _PAIRS[(dh.shape[1], k_h)] = np.array(list(itertools.combinations(range(dh.shape[1]), k_h)))
-    dets = np.abs(np.linalg.det(dh[:, pairs].transpose(1, 0, 2)))
-    order = np.argsort(-dets, kind="stable")
-    return [pairs[i] for i in order if dets[i] > 1e-12 * dets[order[0]]]
+    else:
+        pairs = _PAIRS.get((dh.shape[1], k_h))
+        if pairs is None:
+            pairs = _PAIRS[(dh.shape[1], k_h)] = np.array(list(itertools.combinations(range(dh.shape[1]), k_h)))
+        if k_h == 2:
+            size = np.abs(dh[0, pairs[:, 0]] * dh[1, pairs[:, 1]] - dh[0, pairs[:, 1]] * dh[1, pairs[:, 0]])
+        else:
+            size = np.abs(np.linalg.det(dh[:, pairs].transpose(1, 0, 2)))
+    first = int(np.argmax(size))
+    if size[first] == 0:
+        return
+    yield np.array([first]) if k_h == 1 else pairs[first]
+    for i in np.argsort(-size, kind="stable"):
+        if i != first and size[i] > 1e-12 * size[first]:
+            yield np.array([i]) if k_h == 1 else pairs[i]
 
 
 _PAIRS: dict[tuple[int, int], np.ndarray] = {}
@@ -657,32 +845,37 @@ _PAIRS: dict[tuple[int, int], np.ndarray] = {}
 
 def _dependent_components(dh: np.ndarray, k_h: int) -> np.ndarray:
     """The ``k_h`` components of x whose minor of ``∂h/∂x`` has the largest |det| (App. F §2, ZHOFX)."""
-    return _dependent_candidates(dh, k_h)[0]
+    return next(_dependent_candidates(dh, k_h))
 
 
-def _solve_dependent(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: float, max_iter: int):
+def _solve_dependent(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: float, max_iter: int,
+                     start=None):
     """Newton iteration on ``x[dep]`` so that ``h(x) = 0`` with the free components fixed (F‑29, ZHOFX).
 
     Each step is halved until it reduces ``max |h|`` (a damped Newton method), so an
-    overshoot on the curved constraint cannot run away. Returns ``(x, steps)``, or
-    ``(None, steps)`` when the line ``x[free] = const`` does not reach ``h = 0`` from
-    here (the step stalls or the minor is singular): along some directions C‑3 has
-    no real root, e.g. ``x1`` at a small offset ``x2``.
+    overshoot on the curved constraint cannot run away. ``start`` is ``(h, ∂h/∂x)`` at
+    ``x`` if known. Returns ``(x, steps, ∂h/∂x)`` with the Jacobian of the last Newton
+    step (one step of size below ``tol`` from the returned ``x``), or ``(None, steps,
+    None)`` when the line ``x[free] = const`` does not reach ``h = 0`` from here (the
+    step stalls or the minor is singular): along some directions C‑3 has no real
+    root, e.g. ``x1`` at a small offset ``x2``.
     """
+    h, dh = model.constraint_point(x) if start is None else start
     if dep.size == 1:
-        return _solve_dependent_scalar(model, x, int(dep[0]), tol, max_iter)
-    h, dh = model.constraint_point(x)
+        return _solve_dependent_scalar(model, x, int(dep[0]), tol, max_iter, h, dh)
+    if dep.size == 2:
+        return _solve_dependent_pair(model, x, int(dep[0]), int(dep[1]), tol, max_iter, h, dh)
     size = float(np.max(np.abs(h)))
     for it in range(1, max_iter + 1):
         try:
             step = np.linalg.solve(dh[:, dep], h)
         except np.linalg.LinAlgError:
-            return None, it
+            return None, it, None
         if not np.all(np.isfinite(step)):
-            return None, it
+            return None, it, None
         if np.all(np.abs(step) <= tol * (1.0 + np.abs(x[dep]))):
             x[dep] -= step
-            return x, it
+            return x, it, dh
         t = 1.0
         while True:
             trial = x.copy()
@@ -693,23 +886,22 @@ def _solve_dependent(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: f
                 break
             t *= 0.5
             if t < 1e-3:
-                return None, it
+                return None, it, None
         x, h, dh, size = trial, h_t, dh_t, size_t
-    return None, max_iter
+    return None, max_iter, None
 
 
-def _solve_dependent_scalar(model: ContactModel, x: np.ndarray, i: int, tol: float, max_iter: int):
+def _solve_dependent_scalar(model: ContactModel, x: np.ndarray, i: int, tol: float, max_iter: int, h, dh):
     """:func:`_solve_dependent` for one dependent component (the planar case, called in bulk): plain floats."""
-    h, dh = model.constraint_point(x)
     value, slope = float(h[0]), float(dh[0, i])
     for it in range(1, max_iter + 1):
         if slope == 0.0 or not math.isfinite(value / slope):
-            return None, it
+            return None, it, None
         step = value / slope
         xi = float(x[i])
         if abs(step) <= tol * (1.0 + abs(xi)):
             x[i] = xi - step
-            return x, it
+            return x, it, dh
         t = 1.0
         while True:
             x[i] = xi - t * step
@@ -719,13 +911,42 @@ def _solve_dependent_scalar(model: ContactModel, x: np.ndarray, i: int, tol: flo
             t *= 0.5
             if t < 1e-3:
                 x[i] = xi
-                return None, it
+                return None, it, None
         value, slope = float(h[0]), float(dh[0, i])
-    return None, max_iter
+    return None, max_iter, None
+
+
+def _solve_dependent_pair(model: ContactModel, x: np.ndarray, i: int, j: int, tol: float, max_iter: int, h, dh):
+    """:func:`_solve_dependent` for two dependent components (TPC6D), the 2×2 systems solved by Cramer's rule."""
+    h0, h1 = float(h[0]), float(h[1])
+    for it in range(1, max_iter + 1):
+        a, b, c, d = float(dh[0, i]), float(dh[0, j]), float(dh[1, i]), float(dh[1, j])
+        det = a * d - b * c
+        if det == 0.0:
+            return None, it, None
+        si, sj = (d * h0 - b * h1) / det, (a * h1 - c * h0) / det
+        if not (math.isfinite(si) and math.isfinite(sj)):
+            return None, it, None
+        xi, xj = float(x[i]), float(x[j])
+        if abs(si) <= tol * (1.0 + abs(xi)) and abs(sj) <= tol * (1.0 + abs(xj)):
+            x[i], x[j] = xi - si, xj - sj
+            return x, it, dh
+        size, t = max(abs(h0), abs(h1)), 1.0
+        while True:
+            x[i], x[j] = xi - t * si, xj - t * sj
+            h, dh = model.constraint_point(x)
+            if max(abs(float(h[0])), abs(float(h[1]))) < size:
+                break
+            t *= 0.5
+            if t < 1e-3:
+                x[i], x[j] = xi, xj
+                return None, it, None
+        h0, h1 = float(h[0]), float(h[1])
+    return None, max_iter, None
 
 
 def _onto_contact(model: ContactModel, x: np.ndarray, tol: float, max_iter: int):
-    """Put ``x`` on ``h = 0`` by solving its dependent components (ZHOFX): ``(x, dep, Newton steps)``.
+    """Put ``x`` on ``h = 0`` by solving its dependent components (ZHOFX): ``(x, dep, ∂h/∂x, Newton steps)``.
 
     The dependent set is the one with the largest minor of ``∂h/∂x`` at ``x`` (the
     thesis' choice). If its Newton solution fails (no root along those components
@@ -733,14 +954,13 @@ def _onto_contact(model: ContactModel, x: np.ndarray, tol: float, max_iter: int)
     parameterisation, since the free components carry no prior information (F‑23).
     Raises :class:`ContactModelError` only when no set reaches the constraint.
     """
-    _, dh = model.constraint_point(x)
+    h, dh = model.constraint_point(x)
     steps = 0
     for dep in _dependent_candidates(dh, model.k_h):
-        solved, used = _solve_dependent(model, x.copy(), dep, tol, max_iter)
+        solved, used, dh_solved = _solve_dependent(model, x.copy(), dep, tol, max_iter, start=(h, dh))
         steps += used
         if solved is not None:
-            return solved, dep, steps
-    h, _ = model.constraint_point(x)
+            return solved, dep, dh_solved, steps
     raise ContactModelError(
         f"no choice of {model.k_h} dependent component(s) reaches h(x) = 0 by Newton's method from "
         f"x = {np.array2string(np.asarray(x), precision=4)} (|h| = {np.max(np.abs(h)):.3g}); "
@@ -875,57 +1095,96 @@ def recursive_estimator(
         innovation=np.empty((n, model.k_z)), residual=np.empty((n, model.k_z)), nis=np.empty(n),
         dependent=np.empty((n, kh), dtype=int), newton_iterations=np.empty(n, dtype=int),
     )
-    x = np.array(model.state_from_measurement(z[0], b), dtype=float)
+    off_contact = np.zeros(n, dtype=bool)   # states updated along p only, not yet put back onto h = 0
+    x = model.state_point(z[0], b)
     for k in range(n):
         b_prior, info_prior = b.copy(), info_b
         if linearize == "measurement" and k > 0:
-            x = np.array(model.state_from_measurement(z[k], b), dtype=float)
-        x, dep, newton_steps = _onto_contact(model, x, newton_tol, newton_max_iter)
+            x = model.state_point(z[k], b)
+        x, dep, dh, newton_steps = _onto_contact(model, x, newton_tol, newton_max_iter)
         for it in range(iterations):
             free = _free_components(free_of, dep, kx)
-            nu = z[k] - model.measure(b, x)
-            Hb, Jx = model.measure_jacobians(b, x)
-            _, dh = model.constraint_point(x)
+            g, Hb, Jx = model.linearize_point(b, x)
+            nu = z[k] - g
             if kh == 1:
                 Hp = Jx[:, free] - np.outer(Jx[:, dep[0]], dh[0, free] / dh[0, dep[0]])
             else:
                 Hp = Jx[:, free] - Jx[:, dep] @ np.linalg.solve(dh[:, dep], dh[:, free])
-            RinvHp = Rinv[k] @ Hp
-            Ainv = np.linalg.inv(Hp.T @ RinvHp)
-            W = Rinv[k] - RinvHp @ Ainv @ RinvHp.T
-            HbtW = Hb.T @ W
-            info_b = info_prior + HbtW @ Hb
+            # the joint information H^T R^-1 H of [b; p] and H^T R^-1 nu, then p eliminated (F-28 with F-20)
+            H = np.concatenate([Hb, Hp], axis=1)
+            RinvH = Rinv[k] @ H
+            G = H.T @ RinvH
+            m = RinvH.T @ nu
+            Ainv = np.linalg.inv(G[kb:, kb:])
+            gain_p = G[:kb, kb:] @ Ainv
+            info_b = info_prior + G[:kb, :kb] - gain_p @ G[kb:, :kb]
             cov_b = np.linalg.inv(info_b)
-            gradient = HbtW @ nu
+            gradient = m[:kb] - gain_p @ m[kb:]
             if it == 0:
-                # ν (S + H_p Q H_pᵀ)⁻¹ ν for Q → ∞, by Woodbury: νᵀWν − gᵀ Λ_b⁻¹ g
+                # ν (S + H_p Q H_pᵀ)⁻¹ ν for Q → ∞, by Woodbury: νᵀWν − gᵀ Λ_b⁻¹ g, W = R⁻¹ − R⁻¹H_p A⁻¹ H_pᵀR⁻¹
                 out.innovation[k] = nu
-                out.nis[k] = nu @ W @ nu - gradient @ cov_b @ gradient
-            delta_b = cov_b @ (gradient - info_prior @ (b - b_prior))
-            delta_p = Ainv @ (RinvHp.T @ (nu - Hb @ delta_b))
-            if iterations == 1:
+                out.nis[k] = nu @ Rinv[k] @ nu - m[kb:] @ Ainv @ m[kb:] - gradient @ cov_b @ gradient
+            delta_b = cov_b @ (gradient - info_prior @ (b - b_prior)) if it else cov_b @ gradient
+            delta_p = Ainv @ (m[kb:] - G[kb:, :kb] @ delta_b)
+            if iterations == 1:   # the thesis' EKF: x goes back onto h = 0 after the loop, all points at once
                 b = b + delta_b
                 x[free] += delta_p
-                x, dep, more = _onto_contact(model, x, newton_tol, newton_max_iter)
-                newton_steps += more
                 continue
             step = _damped_point_step(model, z[k], Rinv[k], b_prior, info_prior, b, x, free, delta_b, delta_p,
                                       newton_tol, newton_max_iter)
             if step is None:
                 break
-            b, x, dep, more = step
+            b, x, dep, dh, more = step
             newton_steps += more
         if relinearize:
             b, info_b, cov_b = _gauss_newton_step(z[: k + 1], Rn[: k + 1], model, b, b0_mean, info_0)
-            x = np.array(model.state_from_measurement(z[k], b), dtype=float)
-            x, dep, more = _onto_contact(model, x, newton_tol, newton_max_iter)
+            x, dep, dh, more = _onto_contact(model, model.state_point(z[k], b), newton_tol, newton_max_iter)
             newton_steps += more
         out.bias[k], out.bias_cov[k], out.state[k] = b, cov_b, x
-        out.residual[k] = z[k] - model.measure(b, x)
         out.dependent[k], out.newton_iterations[k] = dep, newton_steps
+        off_contact[k] = iterations == 1 and not relinearize
+    if off_contact.any():
+        out.state[off_contact], steps = _onto_contact_batch(model, out.state[off_contact], out.dependent[off_contact],
+                                                             newton_tol, newton_max_iter)
+        out.newton_iterations[off_contact] += steps
+    out.residual = z - model.measure(out.bias, out.state)
     if check_fit is not None:
         _check_fit(out.nis, kh, check_fit, "recursive_estimator")
     return out
+
+
+def _onto_contact_batch(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: float, max_iter: int):
+    """Newton's method on ``x[n, dep[n]]`` for every pose at once (vectorised constraint): ``(x, steps per pose)``.
+
+    After an EKF update each pose is within second order of the contact, so plain
+    Newton converges in two or three steps; a pose that does not is handed to
+    :func:`_onto_contact` (damped, other dependent sets).
+    """
+    start = np.array(x, dtype=float)
+    x = start.copy()
+    rows = np.arange(x.shape[0])[:, None]
+    steps = np.zeros(x.shape[0], dtype=int)
+    active = np.ones(x.shape[0], dtype=bool)
+    for _ in range(max_iter):
+        h, dh = model.constraint(x[active])
+        minor = np.take_along_axis(dh, dep[active][:, None, :], axis=2)
+        try:
+            step = np.linalg.solve(minor, h[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            break
+        if not np.all(np.isfinite(step)):
+            break
+        where = rows[active]
+        x[where, dep[active]] -= step
+        steps[active] += 1
+        done = np.all(np.abs(step) <= tol * (1.0 + np.abs(x[where, dep[active]])), axis=1)
+        active[np.flatnonzero(active)[done]] = False
+        if not active.any():
+            return x, steps
+    for i in np.flatnonzero(active):   # rare: the damped, fall-back solver from the pose as it came
+        x[i], _, _, more = _onto_contact(model, start[i], tol, max_iter)
+        steps[i] += more
+    return x, steps
 
 
 def _free_components(cache: dict, dep: np.ndarray, k_x: int) -> np.ndarray:
@@ -938,11 +1197,11 @@ def _free_components(cache: dict, dep: np.ndarray, k_x: int) -> np.ndarray:
 
 
 def _damped_point_step(model, z, Rinv, b_prior, info_prior, b, x, free, delta_b, delta_p, tol, max_iter):
-    """One damped pass of the iterated filter at one point: ``(b, x, dep, Newton steps)``, or ``None`` if no fraction
+    """One damped pass of the iterated filter at one point: ``(b, x, dep, ∂h/∂x, Newton steps)``, or ``None`` if no fraction
     of the Gauss–Newton step ``(δb, δp)`` lowers ``(b − b_prior)ᵀ Λ (b − b_prior) + νᵀ R⁻¹ ν`` (converged)."""
 
     def cost(bv, xv):
-        nu, db = z - model.measure(bv, xv), bv - b_prior
+        nu, db = z - model.measure_point(bv, xv), bv - b_prior
         return float(nu @ Rinv @ nu + db @ info_prior @ db)
 
     current = cost(b, x)
@@ -951,13 +1210,13 @@ def _damped_point_step(model, z, Rinv, b_prior, info_prior, b, x, free, delta_b,
         trial = x.copy()
         trial[free] += t * delta_p
         try:
-            trial, dep, more = _onto_contact(model, trial, tol, max_iter)
+            trial, dep, dh, more = _onto_contact(model, trial, tol, max_iter)
         except ContactModelError:
             trial = None
         if trial is not None:
             steps += more
             if cost(b + t * delta_b, trial) <= current:
-                return b + t * delta_b, trial, dep, steps
+                return b + t * delta_b, trial, dep, dh, steps
         t *= 0.5
     return None
 

@@ -212,7 +212,7 @@ def kf6d_reference(z, r, model, b0, P0):
         _, dh = model.constraint(x)
         dep = B._dependent_components(dh, kh)
         free = np.setdiff1d(np.arange(kx), dep)
-        x, _ = B._solve_dependent(model, x, dep, 1e-12, 50)
+        x, _, _ = B._solve_dependent(model, x, dep, 1e-12, 50)
         Hb, Jx = model.measure_jacobians(b, x)
         _, dh = model.constraint(x)
         dqdp = -np.linalg.solve(dh[:, dep], dh[:, free])
