@@ -323,6 +323,47 @@ def test_every_recursive_option_works_on_valid_data(noise, rho, start, sweep, n,
         assert np.all(error < 6 * bound), error / bound
 
 
+def test_rcsv6_start_is_the_first_measurement_with_ten_times_its_covariance():
+    x, z = simulated(0.002, n=30)
+    model = B.PlanarContactModel(C)
+    b0, P0 = B.rcsv6_start(z, 0.002**2, model)
+    assert np.array_equal(b0, z[0]) and np.allclose(P0, 10 * 0.002**2 * np.eye(3))   # x^HP(0) = 0
+    b0, _ = B.rcsv6_start(z, 0.002**2, model, x_first=x[0])
+    assert np.allclose(b0, z[0] - x[0])
+    est = B.estimate_bias_2d(z, 0.002**2, C, start="rcsv6", linearize="previous", full_output=True)
+    assert np.array_equal(est.bias.shape, (30, 3))
+    with pytest.raises(ValueError, match="start"):
+        B.estimate_bias_2d(z, 0.002**2, C, start="first")
+    # 3-D: XXX(ZRP, XPH) inverts the measurement model
+    model3 = B.TwoPointContactModel(95.25, C)
+    pose = contact_pose_3d(0.08, 0.2, C, 95.25, 0.3)
+    b = np.array([1.0, -2.0, 1.5, 0.01, -0.02, 0.015])
+    zz = model3.measure(b, pose)
+    assert np.allclose(model3.bias_from_measurement(zz, pose), b, atol=1e-12)
+    b0, P0 = B.rcsv6_start(np.stack([zz] * 3), np.eye(6) * 1e-4, model3)
+    assert np.allclose(b0, zz) and np.allclose(P0, 1e-3 * np.eye(6))
+
+
+def test_scalar_tpc6d_and_one_pose_kinematics_match_the_vectorised_ones():
+    rng = np.random.default_rng(3)
+    model = B.TwoPointContactModel(95.25, C)
+    branches = set()
+    for _ in range(500):
+        x = np.r_[rng.normal(scale=60, size=3), rng.normal(scale=0.3, size=3) * rng.choice([1e-2, 1.0, 3.0])]
+        b = np.r_[rng.normal(scale=60, size=3), rng.normal(scale=0.5, size=3)]
+        h, dh, branch = B.tpc6d(x, 95.25, C, full_output=True)
+        h1, dh1, branch1 = B.tpc6d_point(x, 95.25, C)
+        branches.add(int(branch))
+        assert branch1 == branch and np.allclose(h1, h, rtol=1e-12, atol=1e-12)
+        assert np.allclose(dh1, dh, rtol=1e-7, atol=1e-9)     # cos θ → sin θ loses digits at small tilt
+        g, dz_db, dz_dx = model.linearize_point(b, x)
+        assert np.allclose(g, model.measure(b, x), atol=1e-10)
+        assert np.allclose(dz_db, model.measure_jacobians(b, x)[0], atol=1e-9)
+        assert np.allclose(dz_dx, model.measure_jacobians(b, x)[1], atol=1e-9)
+        assert np.allclose(model.state_point(g, b), model.state_from_measurement(g, b), atol=1e-9)
+    assert branches == {B.TPC6D_CONTACT, B.TPC6D_TILT_AWAY, B.TPC6D_INSIDE}
+
+
 def test_smooth_ml_estimate_and_covariance():
     x, z = simulated(0.001)
     est = B.estimate_bias_2d(z, 1e-6, C, method="smooth", full_output=True)

@@ -40,6 +40,15 @@ def test_c29_entry_sign_from_the_measurement_jacobian():
     assert not np.isclose(F[1, 3], -expected, rtol=0.5)
 
 
+def test_c29_b6_rho_entry_is_zero():
+    """C-29 prints 1 at (3,4) and (4,3), the (b6, ρ) coupling; z6 = φ_n + b6 does not depend on ρ, so both are 0."""
+    phi = B.uniform_angles(10, 0.3, 0.1)
+    F = numeric_fisher(phi, 0.5, 1e-2)
+    assert abs(F[2, 3]) < 1e-9 * np.abs(F).max() and abs(F[3, 2]) < 1e-9 * np.abs(F).max()
+    assert np.isclose(F[2, 2], 10 / 1e-2)          # the neighbouring printed entries (N, in units of 1/r) hold
+    assert np.isclose(F[2, 4], 1 / 1e-2)           # b6-φ_1: the printed 1 belongs to these columns
+
+
 def test_c33_b6_rho_entry_vanishes():
     """C-33 prints −Σcos φ_i at (3,4) but 0 at (4,3): both are zero."""
     phi = B.uniform_angles(10, 0.3, 0.1)

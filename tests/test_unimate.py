@@ -194,3 +194,15 @@ def listing_contact_detection(force, max_points=150):
 def test_contact_samples_follow_listing(force, max_points):
     got = um.contact_samples(force, max_points=max_points)
     np.testing.assert_array_equal(got, listing_contact_detection(force, max_points))
+
+
+def test_listing_header_keeps_the_peg_and_widens_the_hole():
+    """LISTING's header 95.6055 .0154: RDS (1 − CTRR) is the printed peg radius to 0.03 mm, so the header's hole
+    is 0.36 mm wider in radius than the printed one; on data of the printed parts the estimator's innovation
+    statistic rejects the header geometry (median 2.8 against k_h = 2)."""
+    from papers.simunovic1979 import recipes_unimate as ru
+
+    assert abs(ru.listing_header_peg_radius() - 94.10) < 0.05
+    assert abs(ru.listing_header_peg_radius() - 95.25 * (1 - 0.012073)) < 0.05
+    assert ru.header_geometry_innovation_mean(runs=5) > 2.5
+    assert abs(np.median(ru.innovation_means_3d(runs=5)) - 2.0) < 0.3

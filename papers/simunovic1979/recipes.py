@@ -16,7 +16,7 @@ the efficiency figure read.
 from __future__ import annotations
 
 import argparse
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -125,6 +125,16 @@ def monte_carlo(noise: float, estimator: str, n_points: int | None = None, runs:
     return {"errors": errors, "rms": rms, "failures": failures, "nis": float(np.mean(nis)) if nis else np.nan}
 
 
+def thesis_smooth_cost_mean_error_b1() -> float:
+    """Mean error of b̂1 (R) of the smooth fit with LKFCT's cost L″ over the Monte Carlo runs at the smallest noise."""
+    return float(monte_carlo(simulation()["noise_levels"][0], "smooth-thesis")["errors"][:, 0].mean())
+
+
+def ml_smooth_cost_mean_error_b1() -> float:
+    """The same for the maximum-likelihood cost (our extension): zero within its standard error."""
+    return float(monte_carlo(simulation()["noise_levels"][0], "smooth-ml")["errors"][:, 0].mean())
+
+
 def efficiency(noise: float, estimator: str) -> np.ndarray:
     """RMS bias error / the bound for the estimators' model, per component."""
     return monte_carlo(noise, estimator)["rms"] / surface_bound(noise)
@@ -209,6 +219,12 @@ def _fisher_case():
     c = _case("fisher_entry_case")
     phi = B.uniform_angles(c["n_points"], c["dphi"], c["phi_start"])
     return phi, c["rho"], c["r"]
+
+
+def fisher_b6_rho_entry() -> float:
+    """r × Fisher entry (b6, ρ) of C-29 (row 3, column 4; printed as 1) for the entry case."""
+    phi, rho, r = _fisher_case()
+    return float(r * B.fisher_2d(phi, rho, r)[2, 3])
 
 
 def fisher_b2_rho_entry() -> float:
@@ -308,6 +324,29 @@ SWEEP_POINTS = (25, 50, 100, 200)
 SWEEP_RUNS = 200
 
 
+@lru_cache(maxsize=1)
+def efficiency_table():
+    """The committed sweep (:func:`sweep`) as a DataFrame; its provenance line is skipped."""
+    import pandas as pd
+
+    return pd.read_csv(data.DATA / EFFICIENCY_TABLE, comment="#")
+
+
+def efficiency_row(estimator: str, n_points: int = 100, noise: float | None = None):
+    """One cell of the committed efficiency table (default: N = 100, the smallest noise of Fig. II-10)."""
+    table = efficiency_table()
+    noise = simulation()["noise_levels"][0] if noise is None else noise
+    row = table[(table.estimator == estimator) & (table.N == n_points) & np.isclose(table.sqrt_r, noise)]
+    if len(row) != 1:
+        raise KeyError(f"no single row for {estimator!r}, N = {n_points}, √r = {noise} in {EFFICIENCY_TABLE}")
+    return row.iloc[0]
+
+
+def efficiency_ratio(estimator: str, component: str = "b2") -> float:
+    """RMS error / bound of one component, N = 100, smallest noise, from the committed 200-seed sweep."""
+    return float(efficiency_row(estimator)[f"ratio_{component}"])
+
+
 def rms_interval(errors: np.ndarray, *, level: float = 0.95, resamples: int = 2000, seed: int = 0) -> np.ndarray:
     """Percentile-bootstrap interval of the RMS of ``errors`` (runs × components): ``(2, components)``.
 
@@ -362,6 +401,14 @@ def sweep(runs: int = SWEEP_RUNS, out=None) -> None:  # pragma: no cover - manua
     header = provenance(f"python -m papers.simunovic1979.recipes --sweep --runs {runs}")
     path.write_text(header + "\n" + pd.DataFrame(rows).to_csv(index=False, float_format="%.6g"), encoding="utf-8")
     print(f"wrote {path}")
+
+
+# claims read from the committed sweep (one per estimator of interest)
+thesis_ekf_efficiency_b2 = partial(efficiency_ratio, "recursive-thesis", "b2")
+measurement_ekf_efficiency_b2 = partial(efficiency_ratio, "recursive", "b2")
+relinearized_efficiency_b2 = partial(efficiency_ratio, "recursive-relinearized", "b2")
+rcsv6_start_efficiency_b2 = partial(efficiency_ratio, "recursive-rcsv6", "b2")
+smooth_ml_efficiency_b2 = partial(efficiency_ratio, "smooth-ml", "b2")
 
 
 if __name__ == "__main__":  # pragma: no cover
