@@ -1001,6 +1001,7 @@ def recursive_estimator(
     iterations: int = 1,
     linearize: str = "measurement",
     relinearize: bool = False,
+    bias_drift=None,
     newton_tol: float = 1e-10,
     newton_max_iter: int = 50,
     check_fit: float | None = 25.0,
@@ -1058,6 +1059,11 @@ def recursive_estimator(
         at the new bias. It removes the error floor that the EKF's frozen early
         linearisations leave on a strongly curved contact surface, at a cost that
         grows with ``n``; the estimate at ``n`` still uses only ``z(1…n)``.
+    bias_drift : array_like, shape (k_b, k_b), optional
+        Our extension: covariance ``Q_b`` of a random-walk step of the bias between
+        two points, ``Σ_b(n+1|n) = Σ_b(n|n) + Q_b``. Ch. II §5 says the recursive
+        filter "allows for slow time drifts on the bias term"; F‑21 and the listings
+        keep the bias constant (``Q_b = 0``, the default), which cannot track a drift.
     newton_tol : float
         Relative tolerance of the Newton solution of ``q`` (the thesis: 1e-6).
     check_fit : float or None
@@ -1087,6 +1093,11 @@ def recursive_estimator(
         raise ValueError(f"linearize must be 'measurement' or 'previous', got {linearize!r}")
     info_b = info_0 = np.linalg.inv(P0)
     cov_b = P0.copy()
+    drift = None if bias_drift is None else as_array(bias_drift, "bias_drift", (kb, kb))
+    if drift is not None and (not np.allclose(drift, drift.T) or np.any(np.linalg.eigvalsh(drift) < 0)):
+        raise ValueError("bias_drift must be symmetric positive semi-definite")
+    if drift is not None and relinearize:
+        raise ValueError("bias_drift needs the filter's own information: it cannot be combined with relinearize")
     b0_mean = b.copy()
     free_of: dict[tuple, np.ndarray] = {}
 
@@ -1098,6 +1109,9 @@ def recursive_estimator(
     off_contact = np.zeros(n, dtype=bool)   # states updated along p only, not yet put back onto h = 0
     x = model.state_point(z[0], b)
     for k in range(n):
+        if drift is not None and k > 0:
+            cov_b = cov_b + drift
+            info_b = np.linalg.inv(cov_b)
         b_prior, info_prior = b.copy(), info_b
         if linearize == "measurement" and k > 0:
             x = model.state_point(z[k], b)

@@ -21,9 +21,12 @@ from papers.simunovic1979 import recipes as rc
 
 SIM, CRB = rc.SIM, rc.CRB
 COMPONENTS = ("b1 (axial)", "b2 (lateral)", "b6 (angle)")
-ESTIMATORS = {"recursive": ("recursive (EKF, thesis)", "#0072B2", "o"),
+ESTIMATORS = {"recursive-thesis": ("EKF linearised at x̂(n−1) (thesis)", "#000000", "v"),
+              "recursive-rcsv6": ("thesis EKF with RCSV6's start", "#999999", "x"),
+              "recursive": ("EKF linearised at x(z(n), b̂) (F-15)", "#0072B2", "o"),
+              "recursive-iterated": ("iterated EKF, 3 passes (ours)", "#CC79A7", "P"),
               "recursive-relinearized": ("recursive, re-linearised (ours)", "#56B4E9", "D"),
-              "smooth-ml": ("smooth, ML cost", "#009E73", "s"),
+              "smooth-ml": ("smooth, ML cost (ours)", "#009E73", "s"),
               "smooth-thesis": ("smooth, cost as coded (LKFCT)", "#D55E00", "^")}
 
 
@@ -234,64 +237,59 @@ def fig_ii12():
 
 
 @figure("bias-efficiency", title="Efficiency of the bias estimators against the Cramér–Rao bound (new)",
-        caption=("Monte Carlo RMS error of the final bias estimate divided by the Cramér–Rao bound of the "
-                 "estimators' own model (each pose free on the contact surface C-3), per component, (a) against "
-                 "the noise √r/R at N = 100 and (b) against N at the smallest noise level of Fig. II-10. 1 = "
-                 "efficient. The smooth estimator with the maximum-likelihood cost is efficient at small noise; "
-                 "the thesis' recursive EKF keeps an error floor (it cannot re-linearise the points it has "
-                 "absorbed, and the first ones were linearised about a bias 0.05 R off), so its ratio grows as the "
-                 "noise falls and as N grows; re-linearising all past points after each update (light blue, our "
-                 "extension, shown at the smallest noise) removes it and is as efficient as the smooth ML fit; "
-                 "the smooth cost as coded in the "
-                 "thesis (L″ multiplies h² by its variance) is biased. Above √r/R ≈ 0.01 ratios below 1 only mean "
-                 "that the bound no longer applies: the recursive estimate is held by its prior and the smooth "
-                 "one is biased (the bound is for unbiased estimators). Grey (a): "
-                 "the App. C bound of b1 divided by this bound (≈ 0.17; equal for b2) — App. C also knows the "
-                 "pivot, so its bound is lower and cannot be reached by these estimators (not strict for "
-                 "their model)."),
+        caption=("RMS error of the final bias estimate divided by the Cramér–Rao bound of the estimators' own "
+                 "model (each pose free on the contact surface C-3), 200 seeded runs per point with 95 % "
+                 "percentile-bootstrap intervals, read from the committed sweep "
+                 "data/simunovic1979/results/bias_2d_efficiency.csv (python -m papers.simunovic1979.recipes "
+                 "--sweep). (a) Lateral component b2 against the noise √r/R at N = 100; (b) b2 against N at "
+                 "√r/R = 0.002; (c) all three components at N = 100, √r/R = 0.002. 1 = efficient. The smooth "
+                 "ML fit and the re-linearised recursive filter (ours) are efficient at small noise; the EKFs keep "
+                 "an error floor that grows as the noise falls and N grows (the thesis' linearisation at the "
+                 "previous estimate does better than the measurement one; three iterated passes do worse); the "
+                 "thesis' RCSV6 start (first measurement, Σ = 10 R) begins a whole pose away with a prior of a "
+                 "few noise σ and fails or locks in errors; the smooth cost as coded (L″) is biased. Above "
+                 "√r/R ≈ 0.01 ratios below 1 only mean the bound (for unbiased estimators) no longer applies: the "
+                 "recursive estimates are held by their prior."),
         data=[SIM])
 def fig_efficiency():
-    sweep = _noise_sweep()
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.2))
-    levels = _p("noise_levels")
-    extra = []
-    cells = [(noise, "smooth-thesis") for noise in levels] + [(levels[0], "recursive-relinearized")]
-    for noise, est in cells:
-        bound = rc.surface_bound(noise)
-        mc = rc.monte_carlo(noise, est)
-        r = mc["rms"] / bound
-        extra.append({"sqrt_r": noise, "estimator": est, "ratio_b1": r[0], "ratio_b2": r[1],
-                      "ratio_b6": r[2], "failure_fraction": mc["failures"] / _p("monte_carlo_runs")})
-    table = pd.concat([sweep, pd.DataFrame(extra)], ignore_index=True)
-    for est, (label, color, marker) in ESTIMATORS.items():
-        part = table[table.estimator == est].sort_values("sqrt_r")
-        single = est == "recursive-relinearized"   # one noise level: a large open marker, drawn on top
-        for k, ls in zip(range(3), ("-", "--", ":")):
-            ax.loglog(part.sqrt_r, part[f"ratio_b{(1, 2, 6)[k]}"], marker=marker, ls=ls, color=color,
-                      ms=9 if single else 4, mfc="none" if single else color, zorder=5 if single else 2,
-                      label=label if k == 0 else None)
-    c_ratio = [rc.appendix_c_bound(s)[0] / rc.surface_bound(s)[0] for s in _p("degradation_levels")]
-    ax.loglog(_p("degradation_levels"), c_ratio, color="0.6", lw=2, label="App. C bound / this bound (b1)")
-    ax.axhline(1.0, color="k", lw=0.8)
-    ax.set(xlabel="√r / R", ylabel="RMS error / bound", title="(a) N = 100;  — b1, -- b2, ··· b6")
-    ax.legend(loc="upper left")
-    n_rows = []
-    noise = levels[0]
-    for n in (25, 50, 100, 200):
-        bound = rc.surface_bound(noise, n)
-        for est in ("recursive", "smooth-ml"):
-            ratio = rc.monte_carlo(noise, est, n)["rms"] / bound
-            n_rows.append({"N": n, "estimator": est, "ratio_b1": ratio[0], "ratio_b2": ratio[1], "ratio_b6": ratio[2]})
-    by_n = pd.DataFrame(n_rows)
-    for est in ("recursive", "smooth-ml"):
+    table = rc.efficiency_table()
+    noise0 = _p("noise_levels")[0]
+    fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(15.0, 4.6), constrained_layout=True)
+
+    def errorbars(axis, part, x, key, est, offset=1.0):
         label, color, marker = ESTIMATORS[est]
-        part = by_n[by_n.estimator == est]
-        for k, ls in zip((1, 2, 6), ("-", "--", ":")):
-            bx.semilogx(part.N, part[f"ratio_b{k}"], marker=marker, ls=ls, color=color, ms=4,
-                        label=label if k == 1 else None)
-    bx.axhline(1.0, color="k", lw=0.8)
+        y = part[f"ratio_{key}"].to_numpy()
+        err = np.abs(np.vstack([y - part[f"ratio_{key}_low"], part[f"ratio_{key}_high"] - y]))
+        axis.errorbar(np.asarray(x) * offset, y, yerr=err, marker=marker, color=color, ms=4, capsize=2, lw=1,
+                      label=label)
+
+    for k, est in enumerate(ESTIMATORS):
+        offset = 1.0 + 0.03 * (k - 3)   # spread the markers a little so the intervals do not overlap
+        part = table[(table.estimator == est) & (table.N == 100)].sort_values("sqrt_r")
+        errorbars(ax, part, part.sqrt_r, "b2", est, offset)
+        part = table[(table.estimator == est) & np.isclose(table.sqrt_r, noise0)].sort_values("N")
+        errorbars(bx, part, part.N, "b2", est, offset)
+    for axis in (ax, bx):
+        axis.set_xscale("log")
+        axis.set_yscale("log")
+        axis.axhline(1.0, color="k", lw=0.8)
+    ax.set(xlabel="√r / R", ylabel="RMS(b̂2 − b2) / bound", title="(a) b2, N = 100")
+    bx.set(xlabel="number of measurements N", ylabel="RMS(b̂2 − b2) / bound", title=f"(b) b2, √r/R = {noise0:g}")
     bx.set_xticks([25, 50, 100, 200], labels=["25", "50", "100", "200"])
     bx.minorticks_off()
-    bx.set(xlabel="number of measurements N", ylabel="RMS error / bound", title=f"(b) √r/R = {noise:g}")
-    bx.legend()
-    return fig, {"by_noise": table, "by_points": by_n}
+    cell = table[(table.N == 100) & np.isclose(table.sqrt_r, noise0)].set_index("estimator")
+    width = 0.11
+    for k, est in enumerate(ESTIMATORS):
+        label, color, _ = ESTIMATORS[est]
+        row = cell.loc[est]
+        y = np.array([row[f"ratio_{c}"] for c in ("b1", "b2", "b6")])
+        low = np.array([row[f"ratio_{c}_low"] for c in ("b1", "b2", "b6")])
+        high = np.array([row[f"ratio_{c}_high"] for c in ("b1", "b2", "b6")])
+        cx.bar(np.arange(3) + (k - 3) * width, y, width, yerr=[y - low, high - y], color=color, capsize=2,
+               label=label if k else None)
+    cx.set_yscale("log")
+    cx.axhline(1.0, color="k", lw=0.8)
+    cx.set_xticks(range(3), labels=list(COMPONENTS))
+    cx.set(ylabel="RMS error / bound", title=f"(c) N = 100, √r/R = {noise0:g}")
+    ax.legend(fontsize=7, loc="upper left")
+    return fig, {"efficiency": table}

@@ -51,9 +51,11 @@ def experiment() -> Processed:
     smooth = bias.smooth_estimator(reduced.z, reduced.R, model, b0=b0, cost="thesis")
     smooth_ml = bias.smooth_estimator(reduced.z, reduced.R, model, b0=b0, cost="ml")
     prior = np.diag(PRIOR_STD**2)
-    recursive = bias.recursive_estimator(reduced.z, reduced.R, model, b0=b0, b0_cov=prior)
+    # the thesis' EKF: Z and H evaluated at the previous estimate (App. F §2), as RCSV6/ZHOFX do
+    recursive = bias.recursive_estimator(reduced.z, reduced.R, model, b0=b0, b0_cov=prior, linearize="previous")
     uniform = float(data.value(um.DATA_FILE, "encoder_variance_uniform"))
-    recursive_uniform = bias.recursive_estimator(reduced.z, reduced.R * uniform, model, b0=b0, b0_cov=prior)
+    recursive_uniform = bias.recursive_estimator(reduced.z, reduced.R * uniform, model, b0=b0, b0_cov=prior,
+                                                 linearize="previous")
     return Processed(run, reduced, model, smooth, smooth_ml, recursive, recursive_uniform)
 
 
@@ -175,7 +177,8 @@ def fig_ii13():
 
 @figure("II-14", title="Fig. II-14 — position computed by the recursive estimator on (simulated) experimental data",
         caption="Components 1 (axial depth of the peg tip below the mouth) and 2 (lateral offset) of x^PH against "
-                "n: the recursive estimator (RCSV6/KF6D, information-form EKF, prior = nominal hole), the "
+                "n: the recursive estimator (RCSV6/KF6D, information-form EKF linearised at the previous estimate as "
+                "the thesis does, prior = nominal hole), the "
                 "measurement read with the nominal hole pose, and the truth.",
         data=DATA)
 def fig_ii14():

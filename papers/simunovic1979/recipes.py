@@ -321,7 +321,7 @@ def contact_forms_max_residual() -> float:
 
 EFFICIENCY_TABLE = "simunovic1979/results/bias_2d_efficiency.csv"
 SWEEP_POINTS = (25, 50, 100, 200)
-SWEEP_RUNS = 200
+SWEEP_RUNS = int(data.value(SIM, "sweep_runs"))
 
 
 @lru_cache(maxsize=1)
@@ -414,7 +414,7 @@ smooth_ml_efficiency_b2 = partial(efficiency_ratio, "smooth-ml", "b2")
 if __name__ == "__main__":  # pragma: no cover
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sweep", action="store_true", help="efficiency vs N and noise, many runs")
-    parser.add_argument("--runs", type=int, default=200)
+    parser.add_argument("--runs", type=int, default=SWEEP_RUNS)
     args = parser.parse_args()
     if args.sweep:
         sweep(args.runs)
