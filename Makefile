@@ -11,7 +11,7 @@ STAMP   := $(VENV)/.installed
 PAPERS  := schimmels1992 schimmels1994 simunovic1979 pham1979
 LIB     := $(shell find forceasm sims -name '*.py' -o -name '*.mplstyle')
 
-.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-worktable sweep-fixture-drake unimate-experiment
+.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-unimate sweep-worktable sweep-fixture-drake unimate-experiment
 .DELETE_ON_ERROR:
 .SECONDEXPANSION:
 
@@ -44,7 +44,7 @@ bench: $(STAMP)
 	$(PY) -m forceasm bench
 
 # Long sweeps, outside `make reproduce` (minutes to hours; progress on the terminal).
-sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-bias sweep-worktable sweep-insertion
+sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-bias sweep-unimate sweep-worktable sweep-insertion
 
 sweep-fixtures: $(STAMP)
 	$(PY) -m forceasm.quasistatic --sweep
@@ -57,6 +57,9 @@ sweep-fixture-drake: $(STAMP)
 
 sweep-bias: $(STAMP)
 	$(PY) -m papers.simunovic1979.recipes --sweep
+
+sweep-unimate: $(STAMP)
+	$(PY) -m papers.simunovic1979.montecarlo_unimate
 
 sweep-worktable: $(STAMP)
 	$(PY) -m forceasm.worktable

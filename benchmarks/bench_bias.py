@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 import timeit
+from functools import partial
 
 
 from forceasm import bias as B
@@ -42,38 +43,26 @@ def bench_recursive_per_point():
     return recursive_ms_per_point()
 
 
-def _data_3d(n_points: int = 150):
-    """The experiment's geometry without Drake: peg poses of the Unimate sweep (tilt and azimuth ranges of
-    ``unimate5000.toml``), the true hole off by ``true_bias``, z^RP with R at the 20th pose, 0.1 mm / 1 mrad noise."""
+def _data_3d():
+    """150 points of the experiment's sweep, replayed kinematically (recipes_unimate.kinematic_measurements)."""
     import numpy as np
 
-    from forceasm import data
-    from forceasm import kinematics as K
-    from forceasm import unimate as um
-    from sims import unimate as su
+    from papers.simunovic1979 import recipes_unimate as ru
 
-    tilt = np.linspace(*data.value(um.DATA_FILE, "tilt_range"), n_points)
-    azimuth = np.linspace(*data.value(um.DATA_FILE, "azimuth_range"), n_points)
-    T_H_P = su.contact_pose_in_hole(tilt, azimuth)
-    radius, c = su.hole_geometry()
-    model = B.TwoPointContactModel(radius, c)
-    T_H_R = T_H_P[19] @ K.transform_from_x(np.asarray(data.value(um.DATA_FILE, "true_bias")))
-    b_true = K.x_from_transform(T_H_R)
-    sd = np.r_[np.full(3, 0.1), np.full(3, 1e-3)]
-    z = model.measure(b_true, K.x_from_transform(np.linalg.inv(T_H_P)))
-    z = z + np.random.default_rng(1979).normal(size=z.shape) * sd
-    prior = np.diag(np.r_[np.full(3, 25.0), np.full(3, 4e-4)])
-    return z, np.diag(sd**2), model, K.x_from_transform(T_H_P[19]), prior
+    z, R, model, _, b_nominal, _ = ru.kinematic_measurements(0)
+    return z, R, model, b_nominal, np.diag(ru.REPLAY_PRIOR_STD**2)
 
 
 def recursive_3d_ms_per_point() -> float:
     z, R, model, b0, prior = _data_3d()
-    return 1e3 * _best(lambda: B.recursive_estimator(z, R, model, b0=b0, b0_cov=prior)) / z.shape[0]
+    run = partial(B.recursive_estimator, z, R, model, b0=b0, b0_cov=prior, linearize="previous")
+    return 1e3 * _best(run) / z.shape[0]
 
 
 @benchmark("bias.recursive_estimator (3-D, per point)", unit="ms/point", target=0.2)
 def bench_recursive_3d_per_point():
-    """The App. F EKF with TPC6D (k_h = 2) on 150 points of the Unimate experiment's geometry, best CPU time of 5."""
+    """The thesis' App. F EKF (TPC6D, k_h = 2, linearised at the previous estimate) on 150 points of the Unimate
+    experiment's geometry (a kinematic replay), best CPU time of 5."""
     return recursive_3d_ms_per_point()
 
 

@@ -206,3 +206,33 @@ def test_listing_header_keeps_the_peg_and_widens_the_hole():
     assert abs(ru.listing_header_peg_radius() - 95.25 * (1 - 0.012073)) < 0.05
     assert ru.header_geometry_innovation_mean(runs=5) > 2.5
     assert abs(np.median(ru.innovation_means_3d(runs=5)) - 2.0) < 0.3
+
+
+def test_montecarlo_replay_without_calibration_errors_sees_a_constant_bias():
+    """With a perfectly known arm the replay's effective bias is the same at every point and the measurements
+    satisfy the contact model at the truth (to the rounding of the encoders); calibration errors make it drift."""
+    from forceasm import bias as B
+    from forceasm import kinematics as K
+    from papers.simunovic1979 import montecarlo_unimate as mu
+
+    hole_error = np.array([0.8, 0.7, -0.5, 0.0, 0.003, -0.004])
+    joints, T_0_P, T_0_H = mu.replay_trajectory(hole_error)
+    assert np.allclose(um.peg_pose(joints), T_0_P, atol=1e-9)
+    perfect = mu.Calibration(np.zeros(7), np.zeros(7), 0.0, 0.0)
+    run = mu.reduce_run(um.encoders_from_joints(joints), T_0_P, T_0_H, perfect,
+                        um.encoders_from_joints(joints, rounded=False))
+    assert np.allclose(run.bias_first, run.bias_final, atol=1e-9)           # one constant bias
+    x = run.model.state_from_measurement(run.z, run.bias_final)
+    h, _ = run.model.constraint(x)
+    assert np.max(np.abs(h)) < 1e-3                                          # on the contact, to rounding
+    assert np.allclose(mu.Calibration(np.zeros(7), np.zeros(7), 0.0, 0.0).believed_peg_pose(
+        um.encoders_from_joints(joints[:3]), np.zeros(3)), um.peg_pose(um.joints_from_encoders(
+            um.encoders_from_joints(joints[:3]))))
+    drifting, _ = mu.draw(0)
+    run = mu.reduce_run(um.encoders_from_joints(joints), T_0_P, T_0_H, drifting)
+    drift = mu.hole_pose_components(run.bias_first) - mu.hole_pose_components(run.bias_final)
+    assert np.max(np.abs(drift[:3])) > 0.1                                   # mm: the drift the filter must absorb
+    with pytest.raises(ValueError, match="bias_drift"):
+        B.recursive_estimator(run.z, run.R, run.model, b0=run.bias_nominal, b0_cov=np.eye(6),
+                              bias_drift=-np.eye(6))
+    assert K.x_from_transform(np.eye(4)).shape == (6,)

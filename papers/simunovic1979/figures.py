@@ -137,9 +137,9 @@ def fig_ii9():
                  "against the noise √r/R, with the Cramér–Rao bound of the estimators' model (black) and the "
                  "recursive estimator's prior σ (dashed). At small noise the errors follow the bound ∝ √r; from "
                  "√r/R ≈ 0.01 the strongly curved contact surface defeats the linearisations (the smooth fit finds "
-                 "wrong minima, the recursive one stays near its prior, below a bound that ignores the prior), and "
-                 "at √r/R ≥ 0.1 (dotted, the threshold Ch. II §5 reports) recursive runs fail outright (labels: "
-                 "fraction of runs whose Newton solution of the contact diverged)."),
+                 "wrong minima, the recursive one stays near its prior, below a bound that ignores the prior); at "
+                 "√r/R ≥ 0.1 (dotted, the threshold Ch. II §5 reports) the recursive estimate is barely better "
+                 "than its prior (labels, if any: fraction of runs whose estimator raised)."),
         data=[SIM])
 def fig_ii10():
     b2 = _p("bias")[1]

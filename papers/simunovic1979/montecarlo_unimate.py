@@ -47,6 +47,8 @@ ESTIMATORS = {
     "smooth ML (ours)": {"cost": "ml"},
     "smooth L'' (LKFCT)": {"cost": "thesis"},
 }
+#: rows of the runs table that are not estimators: the robot's belief without any estimate, and the truth's drift
+NOMINAL, DRIFT = "nominal hole (no estimate)", "truth drift (first - last point)"
 #: prior of the recursive estimators and start of the smooth ones: the nominal hole with these σ (as the figures)
 PRIOR_STD = np.array([5.0, 5.0, 5.0, 0.02, 0.02, 0.02])
 
@@ -119,21 +121,29 @@ class RunData:
     model: B.TwoPointContactModel
 
 
-def reduce_run(counts, T_0_P_true, T_0_H_true, calibration: Calibration) -> RunData:
-    """LISTING's reduction through the believed kinematics (R at the 20th point, R(n) from DRWDE, 1/12 count²)."""
+def reduce_run(counts, T_0_P_true, T_0_H_true, calibration: Calibration, counts_exact=None) -> RunData:
+    """LISTING's reduction through the believed kinematics (R at the 20th point, R(n) from DRWDE, 1/12 count²).
+
+    ``counts_exact`` are the real-valued readings of the true joints (default ``counts``): the truth the
+    estimates are scored against is the hole seen through the believed kinematics at the exact readings, so
+    that it carries the calibration errors and their drift but not the rounding noise of one point.
+    """
     from sims import unimate as su
 
     n = counts.shape[0]
-    believed = calibration.believed_peg_pose(counts, np.linspace(0.0, 1.0, n))
+    fraction = np.linspace(0.0, 1.0, n)
+    believed = calibration.believed_peg_pose(counts, fraction)
     T_0_R = believed[19]
     T_R_0 = np.linalg.inv(T_0_R)
     z = K.x_from_transform(np.linalg.inv(T_R_0 @ believed))
     R = um.measurement_covariance(counts, T_R_0, encoder_variance=float(_p("encoder_variance")))
-    # the hole in R as the robot must know it at point k: T_H_R = T_H_0 · P_true(k) · B(k)⁻¹ · T_0_R
+    exact = counts if counts_exact is None else counts_exact
     T_H_0 = np.linalg.inv(T_0_H_true)
 
     def effective_bias(k):
-        return K.x_from_transform(T_H_0 @ T_0_P_true[k] @ np.linalg.inv(believed[k]) @ T_0_R)
+        """The hole in R as the robot must know it at point k: T_H_R = T_H_0 · P_true(k) · B_exact(k)⁻¹ · T_0_R."""
+        B_exact = calibration.believed_peg_pose(exact[k], fraction[k])
+        return K.x_from_transform(T_H_0 @ T_0_P_true[k] @ np.linalg.inv(B_exact) @ T_0_R)
 
     layout = su.experiment_layout()
     radius, c = su.hole_geometry()
@@ -172,14 +182,20 @@ def score(run: RunData, name: str) -> dict:
 
 
 def replay_run(seed: int) -> list[dict]:
-    """One seeded run of the kinematic replay, every estimator; plus a ``drift`` row (truth: first − final point)."""
+    """One seeded run of the kinematic replay, every estimator; plus a ``drift`` row (truth: first − final point).
+
+    The smooth fits (80 % of the cost) run on every ``smooth_every``-th seed only.
+    """
     calibration, hole_error = draw(seed)
     joints, T_0_P, T_0_H = replay_trajectory(hole_error)
-    run = reduce_run(um.encoders_from_joints(joints), T_0_P, T_0_H, calibration)
-    rows = [{"seed": seed, **score(run, name)} for name in ESTIMATORS]
-    drift = hole_pose_components(run.bias_first) - hole_pose_components(run.bias_final)
-    rows.append({"seed": seed, "estimator": "truth drift (first - last point)", "failed": 0, "nis": np.nan,
-                 **dict(zip(COMPONENTS, drift))})
+    run = reduce_run(um.encoders_from_joints(joints), T_0_P, T_0_H, calibration,
+                     um.encoders_from_joints(joints, rounded=False))
+    names = [name for name in ESTIMATORS if "cost" not in ESTIMATORS[name] or seed % int(_p("smooth_every")) == 0]
+    rows = [{"seed": seed, **score(run, name)} for name in names]
+    final = hole_pose_components(run.bias_final)
+    for name, b in ((NOMINAL, run.bias_nominal), (DRIFT, run.bias_first)):
+        rows.append({"seed": seed, "estimator": name, "failed": 0, "nis": np.nan,
+                     **dict(zip(COMPONENTS, hole_pose_components(b) - final))})
     return rows
 
 
@@ -189,7 +205,8 @@ def crb_sigma(seed: int = 0) -> np.ndarray:
 
     calibration, hole_error = draw(seed)
     joints, T_0_P, T_0_H = replay_trajectory(hole_error)
-    run = reduce_run(um.encoders_from_joints(joints), T_0_P, T_0_H, calibration)
+    run = reduce_run(um.encoders_from_joints(joints), T_0_P, T_0_H, calibration,
+                     um.encoders_from_joints(joints, rounded=False))
     x_true = K.x_from_transform(np.linalg.inv(T_0_P) @ T_0_H)
     info = fu.bias_information(run.model, x_true, run.bias_final, run.R)[-1]
     F = fu._hole_jacobian(run.T_0_R, run.bias_final)
@@ -207,14 +224,20 @@ def validate_against_drake(runs: int) -> list[dict]:
 
     drake = su.run_experiment(progress=False)
     kept = um.contact_samples(drake.force)
+    counts_sim, T_0_P_sim = drake.counts[kept], drake.T_0_peg[kept]
+    # the exact readings of the simulated joints (the log keeps the rounded ones): inverse kinematics of the true pose
+    exact_sim = np.array(counts_sim, dtype=float)
+    for k in (0, len(kept) - 1):
+        q = su.inverse_kinematics(T_0_P_sim[k], um.joints_from_encoders(counts_sim[k]))
+        exact_sim[k] = um.encoders_from_joints(q, rounded=False)
     hole_error = np.asarray(data.value(um.DATA_FILE, "true_bias"))
     joints, T_0_P, T_0_H = replay_trajectory(hole_error)
-    counts_replay = um.encoders_from_joints(joints)
+    counts_replay, exact_replay = um.encoders_from_joints(joints), um.encoders_from_joints(joints, rounded=False)
     rows = []
     for seed in range(runs):
         calibration, _ = draw(seed)
-        sim = reduce_run(drake.counts[kept], drake.T_0_peg[kept], drake.T_0_hole[kept][-1], calibration)
-        rep = reduce_run(counts_replay, T_0_P, T_0_H, calibration)
+        sim = reduce_run(counts_sim, T_0_P_sim, drake.T_0_hole[kept][-1], calibration, exact_sim)
+        rep = reduce_run(counts_replay, T_0_P, T_0_H, calibration, exact_replay)
         for name in ("thesis EKF", "smooth ML (ours)"):
             d, r = score(sim, name), score(rep, name)
             rows.append({"seed": seed, "estimator": name,
@@ -251,7 +274,7 @@ def summary():
     table = runs_table()
     sigma = crb_sigma()
     rows = []
-    for name in (*ESTIMATORS, "truth drift (first - last point)"):
+    for name in (*ESTIMATORS, NOMINAL, DRIFT):
         part = table[table.estimator == name]
         ok = part[part.failed == 0]
         errors = ok[list(COMPONENTS)].to_numpy()
@@ -273,6 +296,46 @@ def replay_agreement() -> float:
     sigma = crb_sigma()
     diff = np.stack([(v[f"drake_{k}"] - v[f"replay_{k}"]).to_numpy() for k in COMPONENTS], axis=1)
     return float(np.max(np.sqrt(np.nanmean(diff**2, axis=0)) / sigma))
+
+
+def entry_count(estimator: str) -> tuple[int, int]:
+    """Runs whose final lateral error of the hole-mouth centre (components 2, 3) is below the radial clearance.
+
+    A geometric proxy of the mating (not a simulated insertion): a peg aligned with the believed axis can start
+    into the chamferless hole only if its tip lies inside the mouth's clearance circle. Failed estimates count
+    as misses. Returns ``(k, n)``.
+    """
+    from sims import unimate as su
+
+    radius, c = su.hole_geometry()
+    part = runs_table()[runs_table().estimator == estimator]
+    lateral = np.hypot(part.centre_2_mm, part.centre_3_mm).to_numpy()
+    hits = (part.failed.to_numpy() == 0) & (lateral < radius * c)
+    return int(hits.sum()), int(len(part))
+
+
+def entry_rate(estimator: str) -> float:
+    k, n = entry_count(estimator)
+    return k / n
+
+
+def wilson_interval(k: int, n: int) -> tuple[float, float]:
+    """95 % Wilson interval of a rate k/n."""
+    from scipy.stats import binomtest
+
+    ci = binomtest(k, n).proportion_ci(method="wilson")
+    return float(ci.low), float(ci.high)
+
+
+def rms_ratio(estimator: str, component: str = "centre_2_mm") -> float:
+    """RMS final error / CRB σ of one component (summary of the committed runs)."""
+    table, _ = summary()
+    return float(table.set_index("estimator").loc[estimator, f"ratio_{component}"])
+
+
+def nis_median(estimator: str) -> float:
+    table, _ = summary()
+    return float(table.set_index("estimator").loc[estimator, "nis_median"])
 
 
 def main(argv=None) -> int:  # pragma: no cover - long command
