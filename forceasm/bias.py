@@ -1092,7 +1092,6 @@ def recursive_estimator(
     if linearize not in ("measurement", "previous"):
         raise ValueError(f"linearize must be 'measurement' or 'previous', got {linearize!r}")
     info_b = info_0 = np.linalg.inv(P0)
-    cov_b = P0.copy()
     drift = None if bias_drift is None else as_array(bias_drift, "bias_drift", (kb, kb))
     if drift is not None and (not np.allclose(drift, drift.T) or np.any(np.linalg.eigvalsh(drift) < 0)):
         raise ValueError("bias_drift must be symmetric positive semi-definite")
@@ -1107,11 +1106,11 @@ def recursive_estimator(
         dependent=np.empty((n, kh), dtype=int), newton_iterations=np.empty(n, dtype=int),
     )
     off_contact = np.zeros(n, dtype=bool)   # states updated along p only, not yet put back onto h = 0
+    info_history = np.empty((n, kb, kb))     # Λ_b(n|n); the covariances are inverted in one call at the end
     x = model.state_point(z[0], b)
     for k in range(n):
         if drift is not None and k > 0:
-            cov_b = cov_b + drift
-            info_b = np.linalg.inv(cov_b)
+            info_b = np.linalg.inv(np.linalg.inv(info_b) + drift)
         b_prior, info_prior = b.copy(), info_b
         if linearize == "measurement" and k > 0:
             x = model.state_point(z[k], b)
@@ -1123,23 +1122,23 @@ def recursive_estimator(
             if kh == 1:
                 Hp = Jx[:, free] - np.outer(Jx[:, dep[0]], dh[0, free] / dh[0, dep[0]])
             else:
-                Hp = Jx[:, free] - Jx[:, dep] @ np.linalg.solve(dh[:, dep], dh[:, free])
+                Hp = Jx[:, free] - Jx[:, dep] @ _solve_minor(dh, dep, free)
             # the joint information H^T R^-1 H of [b; p] and H^T R^-1 nu, then p eliminated (F-28 with F-20)
             H = np.concatenate([Hb, Hp], axis=1)
             RinvH = Rinv[k] @ H
             G = H.T @ RinvH
             m = RinvH.T @ nu
             Ainv = np.linalg.inv(G[kb:, kb:])
+            y = Ainv @ m[kb:]
             gain_p = G[:kb, kb:] @ Ainv
             info_b = info_prior + G[:kb, :kb] - gain_p @ G[kb:, :kb]
-            cov_b = np.linalg.inv(info_b)
-            gradient = m[:kb] - gain_p @ m[kb:]
+            gradient = m[:kb] - G[:kb, kb:] @ y
+            delta_b = np.linalg.solve(info_b, gradient - info_prior @ (b - b_prior) if it else gradient)
             if it == 0:
                 # ν (S + H_p Q H_pᵀ)⁻¹ ν for Q → ∞, by Woodbury: νᵀWν − gᵀ Λ_b⁻¹ g, W = R⁻¹ − R⁻¹H_p A⁻¹ H_pᵀR⁻¹
                 out.innovation[k] = nu
-                out.nis[k] = nu @ Rinv[k] @ nu - m[kb:] @ Ainv @ m[kb:] - gradient @ cov_b @ gradient
-            delta_b = cov_b @ (gradient - info_prior @ (b - b_prior)) if it else cov_b @ gradient
-            delta_p = Ainv @ (m[kb:] - G[kb:, :kb] @ delta_b)
+                out.nis[k] = nu @ Rinv[k] @ nu - m[kb:] @ y - gradient @ delta_b
+            delta_p = y - gain_p.T @ delta_b
             if iterations == 1:   # the thesis' EKF: x goes back onto h = 0 after the loop, all points at once
                 b = b + delta_b
                 x[free] += delta_p
@@ -1151,12 +1150,13 @@ def recursive_estimator(
             b, x, dep, dh, more = step
             newton_steps += more
         if relinearize:
-            b, info_b, cov_b = _gauss_newton_step(z[: k + 1], Rn[: k + 1], model, b, b0_mean, info_0)
+            b, info_b, _ = _gauss_newton_step(z[: k + 1], Rn[: k + 1], model, b, b0_mean, info_0)
             x, dep, dh, more = _onto_contact(model, model.state_point(z[k], b), newton_tol, newton_max_iter)
             newton_steps += more
-        out.bias[k], out.bias_cov[k], out.state[k] = b, cov_b, x
+        out.bias[k], out.state[k], info_history[k] = b, x, info_b
         out.dependent[k], out.newton_iterations[k] = dep, newton_steps
         off_contact[k] = iterations == 1 and not relinearize
+    out.bias_cov = np.linalg.inv(info_history)
     if off_contact.any():
         out.state[off_contact], steps = _onto_contact_batch(model, out.state[off_contact], out.dependent[off_contact],
                                                              newton_tol, newton_max_iter)
@@ -1199,6 +1199,15 @@ def _onto_contact_batch(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol
         x[i], _, _, more = _onto_contact(model, start[i], tol, max_iter)
         steps[i] += more
     return x, steps
+
+
+def _solve_minor(dh: np.ndarray, dep: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """``(∂h/∂q)⁻¹ ∂h/∂p`` (F‑30 without its sign); the 2×2 minor of TPC6D inverted in closed form."""
+    if dep.size != 2:
+        return np.linalg.solve(dh[:, dep], dh[:, free])
+    (a, b), (c, d) = dh[:, dep].tolist()
+    det = a * d - b * c
+    return np.array([[d, -b], [-c, a]]) @ dh[:, free] / det
 
 
 def _free_components(cache: dict, dep: np.ndarray, k_x: int) -> np.ndarray:

@@ -190,7 +190,7 @@ def fig_ii14():
     fig, axes = _component_axes(2)
     for ax, i in zip(axes, (0, 1)):
         ax.plot(n, measured[:, i], ".", ms=3, color="0.6", label="measured (nominal hole)")
-        ax.plot(n, est[:, i], "-", lw=1.4, label="recursive estimate")
+        ax.plot(n, est[:, i], "-", lw=1.4, label="recursive estimate (thesis EKF)")
         ax.plot(n, truth[:, i], "--", lw=1.0, color="k", label="true")
         ax.set_ylabel(f"$x_{i + 1}^{{PH}}$ (mm)")
     axes[0].legend(fontsize=8, ncol=3)
