@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import numpy as np
 
@@ -251,11 +251,19 @@ def validate_against_drake(runs: int) -> list[dict]:
 # --------------------------------------------------------------------------- #
 
 
+#: a run whose mean normalised statistic exceeds this multiple of k_h = 2 has lost the contact: the estimators'
+#: own check (``check_fit``, on the median) would have raised, so the robot knows; it counts as failed
+LOST = 25.0
+
+
 @lru_cache(maxsize=1)
 def runs_table():
+    """The committed runs, with ``valid``: no exception and the statistic within :data:`LOST` × k_h."""
     import pandas as pd
 
-    return pd.read_csv(data.DATA / RUNS_TABLE, comment="#")
+    table = pd.read_csv(data.DATA / RUNS_TABLE, comment="#")
+    table["valid"] = (table.failed == 0) & ~(table.nis > LOST * 2)
+    return table
 
 
 @lru_cache(maxsize=1)
@@ -276,11 +284,11 @@ def summary():
     rows = []
     for name in (*ESTIMATORS, NOMINAL, DRIFT):
         part = table[table.estimator == name]
-        ok = part[part.failed == 0]
+        ok = part[part.valid]
         errors = ok[list(COMPONENTS)].to_numpy()
         rms = np.sqrt(np.mean(errors**2, axis=0))
         low, high = rc.rms_interval(errors)
-        row = {"estimator": name, "runs": len(part), "failures": int(part.failed.sum()),
+        row = {"estimator": name, "runs": len(part), "failures": int((~part.valid).sum()),
                "nis_median": float(np.nanmedian(ok.nis)) if ok.nis.notna().any() else np.nan}
         for k, comp in enumerate(COMPONENTS):
             row |= {f"rms_{comp}": rms[k], f"ratio_{comp}": rms[k] / sigma[k],
@@ -292,7 +300,7 @@ def summary():
 def replay_agreement() -> float:
     """Largest RMS over seeds of (Drake − replay) final error, in CRB σ, over components, thesis EKF."""
     v = validation_table()
-    v = v[v.estimator == "thesis EKF"]
+    v = v[(v.estimator == "thesis EKF") & (v.drake_nis <= LOST * 2) & (v.replay_nis <= LOST * 2)]
     sigma = crb_sigma()
     diff = np.stack([(v[f"drake_{k}"] - v[f"replay_{k}"]).to_numpy() for k in COMPONENTS], axis=1)
     return float(np.max(np.sqrt(np.nanmean(diff**2, axis=0)) / sigma))
@@ -303,14 +311,14 @@ def entry_count(estimator: str) -> tuple[int, int]:
 
     A geometric proxy of the mating (not a simulated insertion): a peg aligned with the believed axis can start
     into the chamferless hole only if its tip lies inside the mouth's clearance circle. Failed estimates count
-    as misses. Returns ``(k, n)``.
+    as misses (the robot knows them: see :data:`LOST`). Returns ``(k, n)``.
     """
     from sims import unimate as su
 
     radius, c = su.hole_geometry()
     part = runs_table()[runs_table().estimator == estimator]
     lateral = np.hypot(part.centre_2_mm, part.centre_3_mm).to_numpy()
-    hits = (part.failed.to_numpy() == 0) & (lateral < radius * c)
+    hits = part.valid.to_numpy() & (lateral < radius * c)
     return int(hits.sum()), int(len(part))
 
 
@@ -336,6 +344,23 @@ def rms_ratio(estimator: str, component: str = "centre_2_mm") -> float:
 def nis_median(estimator: str) -> float:
     table, _ = summary()
     return float(table.set_index("estimator").loc[estimator, "nis_median"])
+
+
+def lost_rate(estimator: str) -> float:
+    """Fraction of runs in which ``estimator`` lost the contact or raised (see :data:`LOST`)."""
+    part = runs_table()[runs_table().estimator == estimator]
+    return float((~part.valid).mean())
+
+
+# zero-argument callables of the claims (claims_unimate.toml)
+thesis_ekf_centre2_ratio = partial(rms_ratio, "thesis EKF", "centre_2_mm")
+drift_filter_centre2_ratio = partial(rms_ratio, "thesis EKF + drift (ours)", "centre_2_mm")
+thesis_ekf_innovation_median = partial(nis_median, "thesis EKF")
+drift_filter_innovation_median = partial(nis_median, "thesis EKF + drift (ours)")
+thesis_ekf_lost_rate = partial(lost_rate, "thesis EKF")
+mating_entry_with_estimate = partial(entry_rate, "thesis EKF")
+mating_entry_with_drift_filter = partial(entry_rate, "thesis EKF + drift (ours)")
+mating_entry_without_estimate = partial(entry_rate, NOMINAL)
 
 
 def main(argv=None) -> int:  # pragma: no cover - long command
