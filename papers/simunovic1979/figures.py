@@ -273,6 +273,8 @@ def fig_efficiency():
         axis.set_xscale("log")
         axis.set_yscale("log")
         axis.axhline(1.0, color="k", lw=0.8)
+    ax.set_xticks(_p("noise_levels"), labels=[f"{v:g}" for v in _p("noise_levels")])
+    ax.xaxis.set_minor_formatter(plt.NullFormatter())
     ax.set(xlabel="√r / R", ylabel="RMS(b̂2 − b2) / bound", title="(a) b2, N = 100")
     bx.set(xlabel="number of measurements N", ylabel="RMS(b̂2 − b2) / bound", title=f"(b) b2, √r/R = {noise0:g}")
     bx.set_xticks([25, 50, 100, 200], labels=["25", "50", "100", "200"])

@@ -23,7 +23,7 @@ LABELS = ("centre 1", "centre 2", "centre 3", "axis 2", "axis 3")
                 "kinematics carry the errors. (a) RMS error of the hole-mouth centre and axis at the end of the "
                 "sweep, over the Cramér–Rao σ of the estimators' constant-bias model, with 95 % bootstrap "
                 "intervals; orange: the nominal hole (no estimate); grey: the drift of the truth itself over the sweep. (b) Per-run mean "
-                "normalised innovation (points 21–150) against k_h = 2. (c) The replay against the Drake "
+                "normalised innovation (points 21–150) against k_h = 2 (values above 2000, lost runs, in the last bin). (c) The replay against the Drake "
                 "re-simulation: the thesis EKF's final errors on the Drake run's trajectory and on the replay of "
                 "the same hole, with the same calibration errors (20 seeds), in CRB σ. Tables: "
                 "data/simunovic1979/results/unimate_montecarlo.csv, unimate_replay_validation.csv.",
@@ -45,8 +45,8 @@ def fig_unimate_montecarlo():
     ax.set_yscale("log")
     ax.axhline(1.0, color="k", lw=0.8)
     ax.set_xticks(range(5), labels=list(LABELS))
-    ax.set(ylabel="RMS error / CRB σ", title="(a) final hole pose, 200 runs")
-    ax.legend(fontsize=7, loc="upper left")
+    ax.set(ylabel="RMS error / CRB σ", title="(a) final hole pose, 200 runs (smooth fits: 50)")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2)
     bins = np.logspace(np.log10(0.5), np.log10(2000), 40)
     for k, name in enumerate(names):
         nis = table[(table.estimator == name) & (table.failed == 0)].nis.to_numpy()
