@@ -618,26 +618,18 @@ def _right_jacobian_point(phi) -> np.ndarray:
 
 def _right_jacobian_inv_point(phi) -> np.ndarray:
     """``J_r(φ)⁻¹`` of one rotation vector (3×3), as :func:`forceasm.kinematics.right_jacobian_inv` (A‑56)."""
-    phi = np.asarray(phi, dtype=float)
-    t2 = float(phi @ phi)
+    f1, f2, f3 = phi.tolist() if isinstance(phi, np.ndarray) else map(float, phi)
+    t2 = f1 * f1 + f2 * f2 + f3 * f3
     if t2 < kin.SMALL_ANGLE**2:
-        a, c_outer = 1.0 - t2 / 12.0, (1.0 + t2 / 60.0) / 12.0
+        a, c = 1.0 - t2 / 12.0, (1.0 + t2 / 60.0) / 12.0
     else:
         t = math.sqrt(t2)
         a = 0.5 * t / math.tan(0.5 * t)
-        c_outer = (1.0 - a) / t2
-    f1, f2, f3 = phi.tolist()
-    out = c_outer * np.outer(phi, phi)
-    out[0, 0] += a
-    out[1, 1] += a
-    out[2, 2] += a
-    out[0, 1] -= 0.5 * f3
-    out[0, 2] += 0.5 * f2
-    out[1, 0] += 0.5 * f3
-    out[1, 2] -= 0.5 * f1
-    out[2, 0] -= 0.5 * f2
-    out[2, 1] += 0.5 * f1
-    return out
+        c = (1.0 - a) / t2
+    h1, h2, h3 = 0.5 * f1, 0.5 * f2, 0.5 * f3
+    return np.array([[a + c * f1 * f1, c * f1 * f2 - h3, c * f1 * f3 + h2],
+                     [c * f2 * f1 + h3, a + c * f2 * f2, c * f2 * f3 - h1],
+                     [c * f3 * f1 - h2, c * f3 * f2 + h1, a + c * f3 * f3]])
 
 
 def _rotvec_point(R: np.ndarray) -> np.ndarray:
