@@ -819,8 +819,17 @@ def _dependent_candidates(dh: np.ndarray, k_h: int):
         pairs = _PAIRS.get((dh.shape[1], k_h))
         if pairs is None:
             pairs = _PAIRS[(dh.shape[1], k_h)] = np.array(list(itertools.combinations(range(dh.shape[1]), k_h)))
-        if k_h == 2:
-            size = np.abs(dh[0, pairs[:, 0]] * dh[1, pairs[:, 1]] - dh[0, pairs[:, 1]] * dh[1, pairs[:, 0]])
+        if k_h == 2:   # 15 minors of TPC6D: plain floats beat numpy's per-call cost here
+            r0, r1 = dh.tolist()
+            size = [abs(r0[i] * r1[j] - r0[j] * r1[i]) for i, j in _PAIR_LISTS.setdefault(dh.shape[1], pairs.tolist())]
+            first = max(range(len(size)), key=size.__getitem__)
+            if size[first] == 0:
+                return
+            yield pairs[first]
+            for i in sorted(range(len(size)), key=lambda k: -size[k]):
+                if i != first and size[i] > 1e-12 * size[first]:
+                    yield pairs[i]
+            return
         else:
             size = np.abs(np.linalg.det(dh[:, pairs].transpose(1, 0, 2)))
     first = int(np.argmax(size))
@@ -833,6 +842,7 @@ def _dependent_candidates(dh: np.ndarray, k_h: int):
 
 
 _PAIRS: dict[tuple[int, int], np.ndarray] = {}
+_PAIR_LISTS: dict[int, list] = {}
 
 
 def _dependent_components(dh: np.ndarray, k_h: int) -> np.ndarray:
