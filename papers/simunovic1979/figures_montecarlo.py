@@ -12,7 +12,7 @@ import numpy as np
 from forceasm.registry import figure
 from papers.simunovic1979 import montecarlo_unimate as mu
 
-COLORS = ("#000000", "#0072B2", "#CC79A7", "#56B4E9", "#009E73", "#D55E00")
+COLORS = ("#000000", "#0072B2", "#CC79A7", "#56B4E9", "#F0E442", "#009E73", "#D55E00")
 LABELS = ("centre 1", "centre 2", "centre 3", "axis 2", "axis 3")
 
 

@@ -36,6 +36,10 @@ from forceasm import unimate as um
 
 MC = "simunovic1979/unimate_montecarlo.toml"
 RUNS_TABLE = "simunovic1979/results/unimate_montecarlo.csv"
+#: estimators too slow for every run: their seeds (every n-th) and, when run on their own (``--only``), their table
+SPARSE = {"smooth ML (ours)": "smooth_every", "smooth L'' (LKFCT)": "smooth_every",
+          "re-linearised (ours)": "relinearized_every"}
+EXTRA_TABLES = {"re-linearised (ours)": "simunovic1979/results/unimate_montecarlo_relinearized.csv"}
 VALIDATION_TABLE = "simunovic1979/results/unimate_replay_validation.csv"
 COMPONENTS = ("centre_1_mm", "centre_2_mm", "centre_3_mm", "axis_2_rad", "axis_3_rad")
 #: the estimators compared: name → how to run it (recursive options or smooth cost)
@@ -44,6 +48,7 @@ ESTIMATORS = {
     "EKF at the measurement": {"linearize": "measurement"},
     "iterated EKF (3)": {"linearize": "measurement", "iterations": 3},
     "thesis EKF + drift (ours)": {"linearize": "previous", "drift": True},
+    "re-linearised (ours)": {"linearize": "measurement", "relinearize": True},
     "smooth ML (ours)": {"cost": "ml"},
     "smooth L'' (LKFCT)": {"cost": "thesis"},
 }
@@ -181,17 +186,24 @@ def score(run: RunData, name: str) -> dict:
     return {"estimator": name, "failed": int(failed), "nis": nis, **dict(zip(COMPONENTS, error))}
 
 
-def replay_run(seed: int) -> list[dict]:
-    """One seeded run of the kinematic replay, every estimator; plus a ``drift`` row (truth: first − final point).
+def runs_on(name: str, seed: int) -> bool:
+    """Whether estimator ``name`` runs on seed ``seed`` (the slow ones of :data:`SPARSE` on every n-th)."""
+    return name not in SPARSE or seed % int(_p(SPARSE[name])) == 0
 
-    The smooth fits (80 % of the cost) run on every ``smooth_every``-th seed only.
+
+def replay_run(seed: int, only: str | None = None) -> list[dict]:
+    """One seeded run of the kinematic replay, every estimator; plus the nominal hole's error and the truth's drift.
+
+    The slow estimators (:data:`SPARSE`) run on every n-th seed only; ``only`` runs that one estimator alone.
     """
     calibration, hole_error = draw(seed)
     joints, T_0_P, T_0_H = replay_trajectory(hole_error)
     run = reduce_run(um.encoders_from_joints(joints), T_0_P, T_0_H, calibration,
                      um.encoders_from_joints(joints, rounded=False))
-    names = [name for name in ESTIMATORS if "cost" not in ESTIMATORS[name] or seed % int(_p("smooth_every")) == 0]
+    names = [name for name in ESTIMATORS if runs_on(name, seed)] if only is None else [only]
     rows = [{"seed": seed, **score(run, name)} for name in names]
+    if only is not None:
+        return rows
     final = hole_pose_components(run.bias_final)
     for name, b in ((NOMINAL, run.bias_nominal), (DRIFT, run.bias_first)):
         rows.append({"seed": seed, "estimator": name, "failed": 0, "nis": np.nan,
@@ -261,7 +273,9 @@ def runs_table():
     """The committed runs, with ``valid``: no exception and the statistic within :data:`LOST` × k_h."""
     import pandas as pd
 
-    table = pd.read_csv(data.DATA / RUNS_TABLE, comment="#")
+    parts = [pd.read_csv(data.DATA / RUNS_TABLE, comment="#")]
+    parts += [pd.read_csv(data.DATA / rel, comment="#") for rel in EXTRA_TABLES.values() if (data.DATA / rel).is_file()]
+    table = pd.concat(parts, ignore_index=True).drop_duplicates(["seed", "estimator"])
     table["valid"] = (table.failed == 0) & ~(table.nis > LOST * 2)
     return table
 
@@ -372,7 +386,16 @@ def main(argv=None) -> int:  # pragma: no cover - long command
     parser = argparse.ArgumentParser(prog="python -m papers.simunovic1979.montecarlo_unimate", description=__doc__)
     parser.add_argument("--runs", type=int, default=int(_p("runs")))
     parser.add_argument("--validation-runs", type=int, default=int(_p("validation_runs")))
+    parser.add_argument("--only", choices=sorted(EXTRA_TABLES), help="run one slow estimator alone, to its own table")
     args = parser.parse_args(argv)
+    if args.only:
+        command = f"python -m papers.simunovic1979.montecarlo_unimate --runs {args.runs} --only '{args.only}'"
+        rows = [row for seed in range(args.runs) if runs_on(args.only, seed) for row in replay_run(seed, args.only)]
+        path = data.DATA / EXTRA_TABLES[args.only]
+        path.write_text(rc.provenance(command) + "\n" + pd.DataFrame(rows).to_csv(index=False, float_format="%.5g"),
+                        encoding="utf-8")
+        print(f"wrote {path}")
+        return 0
     command = (f"python -m papers.simunovic1979.montecarlo_unimate --runs {args.runs} "
                f"--validation-runs {args.validation_runs}")
     rows = []
