@@ -33,19 +33,21 @@ def fig_unimate_montecarlo():
     table = mu.runs_table()
     fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(15.5, 4.8), constrained_layout=True)
     names = list(mu.ESTIMATORS)
-    width = 0.12
+    present = set(summary.estimator)
+    names = [name for name in names if name in present]
+    width = 0.85 / (len(names) + 2)
     for k, name in enumerate([*names, mu.NOMINAL, mu.DRIFT]):
         row = summary.set_index("estimator").loc[name]
         y = np.array([row[f"ratio_{c}"] for c in mu.COMPONENTS])
         lo = np.array([row[f"ratio_{c}_low"] for c in mu.COMPONENTS])
         hi = np.array([row[f"ratio_{c}_high"] for c in mu.COMPONENTS])
-        color = COLORS[k] if k < len(COLORS) else ("#E69F00" if name == mu.NOMINAL else "0.7")
+        color = {mu.NOMINAL: "#E69F00", mu.DRIFT: "0.7"}.get(name) or COLORS[k]
         label = f"{name} ({int(row.failures)} failed)" if row.failures else name
-        ax.bar(np.arange(5) + (k - 3) * width, y, width, yerr=[y - lo, hi - y], color=color, capsize=2, label=label)
+        ax.bar(np.arange(5) + (k - (len(names) + 1) / 2) * width, y, width, yerr=[y - lo, hi - y], color=color, capsize=2, label=label)
     ax.set_yscale("log")
     ax.axhline(1.0, color="k", lw=0.8)
     ax.set_xticks(range(5), labels=list(LABELS))
-    ax.set(ylabel="RMS error / CRB σ", title="(a) final hole pose, 200 runs (smooth fits: 50)")
+    ax.set(ylabel="RMS error / CRB σ", title="(a) final hole pose, 200 runs (smooth: 50, re-linearised: 20)")
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2)
     bins = np.logspace(np.log10(0.5), np.log10(2000), 40)
     for k, name in enumerate(names):

@@ -298,6 +298,8 @@ def summary():
     rows = []
     for name in (*ESTIMATORS, NOMINAL, DRIFT):
         part = table[table.estimator == name]
+        if part.empty:   # a sparse estimator whose own table has not been made
+            continue
         ok = part[part.valid]
         errors = ok[list(COMPONENTS)].to_numpy()
         rms = np.sqrt(np.mean(errors**2, axis=0))
