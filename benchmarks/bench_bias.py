@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 import timeit
+from functools import partial
 
 
 from forceasm import bias as B
@@ -42,9 +43,38 @@ def bench_recursive_per_point():
     return recursive_ms_per_point()
 
 
-@benchmark("bias.recursive_estimator speed-up over the thesis", unit="x", target=10.0, better="higher")
+def _data_3d():
+    """150 points of the experiment's sweep, replayed kinematically (recipes_unimate.kinematic_measurements)."""
+    import numpy as np
+
+    from papers.simunovic1979 import recipes_unimate as ru
+
+    z, R, model, _, b_nominal, _ = ru.kinematic_measurements(0)
+    return z, R, model, b_nominal, np.diag(ru.REPLAY_PRIOR_STD**2)
+
+
+def recursive_3d_ms_per_point() -> float:
+    z, R, model, b0, prior = _data_3d()
+    run = partial(B.recursive_estimator, z, R, model, b0=b0, b0_cov=prior, linearize="previous")
+    return 1e3 * _best(run) / z.shape[0]
+
+
+@benchmark("bias.recursive_estimator (3-D, per point)", unit="ms/point", target=0.2)
+def bench_recursive_3d_per_point():
+    """The thesis' App. F EKF (TPC6D, k_h = 2, linearised at the previous estimate) on 150 points of the Unimate
+    experiment's geometry (a kinematic replay), best CPU time of 5."""
+    return recursive_3d_ms_per_point()
+
+
+@benchmark("bias.recursive_estimator (3-D) speed-up over the thesis", unit="x", target=1e4, better="higher")
+def bench_recursive_3d_speedup():
+    """2.5 s per point (Ch. II §6) over our 3-D time per point: the estimator the experiment used."""
+    return THESIS_MS_PER_POINT / recursive_3d_ms_per_point()
+
+
+@benchmark("bias.recursive_estimator (2-D) speed-up over the thesis", unit="x", target=10.0, better="higher")
 def bench_recursive_speedup():
-    """2.5 s per point (Ch. II §6) divided by our time per point."""
+    """2.5 s per point (Ch. II §6) divided by our 2-D time per point."""
     return THESIS_MS_PER_POINT / recursive_ms_per_point()
 
 

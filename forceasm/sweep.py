@@ -106,7 +106,13 @@ def _run_friction(_executor, _trials_per_cell) -> None:
 def _run_bias(_executor, _trials_per_cell) -> None:
     from papers.simunovic1979 import recipes
 
-    recipes.sweep(200)
+    recipes.sweep(recipes.SWEEP_RUNS)
+
+
+def _run_unimate_mc(_executor, _trials_per_cell) -> None:
+    from papers.simunovic1979 import montecarlo_unimate
+
+    montecarlo_unimate.main([])
 
 
 def _run_worktable(_executor, _trials_per_cell) -> None:
@@ -130,7 +136,9 @@ SWEEPS = {s.name: s for s in (
     Sweep("friction", "S&P 1994: success-rate and finite-motion sweeps -> build/schimmels1994_*.csv",
           lambda _: "sweep_trials misalignments per μ (data/schimmels1994/simulation.toml)", _run_friction),
     Sweep("bias", "Simunovic Ch. II: estimator efficiency against the Cramér–Rao bound",
-          lambda _: "200 seeded runs per (N, noise) cell", _run_bias),
+          lambda _: "SWEEP_RUNS seeded runs per (N, noise) cell -> data/simunovic1979/results/", _run_bias),
+    Sweep("unimate-mc", "Simunovic Ch. II §5: Monte Carlo of the Unimate experiment with calibration drift "
+          "-> data/simunovic1979/results/", lambda _: "200 seeded kinematic replays", _run_unimate_mc),
     Sweep("worktable", "Pham Ch. 5: census of forward-kinematics roots over extreme leg sets",
           lambda _: "every extreme leg set of the work table", _run_worktable),
 )}
