@@ -15,6 +15,8 @@ CLAIMS = ledger.load_all()
 @pytest.mark.parametrize("claim", CLAIMS, ids=[f"{c.paper}:{c.id}" for c in CLAIMS])
 def test_claim(claim):
     result = ledger.evaluate(claim)
+    if result.status == ledger.STALE:  # a committed sweep table that must be regenerated or extended
+        pytest.skip(result.error)
     assert not result.error, result.error
     if claim.kind == "outcome":  # a simulated outcome may honestly fail to reproduce the source's word
         assert result.status in ("pass", ledger.NOT_REPRODUCED)

@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from forceasm import compliant_insertion as qs
-from forceasm.ledger import StaleResults
+from forceasm.ledger import MIN_TRIALS, StaleResults
 from forceasm.registry import figure
 from papers.pham1979 import recipes_insertion as ri
 
@@ -25,7 +25,8 @@ _QS_NOTE = ("Blue 'QS a/b' under each count: the planar quasi-static prediction 
             "wedge rule; ✓ inserted, w wedged, j jammed, m missed. ")
 _SWEEP_NOTE = ("From the committed full sweep (data/pham1979/results/insertion_*.csv, "
                "`python -m forceasm sweep insertion`, 30 trials per cell); each cell: inserted/valid, "
-               "j/w/m = jammed/wedged/missed, 'inv' = runs flagged by the penetration bound (not counted).")
+               "j/w/m = jammed/wedged/missed, 'inv' = runs flagged by the penetration bound (not counted); "
+               "* = fewer than 30 valid runs: a smoke test, not a result; cells not yet run are blank.")
 
 
 def _stale_figure(exc: Exception):
@@ -35,7 +36,8 @@ def _stale_figure(exc: Exception):
     return fig, {}
 
 
-_STATS = ("group", "n", "inserted", "invalid", "rate", "low", "high", "jammed", "wedged", "missed")
+_STATS = ("group", "n", "inserted", "invalid", "rate", "low", "high", "jammed", "wedged", "missed",
+          "inserted_all_runs", "runs")
 
 
 def _cells(group: str) -> pd.DataFrame:
@@ -49,7 +51,8 @@ def _annotation(row) -> str:
     failures = [f"{row[o]}{o[0]}" for o in ("jammed", "wedged", "missed") if row[o]]
     if row["invalid"]:
         failures.append(f"{row['invalid']} inv")
-    return f"{row['inserted']}/{row['n']}" + ("\n" + " ".join(failures) if failures else "")
+    small = "*" if row["n"] < MIN_TRIALS else ""
+    return f"{row['inserted']}/{row['n']}{small}" + ("\n" + " ".join(failures) if failures else "")
 
 
 def _map(ax, cells: pd.DataFrame, x: str, y: str, xlabel: str, ylabel: str, xfmt="{:g}", yfmt="{:g}"):
@@ -187,12 +190,17 @@ def ins_outcomes():
             ("Unimate ±1.2 mm, pistons (INS-unimate-pistons)", ri.unimate_pistons_success),
             ("twin pegs (INS-twin-pegs)", ri.twin_pegs_success),
             ("rigid, Unimate ±1.2 mm", ri.rigid_unimate_success)]
-    try:
-        rates = [(label, f()) for label, f in rows]
-    except StaleResults as exc:
-        return _stale_figure(exc)
-    table = pd.DataFrame([{"case": label, "inserted": r.k, "n": r.n, "rate": r.rate, "low": r.wilson()[0],
-                           "high": r.wilson()[1]} for label, r in rates])
+    rates = []
+    for label, f in rows:
+        try:
+            rates.append((label, f()))
+        except StaleResults as exc:  # a part the committed sweep has not finished, or too few valid runs
+            rates.append((f"{label} — {str(exc).split(':')[0][:60]}", None))
+    if all(r is None for _, r in rates):
+        return _stale_figure(StaleResults("no outcome claim has its trials in the committed sweep"))
+    table = pd.DataFrame([{"case": label, "inserted": r.k if r else 0, "n": r.n if r else 0,
+                           "rate": r.rate if r else np.nan, "low": r.wilson()[0] if r else np.nan,
+                           "high": r.wilson()[1] if r else np.nan} for label, r in rates])
     fig, ax = plt.subplots(figsize=(7.2, 3.8))
     y = np.arange(len(table))[::-1]
     colours = ["tab:grey" if "rigid" in c else "tab:green" for c in table["case"]]

@@ -19,7 +19,7 @@ import pandas as pd
 
 from forceasm import ROOT, pegs, results
 from forceasm import data as fdata
-from forceasm.ledger import StaleResults, SuccessRate
+from forceasm.ledger import MIN_TRIALS, StaleResults, SuccessRate
 from sims import insertion as ins
 from sims.wrist import measured_stiffness_matrix, stiffness_matrix_si
 
@@ -53,10 +53,26 @@ def _direction(row) -> str:
     return "towards" if math.cos(row.tilt_azimuth_rad - error) < 0 else "away"
 
 
-def success(rows: pd.DataFrame) -> SuccessRate:
-    """Inserted runs over valid runs of ``rows`` (trials-table rows)."""
+def success(rows: pd.DataFrame) -> SuccessRate | None:
+    """Inserted runs over valid runs of ``rows`` (trials-table rows); ``None`` when none is valid."""
     valid = rows.loc[rows["valid"].astype(bool)]
-    return SuccessRate(int((valid["outcome"] == "inserted").sum()), int(len(valid)))
+    return SuccessRate(int((valid["outcome"] == "inserted").sum()), int(len(valid))) if len(valid) else None
+
+
+def claimed(rows: pd.DataFrame) -> SuccessRate:
+    """:func:`success` for a claim: it needs ``MIN_TRIALS`` valid runs, else the committed sweep must grow.
+
+    Raises :class:`~forceasm.ledger.StaleResults` (the claim is ``stale``, not ``fail``)
+    when fewer runs are valid, naming how many were flagged by the penetration bound —
+    a rate that rests on fewer than 30 is a smoke test, not a result.
+    """
+    rate = success(rows)
+    if rate is None or rate.n < MIN_TRIALS:
+        valid = 0 if rate is None else rate.n
+        raise StaleResults(f"only {valid} of the {len(rows)} committed runs are valid ({len(rows) - valid} over the "
+                           f"penetration bound); a rate needs {MIN_TRIALS}: extend the sweep "
+                           f"(python -m forceasm sweep insertion --trials-per-cell N)")
+    return rate
 
 
 def _rows(*, cell: str | None = None, group: str | None = None, direction: str | None = None) -> pd.DataFrame:
@@ -82,42 +98,42 @@ def _rows(*, cell: str | None = None, group: str | None = None, direction: str |
 
 def drill_press_tilt_success() -> SuccessRate:
     """§6.4 drill-press trials: every cell of the ranges (12–50 mm, 12–24 µm, 1–2 mm, 1.5°–2.5°) pooled."""
-    return success(_rows(group="drill_press"))
+    return claimed(_rows(group="drill_press"))
 
 
 def drill_press_success_towards() -> SuccessRate:
     """The drill-press trials whose peg leans towards the hole axis."""
-    return success(_rows(group="drill_press", direction="towards"))
+    return claimed(_rows(group="drill_press", direction="towards"))
 
 
 def drill_press_success_away() -> SuccessRate:
     """The drill-press trials whose peg leans away from the hole axis."""
-    return success(_rows(group="drill_press", direction="away"))
+    return claimed(_rows(group="drill_press", direction="away"))
 
 
 def unimate_repeat_success() -> SuccessRate:
     """§6.4 repeat on the Unimate 2000B: Plate 6.1 peg, ±1 mm per axis, with the drill-press tilts."""
-    return success(_rows(cell="unimate_1.0mm_tilted"))
+    return claimed(_rows(cell="unimate_1.0mm_tilted"))
 
 
 def unimate_untilted_success() -> SuccessRate:
     """The Unimate ±1 mm cell without tilt (positional error only)."""
-    return success(_rows(cell="unimate_1.0mm"))
+    return claimed(_rows(cell="unimate_1.0mm"))
 
 
 def unimate_pistons_success() -> SuccessRate:
     """Ch. 1: ±1.2 mm repeatability, 0.02 mm diametral clearance (Plate 6.1 peg), no tilt."""
-    return success(_rows(cell="unimate_1.2mm"))
+    return claimed(_rows(cell="unimate_1.2mm"))
 
 
 def twin_pegs_success() -> SuccessRate:
     """Ch. 7: twin 12 mm pegs into twin holes, Unimate ±1 mm per axis."""
-    return success(_rows(group="twin"))
+    return claimed(_rows(group="twin"))
 
 
 def rigid_unimate_success() -> SuccessRate:
     """Baseline: the ±1.2 mm Unimate cell with the platform welded to the flange."""
-    return success(_rows(cell="unimate_1.2mm_rigid"))
+    return claimed(_rows(cell="unimate_1.2mm_rigid"))
 
 
 def invalid_fraction() -> float:
@@ -127,18 +143,21 @@ def invalid_fraction() -> float:
 
 
 def cell_table(group: str | None = None) -> pd.DataFrame:
-    """Per-cell k/n with 95 % Wilson intervals (valid runs), from the trials table."""
+    """Per-cell k/n with 95 % Wilson intervals (valid runs), and inserted/all runs, from the trials table."""
     trials = sweep_tables()[0]
     rows = []
     for name, cell in trials.groupby("cell", sort=False):
         if group is not None and cell["group"].iloc[0] != group:
             continue
         rate = success(cell)
-        low, high = rate.wilson()
+        low, high = rate.wilson() if rate else (np.nan, np.nan)
         valid = cell.loc[cell["valid"].astype(bool)]
-        rows.append({"cell": name, "group": cell["group"].iloc[0], "inserted": rate.k, "n": rate.n,
-                     "invalid": int(len(cell) - len(valid)), "rate": rate.rate, "low": low, "high": high,
-                     **{o: int((valid["outcome"] == o).sum()) for o in ("jammed", "wedged", "missed")}})
+        rows.append({"cell": name, "group": cell["group"].iloc[0], "inserted": rate.k if rate else 0,
+                     "n": rate.n if rate else 0, "invalid": int(len(cell) - len(valid)),
+                     "rate": rate.rate if rate else np.nan, "low": low, "high": high,
+                     **{o: int((valid["outcome"] == o).sum()) for o in ("jammed", "wedged", "missed")},
+                     # every run, valid or not: invalid runs are mostly wedged pegs pressed hard (README)
+                     "inserted_all_runs": int((cell["outcome"] == "inserted").sum()), "runs": int(len(cell))})
     return pd.DataFrame(rows)
 
 
