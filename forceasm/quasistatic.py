@@ -432,6 +432,215 @@ def monte_carlo(fixture: PlanarFixture, magnitudes, n: int = 1000, seed: int = 0
     return rows
 
 
+# --------------------------------------------------------------------------- #
+# EXTENSION: the same model in space (N = 6), for a box part in a 3-2-1 fixture
+# --------------------------------------------------------------------------- #
+#
+# Pose q = (p, φ) (n, 6): a body point a is at R(φ) a + p, with φ the rotation vector
+# (conventions.rotvec_to_matrix); q* = 0. Fixel i at world point p_i touches the box face
+# whose inward normal is n_i (body frame); g_i = (R a_i + p − p_i)·(R n_i) and
+# w_i(q) = [R n_i; p_i × R n_i], so again ġ = W(q)ᵀt for the world-origin twist t = [v; ω].
+
+
+def spatial_rotations(rotvecs) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of rotation vectors (n, 3) (Rodrigues' formula, vectorised)."""
+    phi = np.asarray(rotvecs, dtype=float).reshape(-1, 3)
+    theta = np.linalg.norm(phi, axis=1)
+    K = _skew_batch(phi)
+    s1 = np.sinc(theta / np.pi)                               # sin θ / θ
+    s2 = 0.5 * np.sinc(theta / (2 * np.pi)) ** 2              # (1 − cos θ) / θ²
+    return np.eye(3)[None] + s1[:, None, None] * K + s2[:, None, None] * (K @ K)
+
+
+def _skew_batch(v: np.ndarray) -> np.ndarray:
+    out = np.zeros(v.shape[:-1] + (3, 3))
+    out[..., 0, 1], out[..., 0, 2], out[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    out[..., 1, 0], out[..., 2, 0], out[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
+    return out
+
+
+def _rotvecs(R: np.ndarray) -> np.ndarray:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_matrix(R).as_rotvec().reshape(-1, 3)
+
+
+def spatial_gaps(box, R, p) -> np.ndarray:
+    """Signed gaps (n, m) of a :class:`forceasm.spatial.BoxFixture` at poses ``R`` (n, 3, 3), ``p`` (n, 3)."""
+    a = box.points
+    face = np.einsum("nab,mb->nma", R, a) + p[:, None, :]
+    normals = np.einsum("nab,mb->nma", R, box.normals)
+    return np.sum((face - a[None]) * normals, axis=-1)
+
+
+def spatial_wrench_matrices(box, R) -> np.ndarray:
+    """``W(q)`` (n, 6, m): columns ``[R n_i; p_i × R n_i]``."""
+    normals = np.einsum("nab,mb->nma", R, box.normals)
+    torque = np.cross(box.points[None], normals)
+    return np.concatenate([normals, torque], axis=-1).transpose(0, 2, 1)
+
+
+def spatial_feet_on_faces(box, R, p) -> np.ndarray:
+    """(n, m): whether each fixel's foot (its projection on the face plane) lies on its face rectangle.
+
+    In body coordinates ``Rᵀ(p_i − p)`` the in-face coordinates must stay within the box
+    ``[0, a] × [0, b] × [0, c]``; the coordinate along the normal is the gap, not checked here.
+    """
+    local = np.einsum("nba,nmb->nma", R, box.points[None] - p[:, None, :])
+    inside = (local >= -1e-12) & (local <= box.size + 1e-12)
+    inside[:, np.arange(len(box.points)), box.normal_axes(box.normals)] = True
+    return np.all(inside, axis=-1)
+
+
+def spatial_screw_step(R: np.ndarray, p: np.ndarray, twists: np.ndarray, dt: float):
+    """Move poses along constant world-origin twists ``[v; ω]`` (n, 6) for ``dt`` (exact rigid motion).
+
+    World points obey ``ẋ = v + ω × x``, so ``x′ = E x + J v`` with ``E = exp([ω]× dt)`` and
+    ``J = dt (I + (1 − cos θ)/θ² [φ]× + (θ − sin θ)/θ³ [φ]×²)``, ``φ = ω dt``, ``θ = |φ|``.
+    """
+    v, w = twists[:, :3], twists[:, 3:]
+    phi = w * dt
+    theta = np.linalg.norm(phi, axis=1)
+    K = _skew_batch(phi)
+    E = spatial_rotations(phi)
+    c2 = 0.5 * np.sinc(theta / (2 * np.pi)) ** 2                              # (1 − cos θ)/θ²
+    small = theta < 1e-4
+    c3 = np.where(small, 1.0 / 6.0 - theta**2 / 120.0,
+                  (theta - np.sin(theta)) / np.where(small, 1.0, theta) ** 3)  # (θ − sin θ)/θ³
+    J = dt * (np.eye(3)[None] + c2[:, None, None] * K + c3[:, None, None] * (K @ K))
+    return E @ R, np.einsum("nab,nb->na", E, p) + np.einsum("nab,nb->na", J, v)
+
+
+def spatial_pose_from_twist(twists) -> np.ndarray:
+    """Poses (n, 6) reached from q* along world-origin twists ``d`` (n, 6) in unit time (1992 Eq. 7)."""
+    d = as_array(twists, "twists", (..., 6)).reshape(-1, 6)
+    R, p = spatial_screw_step(np.broadcast_to(np.eye(3), (len(d), 3, 3)).copy(), np.zeros((len(d), 3)), d, 1.0)
+    return np.concatenate([p, _rotvecs(R)], axis=1)
+
+
+def sample_spatial_cone_twists(W, n: int, magnitude: float, seed: int) -> np.ndarray:
+    """Detaching twists ``d = −B_v λ`` (λ_i ~ Exp(1)) of norm ``magnitude`` (1992 Eq. 7), shape (n, 6)."""
+    positive(magnitude, "magnitude")
+    rng = np.random.default_rng(seed)
+    Bv = fixtures.nominal_velocity_basis(W)
+    d = -rng.exponential(size=(n, Bv.shape[1])) @ Bv.T
+    return d * magnitude / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def sample_spatial_cone_poses(box, n: int, magnitude: float, seed: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """Initial poses (n, 6) from :func:`sample_spatial_cone_twists`, redrawing those finite motion makes penetrate.
+
+    Returns ``(poses, twists, redrawn)``.
+    """
+    poses, twists, redrawn, k = [], [], 0, 0
+    while sum(len(x) for x in poses) < n:
+        d = sample_spatial_cone_twists(box.W, n, magnitude, seed + 7919 * k)
+        q = spatial_pose_from_twist(d)
+        R = spatial_rotations(q[:, 3:])
+        ok = np.all(spatial_gaps(box, R, q[:, :3]) >= 0, axis=1) & np.all(spatial_feet_on_faces(box, R, q[:, :3]), axis=1)
+        redrawn += int(np.sum(~ok))
+        poses.append(q[ok])
+        twists.append(d[ok])
+        k += 1
+    return np.concatenate(poses)[:n], np.concatenate(twists)[:n], redrawn
+
+
+def solve_lcp_warm(M: np.ndarray, q: np.ndarray, guess: np.ndarray, tol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`solve_lcp` that first tries the complementary sets ``guess`` (n, m) bool, e.g. last step's contacts.
+
+    All guesses are solved in one batch of identity-padded systems; the problems whose
+    guess is not a solution go through the enumeration. Same result as :func:`solve_lcp`
+    whenever the solution is unique (a P-matrix ``M``).
+    """
+    n, m = q.shape
+    block = guess[:, :, None] & guess[:, None, :]
+    padded = np.where(block, M, np.eye(m)[None])
+    regular = np.abs(np.linalg.det(padded)) > 1e-14 * np.prod(np.linalg.norm(padded, axis=2), axis=1)
+    padded[~regular] = np.eye(m)
+    z = np.linalg.solve(padded, np.where(guess, -q, 0.0)[..., None])[..., 0]
+    w = q + (M @ z[..., None])[..., 0]
+    ok = regular & np.all(~guess | (z >= -tol), axis=1) & np.all(guess | (w >= -tol), axis=1)
+    z = np.where(guess, np.maximum(z, 0.0), 0.0)
+    z[~ok] = 0.0
+    solved = ok.copy()
+    rest = np.flatnonzero(~ok)
+    if rest.size:
+        z[rest], solved[rest] = solve_lcp(M[rest], q[rest], tol)
+    return z, solved
+
+
+def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_time: float = 1.0,
+                               gap_tol: float = 1e-12) -> InsertionResult:
+    """EXTENSION: :func:`simulate_insertion` for a spatial box fixture (frictionless, N = 6, 2^6 contact sets).
+
+    ``box`` is a :class:`forceasm.spatial.BoxFixture`, ``(v0, A)`` the Eq. (13) controller
+    (world origin), ``initial_poses`` (n, 6) ``[p; rotation vector]``. Each step solves
+    the LCP ``0 ≤ φ ⊥ g + dt W(q)ᵀ(v0 + A W(q) φ) ≥ 0`` by enumeration (:func:`solve_lcp`)
+    (warm-started from the last step's contacts and the fixels ``v0`` alone would
+    penetrate, :func:`solve_lcp_warm`) and moves along
+    the twist by an exact screw motion. Same statuses and fields as
+    :func:`simulate_insertion` (``final_poses`` (n, 6)); no ``record``.
+    """
+    q = as_array(initial_poses, "initial_poses", (..., 6)).reshape(-1, 6)
+    v0 = as_array(v0, "v0", (6,))
+    A = as_array(A, "A", (6, 6))
+    dt, max_time = positive(dt, "dt"), positive(max_time, "max_time")
+    n, m = q.shape[0], box.points.shape[0]
+    R, p = spatial_rotations(q[:, 3:]), q[:, :3].copy()
+    g0 = spatial_gaps(box, R, p)
+    bad = np.flatnonzero(np.any(g0 < -gap_tol, axis=1))
+    if bad.size:
+        raise ValueError(f"initial_poses penetrate the fixture (a gap < 0) in trials {bad[:10].tolist()}")
+    off = np.flatnonzero(~np.all(spatial_feet_on_faces(box, R, p), axis=1))
+    if off.size:
+        raise ValueError(f"in trials {off[:10].tolist()} a fixel does not face its workpiece face")
+    status = np.full(n, "timeout", dtype=object)
+    running = np.ones(n, dtype=bool)
+    contact_times = np.full((n, m), np.nan)
+    final_forces = np.zeros((n, m))
+    insertion_time = np.full(n, np.nan)
+    peak = np.zeros(n)
+    lost = np.zeros(n, dtype=int)
+    was_active = np.zeros((n, m), dtype=bool)
+    for step in range(int(np.ceil(max_time / dt))):
+        idx = np.flatnonzero(running)
+        if idx.size == 0:
+            break
+        Ri, pi = R[idx], p[idx]
+        W = spatial_wrench_matrices(box, Ri)
+        g = spatial_gaps(box, Ri, pi)
+        AW = A @ W
+        b = g + dt * (v0 @ W)
+        # guess: last step's contacts plus every fixel the free motion would penetrate
+        phi, solved = solve_lcp_warm(dt * (np.swapaxes(W, 1, 2) @ AW), b, was_active[idx] | (b < 0))
+        twist = v0 + (AW @ phi[..., None])[..., 0]
+        R_new, p_new = spatial_screw_step(Ri, pi, twist, dt)
+        time = (step + 1) * dt
+        active = phi > 0
+        ct = contact_times[idx]
+        ct[active & np.isnan(ct)] = time
+        contact_times[idx] = ct
+        lost[idx] += np.sum(was_active[idx] & ~active, axis=1)
+        was_active[idx] = active
+        peak[idx] = np.maximum(peak[idx], phi.max(axis=1, initial=0.0))
+        final_forces[idx] = phi
+        R[idx], p[idx] = R_new, p_new
+        g_new = spatial_gaps(box, R_new, p_new)
+        slid = np.any(active & ~spatial_feet_on_faces(box, R_new, p_new), axis=1)
+        done = np.all(active, axis=1) & np.all(np.abs(g) <= gap_tol, axis=1) & np.all(np.abs(g_new) <= gap_tol, axis=1)
+        status[idx[done]] = "inserted"
+        insertion_time[idx[done]] = np.max(contact_times[idx[done]], axis=1)
+        status[idx[slid & ~done]] = "slid_off"
+        status[idx[~solved]] = "no_lcp_solution"
+        running[idx[done | slid | ~solved]] = False
+    order_key = np.where(np.isnan(contact_times), np.inf, contact_times)
+    order = np.argsort(order_key, axis=1, kind="stable")
+    order = np.where(np.take_along_axis(np.isnan(contact_times), order, axis=1), -1, order)
+    return InsertionResult(status=status.astype(str), contact_times=contact_times, contact_order=order,
+                           final_forces=final_forces, final_poses=np.concatenate([p, _rotvecs(R)], axis=1),
+                           insertion_time=insertion_time, peak_force=peak, lost_contacts=lost, initial_gaps=g0)
+
+
 def main(argv=None) -> None:
     """``python -m forceasm.quasistatic [--sweep]``: Monte Carlo summary of the §VII design (EXTENSION)."""
     import argparse
