@@ -459,7 +459,8 @@ def _skew_batch(v: np.ndarray) -> np.ndarray:
     return out
 
 
-def _rotvecs(R: np.ndarray) -> np.ndarray:
+def spatial_rotvecs(R: np.ndarray) -> np.ndarray:
+    """Rotation vectors (n, 3) of rotation matrices (n, 3, 3)."""
     from scipy.spatial.transform import Rotation
 
     return Rotation.from_matrix(R).as_rotvec().reshape(-1, 3)
@@ -515,7 +516,7 @@ def spatial_pose_from_twist(twists) -> np.ndarray:
     """Poses (n, 6) reached from q* along world-origin twists ``d`` (n, 6) in unit time (1992 Eq. 7)."""
     d = as_array(twists, "twists", (..., 6)).reshape(-1, 6)
     R, p = spatial_screw_step(np.broadcast_to(np.eye(3), (len(d), 3, 3)).copy(), np.zeros((len(d), 3)), d, 1.0)
-    return np.concatenate([p, _rotvecs(R)], axis=1)
+    return np.concatenate([p, spatial_rotvecs(R)], axis=1)
 
 
 def sample_spatial_cone_twists(W, n: int, magnitude: float, seed: int) -> np.ndarray:
@@ -637,7 +638,7 @@ def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_
     order = np.argsort(order_key, axis=1, kind="stable")
     order = np.where(np.take_along_axis(np.isnan(contact_times), order, axis=1), -1, order)
     return InsertionResult(status=status.astype(str), contact_times=contact_times, contact_order=order,
-                           final_forces=final_forces, final_poses=np.concatenate([p, _rotvecs(R)], axis=1),
+                           final_forces=final_forces, final_poses=np.concatenate([p, spatial_rotvecs(R)], axis=1),
                            insertion_time=insertion_time, peak_force=peak, lost_contacts=lost, initial_gaps=g0)
 
 

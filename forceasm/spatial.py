@@ -239,6 +239,66 @@ def accommodation_center(A) -> AccommodationCenter:
 
 
 # --------------------------------------------------------------------------- #
+# the 1994 design in space
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True)
+class FrictionDesign:
+    """A design of Schimmels & Peshkin 1994 §3 for a spatial fixture at friction ``mu_design``.
+
+    ``v0 = B_v ν`` (Eq. 25), ``A`` the dominance-LP combination of the basis matrices of
+    A(μ) (Eqs. 15–17, §3.3 step 3), ``n_basis`` their number, ``margin`` the smallest row
+    margin of sym(WᵀAW) (> 0: strictly dominant, hence PD), ``mu_star`` the Eq. (4) limit.
+    """
+
+    v0: np.ndarray
+    A: np.ndarray
+    mu_design: float
+    mu_star: float
+    n_basis: int
+    margin: float
+
+
+def friction_design(fixture: BoxFixture, fraction: float, approach_rates=None) -> FrictionDesign:
+    """The 1994 design at ``mu = fraction · μ*`` (circumscribed pyramid), with equally contrary ``v0`` by default.
+
+    The basis of A(μ) (:func:`forceasm.friction.accommodation_basis_friction`: 6 sub-cones
+    of 24 conditions each) is combined by the dominance LP of §3.3 step 3
+    (:func:`forceasm.friction.max_dominance_design`).
+    """
+    from forceasm import friction
+
+    if not 0 < fraction < 1:
+        raise ValueError(f"fraction must lie in (0, 1) (a design below μ*), got {fraction}")
+    W, T = fixture.W, fixture.W_tangent
+    mu_star = friction.max_characteristic_friction(W, T)
+    mu = fraction * mu_star
+    basis = friction.accommodation_basis_friction(W, T, mu)
+    design = friction.max_dominance_design(W, basis)
+    nu = np.ones(W.shape[0]) if approach_rates is None else as_array(approach_rates, "approach_rates", (W.shape[0],))
+    return FrictionDesign(v0=fixtures.nominal_velocity_basis(W) @ nu, A=design.A, mu_design=mu, mu_star=mu_star,
+                          n_basis=len(basis), margin=design.margin)
+
+
+def provable_friction(W, W_tangent, v0, A, upper: float, tol: float = 1e-6) -> float:
+    """Largest μ ≤ ``upper`` at which ``(v0, A)`` passes the 1994 App. A conditions (pyramid edges), by bisection.
+
+    The conditions hold on an interval ``[0, μ_NS)``: each checked force of the cone
+    moves monotonically outward with μ. ``upper`` must fail (e.g. μ*).
+    """
+    from forceasm import friction
+
+    if friction.check_force_assembly_friction(W, W_tangent, v0, A, upper).ok:
+        raise ValueError(f"the design still passes at upper = {upper}; raise it")
+    lo, hi = 0.0, float(upper)
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if friction.check_force_assembly_friction(W, W_tangent, v0, A, mid).ok else (lo, mid)
+    return lo
+
+
+# --------------------------------------------------------------------------- #
 # extension: linearised quasi-static insertion with the box (circumscribed-pyramid) friction law
 # --------------------------------------------------------------------------- #
 
