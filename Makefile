@@ -11,7 +11,7 @@ STAMP   := $(VENV)/.installed
 PAPERS  := schimmels1992 schimmels1994 simunovic1979 pham1979
 LIB     := $(shell find forceasm sims -name '*.py' -o -name '*.mplstyle')
 
-.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-worktable sweep-fixture-drake unimate-experiment
+.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-worktable sweep-fixture-drake sweep-fixture-321 unimate-experiment
 .DELETE_ON_ERROR:
 .SECONDEXPANSION:
 
@@ -44,7 +44,7 @@ bench: $(STAMP)
 	$(PY) -m forceasm bench
 
 # Long sweeps, outside `make reproduce` (minutes to hours; progress on the terminal).
-sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-bias sweep-worktable sweep-insertion
+sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-fixture-321 sweep-bias sweep-worktable sweep-insertion
 
 sweep-fixtures: $(STAMP)
 	$(PY) -m forceasm.quasistatic --sweep
@@ -54,6 +54,10 @@ sweep-friction: $(STAMP)
 
 sweep-fixture-drake: $(STAMP)
 	$(PY) -m sims.fixture --sweep
+
+# Writes the committed table data/schimmels1992/results/fixture_321_sweep.csv (make reproduce reads it).
+sweep-fixture-321: $(STAMP)
+	$(PY) -m sims.fixture_321 --sweep
 
 sweep-bias: $(STAMP)
 	$(PY) -m papers.simunovic1979.recipes --sweep

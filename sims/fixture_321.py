@@ -23,10 +23,13 @@ Model (units: the fixture's length unit is taken as 1 m, its force unit as 1 N)
 - Inertia: the law is massless; :func:`lag_inertia` gives the body the rigid-body inertia
   whose slowest mode of ``M⁻¹D`` relaxes in ``lag_time_s``.
 
-Outcomes (as :mod:`sims.fixture`): ``inserted`` (every fixel pushes with more than
-``contact_force_N`` and the part has stayed at rest for ``settle_time_s``), ``jammed`` (at
-rest so long with a fixel not touching), ``slid_off`` (a fixel's foot left its face) or
-``timeout``. A run deeper than ``penetration_bound_m`` is flagged ``valid = False``.
+Outcomes: ``inserted`` (every fixel pushes with more than ``contact_force_N`` and the
+part has stayed at rest for ``settle_time_s``, or every fixel has kept pushing for
+``hold_time_s`` — with friction, Drake's regularised stiction lets a fully located part
+creep at ~1e-4 units/s while its friction forces relax, so it may never reach the rest
+speed), ``jammed`` (a fixel not touching and the part slower than ``jam_speed_fraction·‖v0‖``
+for ``settle_time_s``: stuck by friction, or creeping at the stiction tolerance),
+``slid_off`` (a fixel's foot left its face) or ``timeout``. A run deeper than ``penetration_bound_m`` is flagged ``valid = False``.
 
 ``python -m sims.fixture_321 --sweep`` runs the Monte Carlo against μ and writes the
 committed table ``data/schimmels1992/results/fixture_321_sweep.csv``.
@@ -70,6 +73,8 @@ class Settings:
     max_time_s: float
     penetration_bound_m: float
     contact_sample_period_s: float
+    hold_time_s: float
+    jam_speed_fraction: float
 
     def __post_init__(self):
         for name, value in vars(self).items():
@@ -87,7 +92,8 @@ def settings_from_data(key: str = DATA) -> Settings:
                     stiction_tolerance_m_per_s=d["stiction_tolerance"], fixel_radius_m=d["fixel_radius"],
                     contact_force_N=d["contact_force_threshold"], rest_speed_fraction=d["rest_speed_fraction"],
                     settle_time_s=d["settle_time"], max_time_s=d["max_time"],
-                    penetration_bound_m=d["penetration_bound"], contact_sample_period_s=d["contact_sample_period"])
+                    penetration_bound_m=d["penetration_bound"], contact_sample_period_s=d["contact_sample_period"],
+                    hold_time_s=d["hold_time"], jam_speed_fraction=d["jam_speed_fraction"])
 
 
 @dataclass(frozen=True)
@@ -274,6 +280,9 @@ def run_trial(trial: Trial, settings: Settings, *, keep_trace: bool = False) -> 
     samples = int(round(settings.max_time_s / (dt * every)))
     rest_speed = settings.rest_speed_fraction * np.linalg.norm(v0)
     settle_samples = max(1, int(round(settings.settle_time_s / (dt * every))))
+    hold_samples = max(1, int(round(settings.hold_time_s / (dt * every))))
+    jam_speed = settings.jam_speed_fraction * np.linalg.norm(v0)
+    held = stalled = 0
     resting, lost, max_depth, peak = 0, 0, 0.0, 0.0
     contact_times = np.full(m, np.nan)
     was_touching = np.zeros(m, dtype=bool)
@@ -320,11 +329,17 @@ def run_trial(trial: Trial, settings: Settings, *, keep_trace: bool = False) -> 
         if np.any(touching & ~on_face):
             outcome, t_end = "slid_off", t_now
             break
-        at_rest = math.sqrt(twist @ twist) <= rest_speed
-        resting = resting + 1 if at_rest and not (was_touching ^ touching).any() else 0
+        speed = math.sqrt(twist @ twist)
+        steady = not (was_touching ^ touching).any()
+        held = held + 1 if steady and touching.all() else 0
+        resting = resting + 1 if steady and speed <= rest_speed else 0
+        stalled = stalled + 1 if steady and speed <= jam_speed and not touching.all() else 0
         was_touching = touching
-        if resting >= settle_samples:
-            outcome, t_end = ("inserted" if touching.all() else "jammed"), t_now
+        if (resting >= settle_samples and touching.all()) or held >= hold_samples:
+            outcome, t_end = "inserted", t_now
+            break
+        if stalled >= settle_samples:
+            outcome, t_end = "jammed", t_now
             break
     order = np.argsort(np.where(np.isnan(contact_times), np.inf, contact_times), kind="stable")
     order = np.where(np.isnan(contact_times[order]), -1, order)
@@ -440,8 +455,8 @@ def _order_matches(order: np.ndarray, reference_times: np.ndarray, dt: float) ->
     return bool(len(seen) == len(reference_times) and np.all(np.diff(seen) >= -dt * (1 + 1e-9)))
 
 
-def write_results(frame, path) -> None:
-    """The sweep table with a provenance comment line (command, commit, Drake version, date)."""
+def provenance() -> str:
+    """The table's first line: the command, the commit it runs (``+dirty`` with uncommitted changes), Drake, the date."""
     import datetime
     import subprocess
     from importlib.metadata import version
@@ -449,8 +464,12 @@ def write_results(frame, path) -> None:
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
                            text=True).stdout.strip()
-    header = (f"# python -m sims.fixture_321 --sweep; commit {commit}{'+dirty' if dirty else ''}; "
-              f"drake {version('drake')}; {datetime.date.today().isoformat()}\n")
+    return (f"# python -m sims.fixture_321 --sweep; commit {commit}{'+dirty' if dirty else ''}; "
+            f"drake {version('drake')}; {datetime.date.today().isoformat()}\n")
+
+
+def write_results(frame, path, header: str) -> None:
+    """The sweep table under its provenance line (:func:`provenance`, taken when the sweep started)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(header + frame.to_csv(index=False, float_format="%.6g"), encoding="utf-8")
 
@@ -463,7 +482,9 @@ def read_results(relpath: str = RESULTS) -> "pd.DataFrame":
 
 
 def main(argv=None) -> None:
-    """``python -m sims.fixture_321 --sweep``: the Drake Monte Carlo against μ (writes the committed table)."""
+    """``python -m sims.fixture_321 --sweep``: the Drake Monte Carlo against μ, both designs (writes the committed table)."""
+    import pandas as pd
+
     parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("--sweep", action="store_true", help="sweep_trials misalignments per μ (long)")
     parser.add_argument("--trials", type=int, help="override the number of misalignments per μ")
@@ -471,8 +492,10 @@ def main(argv=None) -> None:
     if not args.sweep:
         parser.error("nothing to do without --sweep (make reproduce reads the committed table)")
     n = args.trials or int(fdata.value(DATA, "sweep_trials"))
-    trials, twists = sweep_trials(n)
+    per_design = {name: sweep_trials(n, name) for name in ("1992", "1994")}
+    trials = [t for ts, _ in per_design.values() for t in ts]
     settings = settings_from_data()
+    header = provenance()
     done = [0]
     start = time.perf_counter()
 
@@ -482,9 +505,15 @@ def main(argv=None) -> None:
             print(f"  {done[0]}/{len(trials)} trials, {time.perf_counter() - start:.0f} s", flush=True)
 
     results = sweeps.run_ordered(_run_one, [(t, settings) for t in trials], on_result=progress)
-    frame = summarise(trials, results, twists)
+    frames, offset = [], 0
+    for name, (ts, twists) in per_design.items():
+        frame = summarise(ts, results[offset:offset + len(ts)], twists)
+        frame.insert(0, "design", name)
+        frames.append(frame)
+        offset += len(ts)
+    frame = pd.concat(frames, ignore_index=True)
     path = fdata.DATA / RESULTS
-    write_results(frame, path)
+    write_results(frame, path, header)
     print(frame.to_string(index=False))
     print(f"wrote {path}")
 
