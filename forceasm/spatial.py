@@ -281,7 +281,7 @@ def friction_design(fixture: BoxFixture, fraction: float, approach_rates=None) -
                           n_basis=len(basis), margin=design.margin)
 
 
-def provable_friction(W, W_tangent, v0, A, upper: float, tol: float = 1e-6) -> float:
+def provable_friction(W, W_tangent, v0, A, upper: float, tol: float = 1e-5) -> float:
     """Largest μ ≤ ``upper`` at which ``(v0, A)`` passes the 1994 App. A conditions (pyramid edges), by bisection.
 
     The conditions hold on an interval ``[0, μ_NS)``: each checked force of the cone
