@@ -38,7 +38,7 @@ import numpy as np
 
 from forceasm import fixtures
 from forceasm.conventions import skew, unskew
-from forceasm.validation import as_array
+from forceasm.validation import as_array, positive
 
 DATA_321 = "schimmels1992/fixture_321.toml"
 
@@ -260,12 +260,17 @@ class FrictionDesign:
     margin: float
 
 
-def friction_design(fixture: BoxFixture, fraction: float, approach_rates=None) -> FrictionDesign:
+def friction_design(fixture: BoxFixture, fraction: float, approach_rates=None,
+                    contact_force: float = 1.0) -> FrictionDesign:
     """The 1994 design at ``mu = fraction · μ*`` (circumscribed pyramid), with equally contrary ``v0`` by default.
 
     The basis of A(μ) (:func:`forceasm.friction.accommodation_basis_friction`: 6 sub-cones
     of 24 conditions each) is combined by the dominance LP of §3.3 step 3
-    (:func:`forceasm.friction.max_dominance_design`).
+    (:func:`forceasm.friction.max_dominance_design`, which normalises Σα = 1 and so
+    leaves the force scale arbitrary). A positive scale of A changes none of the
+    conditions (Eqs. 1–4, App. A), so A is scaled to make the largest frictionless
+    full-contact force ``(WᵀAW)⁻¹ν`` equal ``contact_force`` — the force level of the
+    1992 equal-force design with h = 1.
     """
     from forceasm import friction
 
@@ -277,15 +282,17 @@ def friction_design(fixture: BoxFixture, fraction: float, approach_rates=None) -
     basis = friction.accommodation_basis_friction(W, T, mu)
     design = friction.max_dominance_design(W, basis)
     nu = np.ones(W.shape[0]) if approach_rates is None else as_array(approach_rates, "approach_rates", (W.shape[0],))
-    return FrictionDesign(v0=fixtures.nominal_velocity_basis(W) @ nu, A=design.A, mu_design=mu, mu_star=mu_star,
+    A = design.A * np.max(np.linalg.solve(W.T @ design.A @ W, nu)) / positive(contact_force, "contact_force")
+    return FrictionDesign(v0=fixtures.nominal_velocity_basis(W) @ nu, A=A, mu_design=mu, mu_star=mu_star,
                           n_basis=len(basis), margin=design.margin)
 
 
 def provable_friction(W, W_tangent, v0, A, upper: float, tol: float = 1e-5) -> float:
     """Largest μ ≤ ``upper`` at which ``(v0, A)`` passes the 1994 App. A conditions (pyramid edges), by bisection.
 
-    The conditions hold on an interval ``[0, μ_NS)``: each checked force of the cone
-    moves monotonically outward with μ. ``upper`` must fail (e.g. μ*).
+    Assumes the μ at which the conditions hold form an interval ``[0, μ_NS)`` (the
+    friction cones grow with μ; tests/test_spatial.py checks it on a grid for the 3-2-1
+    designs). ``upper`` must fail (e.g. μ*).
     """
     from forceasm import friction
 

@@ -385,9 +385,14 @@ def run_trials(trials: list[Trial], settings: Settings, *, executor: Executor | 
 def designs(fixture: spatial.BoxFixture | None = None) -> dict:
     """``{"1992": (v0, A), "1994": (v0, A)}``: the equal-force design and the friction design at 0.5 μ*."""
     fixture = fixture or spatial.load_fixture_321()
-    fraction = fdata.value(spatial.DATA_321, "design_friction_fraction")
-    friction_design = spatial.friction_design(fixture, fraction)
-    return {"1992": fixture.equal_force_design(), "1994": (friction_design.v0, friction_design.A)}
+    d = fdata.load(spatial.DATA_321)
+    rates = np.unique(d["approach_rates"])
+    if rates.size != 1:
+        raise ValueError(f"the equal-force design of 1992 Eq. (61) needs equal approach rates, got {d['approach_rates']}")
+    friction_design = spatial.friction_design(fixture, d["design_friction_fraction"], d["approach_rates"],
+                                              d["contact_force"])
+    return {"1992": fixture.equal_force_design(float(rates[0]), d["contact_force"]),
+            "1994": (friction_design.v0, friction_design.A)}
 
 
 def golden_trial(friction: float = 0.0) -> Trial:
@@ -414,7 +419,10 @@ def summarise(trials: list[Trial], results: list[TrialResult], twists: np.ndarra
     """One row per μ: Drake k/n (valid runs), outcome counts, the first-order model's k/n, contact-order agreement.
 
     The quasi-static reference is :func:`forceasm.spatial.simulate_quasistatic_box` from the
-    first-order gaps ``Wᵀd`` of the same misalignments; at μ = 0 the contact order and
+    first-order gaps ``Wᵀd`` of the same misalignments, with the circumscribed pyramid's
+    box law (``qs_assembled``: friction up to √2 μ along the diagonals, more than
+    Drake's circular cone) and with the inscribed one's (``qs_inscribed_assembled``:
+    friction up to μ along the axes but only μ/√2 per component on the diagonals, less); at μ = 0 the contact order and
     times are also compared with the finite-motion :func:`forceasm.quasistatic.simulate_insertion_spatial`.
     """
     import pandas as pd
@@ -424,21 +432,24 @@ def summarise(trials: list[Trial], results: list[TrialResult], twists: np.ndarra
     fixture = trials[0].fixture
     v0, A = np.array(trials[0].v0), np.array(trials[0].A)
     gaps = np.maximum(twists @ fixture.W, 0.0)
+    T_inscribed, scale = spatial.inscribed_tangents(fixture)
     rows = []
     n = len(twists)
     for k, mu in enumerate(d["mu"]):
         res = results[k * n:(k + 1) * n]
         valid = [r for r in res if r.valid]
         qs = spatial.simulate_quasistatic_box(fixture.W, fixture.W_tangent, v0, A, mu, gaps)
+        inscribed = spatial.simulate_quasistatic_box(fixture.W, T_inscribed, v0, A, mu * scale, gaps)
         row = {"mu": mu, "runs": len(res), "valid": len(valid),
                "drake_inserted": sum(r.outcome == "inserted" for r in valid),
                **{f"drake_{o}": sum(r.outcome == o for r in valid) for o in OUTCOMES[1:]},
                "qs_assembled": qs.count("assembled"), "qs_jammed": qs.count("jammed"),
-               "qs_other": len(qs) - qs.count("assembled") - qs.count("jammed")}
+               "qs_other": len(qs) - qs.count("assembled") - qs.count("jammed"),
+               "qs_inscribed_assembled": inscribed.count("assembled")}
         if mu == 0:
             ref = quasistatic.simulate_insertion_spatial(fixture, v0, A, [t.initial_pose for t in trials[:n]],
                                                          dt=settings.time_step_s, max_time=settings.max_time_s)
-            same = [_order_matches(r.contact_order, ref.contact_times[j], settings.time_step_s)
+            same = [_order_matches(r.contact_order, ref.contact_times[j], settings.contact_sample_period_s)
                     for j, r in enumerate(res)]
             diff = [float(np.nanmax(np.abs(r.contact_times_s - ref.contact_times[j]))) for j, r in enumerate(res)]
             row.update({"order_matches": int(sum(same)), "max_contact_time_diff_s": float(np.max(diff)),
@@ -450,7 +461,8 @@ def summarise(trials: list[Trial], results: list[TrialResult], twists: np.ndarra
 
 
 def _order_matches(order: np.ndarray, reference_times: np.ndarray, dt: float) -> bool:
-    """Drake's contact order is the quasi-static one, up to contacts the latter makes within one step."""
+    """Drake's contact order is the quasi-static one, up to contacts the latter makes within ``dt``
+    (the contact sampling period: Drake cannot order contacts made between two readings)."""
     seen = reference_times[order[order >= 0]]
     return bool(len(seen) == len(reference_times) and np.all(np.diff(seen) >= -dt * (1 + 1e-9)))
 

@@ -211,7 +211,8 @@ def mu_star_vs_tertiary_offset() -> list[float]:
 
 @lru_cache(maxsize=None)
 def design_1994() -> spatial.FrictionDesign:
-    return spatial.friction_design(fixture(), data.value(FIXTURE, "design_friction_fraction"))
+    d = data.load(FIXTURE)
+    return spatial.friction_design(fixture(), d["design_friction_fraction"], d["approach_rates"], d["contact_force"])
 
 
 def design_1994_summary() -> list[float]:
