@@ -218,3 +218,11 @@ def test_solve_lcp_warm_agrees_with_enumeration():
 def test_spatial_insertion_rejects_penetrating_poses(box, design):
     with pytest.raises(ValueError, match="penetrate"):
         quasistatic.simulate_insertion_spatial(box, *design, [[0, 0, -0.01, 0, 0, 0]])
+
+
+def test_app_a_holds_on_an_interval_below_the_provable_friction(box, design):
+    """provable_friction assumes the μ that pass App. A form an interval; check it on a grid."""
+    W, T = box.W, box.W_tangent
+    mu_ns = spatial.provable_friction(W, T, *design, 0.3251)
+    passes = [friction.check_force_assembly_friction(W, T, *design, mu).ok for mu in np.linspace(0, 0.32, 17)]
+    assert passes == [mu < mu_ns for mu in np.linspace(0, 0.32, 17)]

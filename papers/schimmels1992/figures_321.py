@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from forceasm import data, fixtures
+from forceasm import data
 from forceasm.registry import figure
 from papers.schimmels1992 import recipes_321 as r
 
@@ -20,6 +20,19 @@ DATA = ["schimmels1992/fixture_321.toml", "schimmels1992/drake_fixture_321.toml"
 _NOTE = ("EXTENSION (beyond both papers, which work only planar examples). Part, fixel layout, designs' ν and h, "
          "the Drake model and the misalignments are our choices (data files below).")
 COLORS = {"1992": "#0072B2", "1994": "#D55E00"}
+
+
+_LIMITS = np.array([[-1.0, 5.0], [-1.5, 4.5], [-1.0, 3.0]])
+
+
+def _clipped(point, direction):
+    """End points of the line ``point + s·direction`` inside the plotting box (3-D axes do not clip)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = (_LIMITS[:, 0] - point) / direction
+        b = (_LIMITS[:, 1] - point) / direction
+    lo = np.nanmax(np.where(np.isfinite(a), np.minimum(a, b), -np.inf))
+    hi = np.nanmin(np.where(np.isfinite(a), np.maximum(a, b), np.inf))
+    return point + np.outer([lo, hi], direction)
 
 
 def _box_edges(size):
@@ -38,14 +51,14 @@ def _box_edges(size):
                 + _NOTE, data=DATA)
 def fixture_321():
     f = r.fixture()
-    fig = plt.figure(figsize=(7.5, 6.2))
+    fig = plt.figure(figsize=(8.5, 7.0))
     ax = fig.add_subplot(projection="3d")
     for a, b in _box_edges(f.size):
         ax.plot(*np.array([a, b]).T, color="0.55", lw=0.9)
     ax.scatter(*f.points.T, color="k", s=30, depthshade=False)
     ax.quiver(*f.points.T, *(0.6 * f.normals).T, color="k", lw=1.0, arrow_length_ratio=0.3)
     for i, p in enumerate(f.points):
-        ax.text(*(p - 0.35 * f.normals[i] + [0.05, 0.05, 0.05]), f"{i + 1}", fontsize=9)
+        ax.text(*(p - 0.45 * f.normals[i]), f"{i + 1}", fontsize=10, fontweight="bold", ha="center", va="center")
     v0, _ = r.design_1992()
     start = 0.5 * f.size - 1.2 * v0[:3] / np.linalg.norm(v0[:3])
     ax.quiver(*start, *(2.4 * v0[:3] / np.linalg.norm(v0[:3])), color="#CC0000", lw=2.5, arrow_length_ratio=0.15)
@@ -56,21 +69,21 @@ def fixture_321():
             rows.append({"twist": f"b_v{i + 1}", "point_x": np.nan, "point_y": np.nan, "point_z": np.nan,
                          "dir_x": s.direction[0], "dir_y": s.direction[1], "dir_z": s.direction[2], "pitch": np.inf})
             continue
-        line = s.point + np.outer(np.linspace(-3, 3, 2), s.direction)
-        # clip the drawing to a margin around the box
+        line = _clipped(s.point, s.direction)
         ax.plot(*line.T, color=plt.cm.tab10(i), lw=1.2, label=f"axis of b_v{i + 1} (pitch {s.pitch:.0f})")
         rows.append({"twist": f"b_v{i + 1}", "point_x": s.point[0], "point_y": s.point[1], "point_z": s.point[2],
                      "dir_x": s.direction[0], "dir_y": s.direction[1], "dir_z": s.direction[2], "pitch": s.pitch})
     c = r.accommodation_center_point()
     ax.scatter(*c, marker="*", s=160, color="#009E73", depthshade=False, label="accommodation centre of A")
-    ax.set_xlim(-1, 5)
-    ax.set_ylim(-1.5, 4.5)
-    ax.set_zlim(-1, 3)
-    ax.set_box_aspect((6, 6, 4))
+    ax.plot([], [], " ", label="b_v6: translation along −x")
+    ax.set_xlim(*_LIMITS[0])
+    ax.set_ylim(*_LIMITS[1])
+    ax.set_zlim(*_LIMITS[2])
+    ax.set_box_aspect(tuple(np.diff(_LIMITS, axis=1).ravel()))
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel("z")
-    ax.view_init(elev=22, azim=-58)
+    ax.view_init(elev=20, azim=-52)
     ax.legend(fontsize=7, loc="upper left")
     return fig, {"basis_screws": pd.DataFrame(rows),
                  "fixels": pd.DataFrame(np.hstack([f.points, f.normals]),
@@ -80,8 +93,9 @@ def fixture_321():
 @figure("F321-success", title="EXTENSION: success rate of the 3-2-1 designs against friction, Drake vs quasi-static",
         caption="Each point: k/n Drake insertions (free 6-DOF body, point contact, circular Coulomb cone) of 100 "
                 "misalignments ‖d‖ = 0.1 drawn in the detaching cone (1992 Eq. 7), with its 95 % Wilson interval; "
-                "lines: the first-order quasi-static model with the circumscribed pyramid's friction law, from the "
-                "same misalignments. Blue: the frictionless 1992 equal-force design; orange: the 1994 design made "
+                "band: the first-order quasi-static model from the same misalignments with the friction law of the "
+                "circumscribed pyramid (solid edge: more friction than the circle) and of the inscribed one (dashed "
+                "edge: less), which enclose Drake's circular cone. Blue: the frictionless 1992 equal-force design; orange: the 1994 design made "
                 "at 0.5 μ*. Dotted: the friction each design provably tolerates (1994 App. A on the pyramid "
                 "edges); dashed: μ* of the circumscribed (0.325) and inscribed (0.503) pyramids, which bracket the "
                 "circular cone's. Table: python -m sims.fixture_321 --sweep (committed, with its provenance). "
@@ -96,8 +110,10 @@ def success_321():
         y = rows["drake_rate"].to_numpy()
         ax.errorbar(x, y, yerr=[y - rows["ci_low"], rows["ci_high"] - y], fmt="o", color=color, capsize=3,
                     label=f"{design} design, Drake (k/n, 95 % Wilson)")
-        ax.plot(rows["mu"], rows["qs_rate"], "-", color=color, alpha=0.6, lw=1.5,
-                label=f"{design} design, first-order quasi-static")
+        ax.fill_between(rows["mu"], rows["qs_rate"], rows["qs_inscribed_rate"], color=color, alpha=0.18, lw=0,
+                        label=f"{design} design, first-order model: circumscribed … inscribed pyramid")
+        ax.plot(rows["mu"], rows["qs_rate"], "-", color=color, alpha=0.7, lw=1.0)
+        ax.plot(rows["mu"], rows["qs_inscribed_rate"], "--", color=color, alpha=0.7, lw=1.0)
         ax.axvline(provable[design], color=color, ls=":", lw=1.4)
         ax.text(provable[design], 0.45 + 0.1 * k, f" μ_NS = {provable[design]:.3f}", color=color, fontsize=8)
     for mu_star, name in ((r.mu_star_circumscribed(), "μ* circumscribed"), (r.mu_star_inscribed(), "μ* inscribed")):
@@ -108,7 +124,8 @@ def success_321():
     ax.set_ylim(-0.05, 1.08)
     ax.legend(fontsize=7, loc="center right")
     columns = ["design", "mu", "valid", "drake_inserted", "drake_rate", "ci_low", "ci_high", "drake_jammed",
-               "drake_timeout", "drake_slid_off", "qs_assembled", "qs_jammed", "qs_rate"]
+               "drake_timeout", "drake_slid_off", "qs_assembled", "qs_rate", "qs_inscribed_assembled",
+               "qs_inscribed_rate"]
     return fig, {"success": t[columns]}
 
 

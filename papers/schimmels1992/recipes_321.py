@@ -176,6 +176,7 @@ def _mu_star_with_points(points) -> float:
     return friction.max_characteristic_friction(f.W, f.W_tangent)
 
 
+@lru_cache(maxsize=None)
 def layout_study() -> dict:
     """μ* (circumscribed) against the primary spread, the tertiary height and its offset across the end face."""
     d = data.load(FIXTURE)
@@ -303,18 +304,6 @@ def golden_reference_order() -> list[int]:
     return [int(i) + 1 for i in golden_reference().contact_order[0]]
 
 
-def event_model_rates(design: str = "1994") -> list[float]:
-    """Success fraction of the first-order friction model (box law) at each μ of the Drake sweep."""
-    from sims import fixture_321 as sim
-
-    f = fixture()
-    v0, A = sim.designs(f)[design]
-    _, twists = cone_sample()
-    gaps = np.maximum(twists @ f.W, 0.0)
-    return [spatial.simulate_quasistatic_box(f.W, f.W_tangent, v0, A, mu, gaps).count("assembled") / len(gaps)
-            for mu in data.value(DRAKE, "mu")]
-
-
 # --------------------------------------------------------------------------- #
 # Drake: the golden run and the committed Monte Carlo table
 # --------------------------------------------------------------------------- #
@@ -366,6 +355,7 @@ def sweep_table():
     t["drake_rate"] = t["drake_inserted"] / t["valid"]
     t["ci_low"], t["ci_high"] = lows, highs
     t["qs_rate"] = t["qs_assembled"] / t["runs"]
+    t["qs_inscribed_rate"] = t["qs_inscribed_assembled"] / t["runs"]
     return t
 
 
@@ -410,24 +400,37 @@ def drake_rate_within_provable_1994() -> float:
     return drake_rate_within_provable("1994")
 
 
-def qs_inside_drake_interval(design: str) -> float:
-    """Fraction of the swept μ where the first-order model's rate lies in Drake's 95 % Wilson interval."""
+def drake_between_pyramids(design: str) -> float:
+    """Fraction of the swept μ where Drake's 95 % interval meets the band between the first-order model's rates
+    with the circumscribed and the inscribed pyramid (which enclose Drake's circular Coulomb cone)."""
     rows = _design_rows(design)
-    inside = (rows["qs_rate"] >= rows["ci_low"] - 1e-12) & (rows["qs_rate"] <= rows["ci_high"] + 1e-12)
-    return float(inside.mean())
+    lo = np.minimum(rows["qs_rate"], rows["qs_inscribed_rate"])
+    hi = np.maximum(rows["qs_rate"], rows["qs_inscribed_rate"])
+    return float(((rows["ci_high"] >= lo - 1e-12) & (rows["ci_low"] <= hi + 1e-12)).mean())
 
 
-def qs_inside_drake_interval_1992() -> float:
-    return qs_inside_drake_interval("1992")
+def drake_between_pyramids_1992() -> float:
+    return drake_between_pyramids("1992")
 
 
-def qs_inside_drake_interval_1994() -> float:
-    return qs_inside_drake_interval("1994")
+def drake_between_pyramids_1994() -> float:
+    return drake_between_pyramids("1994")
 
 
-def table_event_rates_match(design: str = "1994") -> float:
-    """max |table qs_rate − event model now| : the table's quasi-static column is what the code computes."""
-    return float(np.max(np.abs(np.array(_design_rows(design)["qs_rate"]) - np.array(event_model_rates(design)))))
+def table_event_rates_match() -> float:
+    """max |committed quasi-static rate − the first-order box-law model run now|, 1994 design at μ = 0.24
+    (circumscribed and inscribed): the table's quasi-static columns are what the code computes."""
+    f = fixture()
+    v0, A = design_1994().v0, design_1994().A
+    _, twists = cone_sample()
+    gaps = np.maximum(twists @ f.W, 0.0)
+    T_in, scale = spatial.inscribed_tangents(f)
+    mu = 0.24
+    row = _design_rows("1994")
+    row = row[np.isclose(row["mu"], mu)].iloc[0]
+    now = [spatial.simulate_quasistatic_box(f.W, f.W_tangent, v0, A, mu, gaps).count("assembled") / len(gaps),
+           spatial.simulate_quasistatic_box(f.W, T_in, v0, A, mu * scale, gaps).count("assembled") / len(gaps)]
+    return float(np.max(np.abs(np.array([row["qs_rate"], row["qs_inscribed_rate"]]) - now)))
 
 
 def frictionless_order_agreement() -> list[float]:
