@@ -47,6 +47,12 @@ against the damping (time constant ≈ m·λ_max(A) ≈ 31 m). With the same ini
 the contact order, the contact times (within the dynamic lag) and the final forces
 ``[1, 1, 1]`` should agree with this model.
 
+Spatial extension (N = 6, a box part in a 3-2-1 fixture, :class:`forceasm.spatial.BoxFixture`):
+:func:`simulate_insertion_spatial` is the same model with poses ``[p; rotation vector]``,
+exact SE(3) screw steps (:func:`spatial_screw_step`) and the 2^6-set LCP warm-started from
+the last step's contacts (:func:`solve_lcp_warm`); :func:`sample_spatial_cone_poses` draws
+the Eq. (7) errors.
+
     >>> from forceasm import quasistatic
     >>> fixture = quasistatic.example_fixture()
     >>> result = quasistatic.simulate_insertion(fixture, [[0.03, 0.01, 0.0]], dt=1e-3)   # a detaching shift

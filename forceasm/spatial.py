@@ -159,7 +159,7 @@ def screw_axis(twist, tol: float = 1e-12) -> ScrewAxis:
     """The screw axis of a spatial twist: the spatial form of 1992 footnote 8, ``c = ω × v/ω·ω``.
 
     >>> s = screw_axis([0.0, -1.0, 0.5, 0.0, 0.0, 1.0])    # about the z axis through (1, 0), pitch 0.5
-    >>> s.point, s.direction, s.pitch
+    >>> s.point + 0.0, s.direction, s.pitch
     (array([1., 0., 0.]), array([0., 0., 1.]), 0.5)
     """
     t = as_array(twist, "twist", (6,))

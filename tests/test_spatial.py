@@ -226,3 +226,11 @@ def test_app_a_holds_on_an_interval_below_the_provable_friction(box, design):
     mu_ns = spatial.provable_friction(W, T, *design, 0.3251)
     passes = [friction.check_force_assembly_friction(W, T, *design, mu).ok for mu in np.linspace(0, 0.32, 17)]
     assert passes == [mu < mu_ns for mu in np.linspace(0, 0.32, 17)]
+
+
+def test_doctests():
+    import doctest
+
+    for module in (spatial, quasistatic):
+        result = doctest.testmod(module, extraglobs={"np": np}, optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert result.failed == 0
