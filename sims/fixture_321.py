@@ -21,7 +21,8 @@ Model (units: the fixture's length unit is taken as 1 m, its force unit as 1 N)
   twist; it enters the plant as the generalized force ``[τ_O − p × f; f]`` (Drake's
   floating-joint order ``[ω; v]``, about the body origin). Explicit: held over a step.
 - Inertia: the law is massless; :func:`lag_inertia` gives the body the rigid-body inertia
-  whose slowest mode of ``M⁻¹D`` relaxes in ``lag_time_s``.
+  whose *fastest* mode of ``M⁻¹D`` relaxes in ``fast_lag_s`` (what the explicit damper
+  step can resolve); the slower modes lag by up to ``spread × fast_lag_s``.
 
 Outcomes: ``inserted`` (every fixel pushes with more than ``contact_force_N`` and the
 part has stayed at rest for ``settle_time_s``, or every fixel has kept pushing for
@@ -62,7 +63,7 @@ class Settings:
     """Numerical and contact settings (values in ``data/schimmels1992/drake_fixture_321.toml``)."""
 
     time_step_s: float
-    lag_time_s: float
+    fast_lag_s: float
     contact_stiffness_N_per_m: float
     hunt_crossley_dissipation_s_per_m: float
     stiction_tolerance_m_per_s: float
@@ -79,14 +80,14 @@ class Settings:
     def __post_init__(self):
         for name, value in vars(self).items():
             (nonnegative if name == "hunt_crossley_dissipation_s_per_m" else positive)(value, name)
-        if self.time_step_s > 0.5 * self.lag_time_s:
-            raise ValueError(f"time_step_s ({self.time_step_s} s) must be at most half of lag_time_s "
-                             f"({self.lag_time_s} s): the explicit damper must resolve the lag")
+        if self.time_step_s > 0.5 * self.fast_lag_s:
+            raise ValueError(f"time_step_s ({self.time_step_s} s) must be at most half of fast_lag_s "
+                             f"({self.fast_lag_s} s): the explicit damper must resolve the fastest mode")
 
 
 def settings_from_data(key: str = DATA) -> Settings:
     d = fdata.load(key)
-    return Settings(time_step_s=d["time_step"], lag_time_s=d["lag_time"],
+    return Settings(time_step_s=d["time_step"], fast_lag_s=d["fast_lag"],
                     contact_stiffness_N_per_m=d["contact_stiffness"],
                     hunt_crossley_dissipation_s_per_m=d["hunt_crossley_dissipation"],
                     stiction_tolerance_m_per_s=d["stiction_tolerance"], fixel_radius_m=d["fixel_radius"],
@@ -156,26 +157,27 @@ def spatial_inertia_matrix(mass: float, com, central_inertia) -> np.ndarray:
     return np.block([[mass * np.eye(3), -mass * S], [mass * S, Ic - mass * S @ S]])
 
 
-def lag_inertia(D, lag_time_s: float) -> tuple[float, np.ndarray, np.ndarray, float]:
-    """``(mass kg, centre of mass (3,) m, central inertia (3, 3) kg·m², spread)`` for a lag of ``lag_time_s``.
+def lag_inertia(D, fast_lag_s: float) -> tuple[float, np.ndarray, np.ndarray, float]:
+    """``(mass kg, centre of mass (3,) m, central inertia (3, 3) kg·m², spread)`` whose fastest mode lags ``fast_lag_s``.
 
     The centre of mass is put at the accommodation centre of ``A = D⁻¹``
     (:func:`forceasm.spatial.accommodation_center`), where the force–rotation coupling is
     smallest; the central inertia is proportional to the rotational block of D referred
     there, the mass to the smallest eigenvalue of its translational block. The whole is
-    scaled so that the *slowest* mode of ``M⁻¹D`` (generalized eigenvalues) has the time
-    constant ``lag_time_s``; ``spread`` is the ratio of the fastest rate to the slowest.
+    scaled so that the *fastest* mode of ``M⁻¹D`` (generalized eigenvalues) has the time
+    constant ``fast_lag_s`` (the explicit damper's stability limit sets it); ``spread`` is
+    the ratio of the fastest rate to the slowest, so the slowest mode lags ``spread·fast_lag_s``.
     """
     from scipy.linalg import eigh
 
-    positive(lag_time_s, "lag_time_s")
+    positive(fast_lag_s, "fast_lag_s")
     D = 0.5 * (np.asarray(D, float) + np.asarray(D, float).T)
     center = spatial.accommodation_center(np.linalg.inv(D)).point
     Dc = np.linalg.inv(spatial.refer_accommodation(np.linalg.inv(D), center))
     Dc = 0.5 * (Dc + Dc.T)
     mass0, inertia0 = float(np.linalg.eigvalsh(Dc[:3, :3])[0]), Dc[3:, 3:]
     rates = eigh(D, spatial_inertia_matrix(mass0, center, inertia0), eigvals_only=True)
-    scale = lag_time_s * rates.min()
+    scale = fast_lag_s * rates.max()
     return mass0 * scale, center, inertia0 * scale, float(rates.max() / rates.min())
 
 
@@ -219,7 +221,7 @@ def build_model(trial: Trial, settings: Settings):
 
     box = trial.fixture
     D = np.linalg.inv(np.array(trial.A))
-    mass, com, inertia, _ = lag_inertia(D, settings.lag_time_s)
+    mass, com, inertia, _ = lag_inertia(D, settings.fast_lag_s)
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(plant_config(
         time_step=settings.time_step_s, contact_model="point", discrete_contact_approximation="lagged",

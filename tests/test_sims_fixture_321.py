@@ -38,12 +38,12 @@ def test_damper_generalized_force_has_the_power_of_the_wrench():
     np.testing.assert_allclose(tau, sim._damper_force(p, v, v0, D), atol=1e-12)
 
 
-def test_lag_inertia_sets_the_slowest_mode(settings):
+def test_lag_inertia_sets_the_fastest_mode(settings):
     _, A = spatial.load_fixture_321().equal_force_design()
     D = np.linalg.inv(A)
-    mass, com, inertia, spread = sim.lag_inertia(D, settings.lag_time_s)
+    mass, com, inertia, spread = sim.lag_inertia(D, settings.fast_lag_s)
     rates = eigh(D, sim.spatial_inertia_matrix(mass, com, inertia), eigvals_only=True)
-    assert 1 / rates.min() == pytest.approx(settings.lag_time_s, rel=1e-12)
+    assert 1 / rates.max() == pytest.approx(settings.fast_lag_s, rel=1e-12)
     assert spread == pytest.approx(rates.max() / rates.min()) and spread < 4
     assert settings.time_step_s * rates.max() < 0.5          # explicit damper well inside stability
     principal = np.linalg.eigvalsh(inertia)
@@ -51,8 +51,8 @@ def test_lag_inertia_sets_the_slowest_mode(settings):
 
 
 def test_settings_reject_a_step_too_long_for_the_lag(settings):
-    with pytest.raises(ValueError, match="lag_time"):
-        dataclasses.replace(settings, time_step_s=settings.lag_time_s)
+    with pytest.raises(ValueError, match="fast_lag"):
+        dataclasses.replace(settings, time_step_s=settings.fast_lag_s)
 
 
 def test_drake_free_body_keeps_the_nominal_twist(settings):
