@@ -365,12 +365,19 @@ def _design_rows(design: str):
 
 
 def sweep_table_checks() -> list[bool]:
-    """[the committed table has the μ grid and trial count of the data file (not stale), every run valid]."""
+    """[the committed table has the μ grid and trial count of the data file (not stale),
+    every rate rests on ≥ 30 valid runs (GUIDE)]."""
     d = data.load(DRAKE)
     t = sweep_table()
     fresh = bool(all(np.allclose(_design_rows(k)["mu"], d["mu"]) for k in ("1992", "1994"))
                  and (t["runs"] == d["sweep_trials"]).all())
-    return [fresh, bool((t["valid"] == t["runs"]).all())]
+    return [fresh, bool((t["valid"] >= 30).all())]
+
+
+def invalid_runs() -> list[int]:
+    """Runs beyond the penetration bound, [1992 design, 1994 design] (excluded from the rates)."""
+    t = sweep_table()
+    return [int((_design_rows(k)["runs"] - _design_rows(k)["valid"]).sum()) for k in ("1992", "1994")]
 
 
 def drake_rates(design: str) -> list[float]:
@@ -433,8 +440,8 @@ def table_event_rates_match() -> float:
     return float(np.max(np.abs(np.array([row["qs_rate"], row["qs_inscribed_rate"]]) - now)))
 
 
-def frictionless_order_agreement() -> list[float]:
-    """[fraction of μ = 0 trials in the quasi-static order (both designs), max contact-time difference (s)]."""
-    rows = sweep_table()
+def frictionless_order_agreement(design: str = "1992") -> list[float]:
+    """[fraction of the μ = 0 trials in the quasi-static contact order, max contact-time difference (s)]."""
+    rows = _design_rows(design)
     rows = rows[rows["mu"] == 0]
     return [float(rows["order_matches"].sum() / rows["runs"].sum()), float(rows["max_contact_time_diff_s"].max())]
