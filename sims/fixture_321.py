@@ -476,8 +476,10 @@ def provenance() -> str:
     from importlib.metadata import version
 
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
-                           text=True).stdout.strip()
+    # uncommitted changes to what the sweep runs (the library, the sims, the data), not to the papers' prose
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "forceasm", "sims",
+                            "data/schimmels1992/fixture_321.toml", "data/schimmels1992/drake_fixture_321.toml"],
+                           capture_output=True, text=True).stdout.strip()
     return (f"# python -m sims.fixture_321 --sweep; commit {commit}{'+dirty' if dirty else ''}; "
             f"drake {version('drake')}; {datetime.date.today().isoformat()}\n")
 
@@ -505,11 +507,11 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     if not args.sweep:
         parser.error("nothing to do without --sweep (make reproduce reads the committed table)")
+    header = provenance()               # before anything runs
     n = args.trials or int(fdata.value(DATA, "sweep_trials"))
     per_design = {name: sweep_trials(n, name) for name in ("1992", "1994")}
     trials = [t for ts, _ in per_design.values() for t in ts]
     settings = settings_from_data()
-    header = provenance()
     done = [0]
     start = time.perf_counter()
 
