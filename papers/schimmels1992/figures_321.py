@@ -103,26 +103,27 @@ def fixture_321():
 def success_321():
     t = r.sweep_table()
     provable = r.provable_friction()
-    fig, ax = plt.subplots(figsize=(8, 4.6))
+    fig, ax = plt.subplots(figsize=(11, 4.6))
     for k, (design, rows) in enumerate(t.groupby(t["design"].astype(str), sort=True)):
         color = COLORS[design]
         x = rows["mu"].to_numpy() + (k - 0.5) * 0.006
         y = rows["drake_rate"].to_numpy()
         ax.errorbar(x, y, yerr=[y - rows["ci_low"], rows["ci_high"] - y], fmt="o", color=color, capsize=3,
-                    label=f"{design} design, Drake (k/n, 95 % Wilson)")
+                    label=f"{design} design, Drake k/n, 95 % Wilson")
         ax.fill_between(rows["mu"], rows["qs_rate"], rows["qs_inscribed_rate"], color=color, alpha=0.18, lw=0,
-                        label=f"{design} design, first-order model: circumscribed … inscribed pyramid")
+                        label=f"{design} design, first-order model\n(solid: circumscribed, dashed: inscribed pyramid)")
         ax.plot(rows["mu"], rows["qs_rate"], "-", color=color, alpha=0.7, lw=1.0)
         ax.plot(rows["mu"], rows["qs_inscribed_rate"], "--", color=color, alpha=0.7, lw=1.0)
         ax.axvline(provable[design], color=color, ls=":", lw=1.4)
-        ax.text(provable[design], 0.45 + 0.1 * k, f" μ_NS = {provable[design]:.3f}", color=color, fontsize=8)
+        ax.text(provable[design], 0.62 + 0.08 * k, f" μ_NS = {provable[design]:.3f}", color=color, fontsize=8)
     for mu_star, name in ((r.mu_star_circumscribed(), "μ* circumscribed"), (r.mu_star_inscribed(), "μ* inscribed")):
         ax.axvline(mu_star, color="0.3", ls="--", lw=1.0)
-        ax.text(mu_star, 0.05, f" {name}\n {mu_star:.3f}", fontsize=8, color="0.3")
+        ax.text(mu_star, 0.86, f" {name}\n {mu_star:.3f}", fontsize=8, color="0.3")
     ax.set_xlabel("friction coefficient μ (Drake and model)")
     ax.set_ylabel("fraction assembled")
     ax.set_ylim(-0.05, 1.08)
-    ax.legend(fontsize=7, loc="center right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.subplots_adjust(left=0.06, right=0.68, bottom=0.12, top=0.96)   # room for the legend on the right
     columns = ["design", "mu", "valid", "drake_inserted", "drake_rate", "ci_low", "ci_high", "drake_jammed",
                "drake_timeout", "drake_slid_off", "qs_assembled", "qs_rate", "qs_inscribed_assembled",
                "qs_inscribed_rate"]

@@ -440,8 +440,17 @@ def table_event_rates_match() -> float:
     return float(np.max(np.abs(np.array([row["qs_rate"], row["qs_inscribed_rate"]]) - now)))
 
 
-def frictionless_order_agreement(design: str = "1992") -> list[float]:
-    """[fraction of the μ = 0 trials in the quasi-static contact order, max contact-time difference (s)]."""
+def _frictionless_rows(design: str):
     rows = _design_rows(design)
-    rows = rows[rows["mu"] == 0]
-    return [float(rows["order_matches"].sum() / rows["runs"].sum()), float(rows["max_contact_time_diff_s"].max())]
+    return rows[rows["mu"] == 0]
+
+
+def frictionless_order_agreement(design: str = "1992") -> float:
+    """Fraction of the μ = 0 trials made in the quasi-static contact order (ties within a contact reading)."""
+    rows = _frictionless_rows(design)
+    return float(rows["order_matches"].sum() / rows["runs"].sum())
+
+
+def frictionless_time_difference(design: str = "1992") -> float:
+    """Largest |t_Drake − t_quasi-static| (s) of the first contact times of the μ = 0 trials."""
+    return float(_frictionless_rows(design)["max_contact_time_diff_s"].max())
