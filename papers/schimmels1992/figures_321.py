@@ -58,7 +58,7 @@ def fixture_321():
     ax.scatter(*f.points.T, color="k", s=30, depthshade=False)
     ax.quiver(*f.points.T, *(0.6 * f.normals).T, color="k", lw=1.0, arrow_length_ratio=0.3)
     for i, p in enumerate(f.points):
-        ax.text(*(p - 0.45 * f.normals[i]), f"{i + 1}", fontsize=10, fontweight="bold", ha="center", va="center")
+        ax.text(*(p - 0.45 * f.normals[i] + [0.3, 0.0, 0.0]), f"{i + 1}", fontsize=10, fontweight="bold", ha="center", va="center")
     v0, _ = r.design_1992()
     start = 0.5 * f.size - 1.2 * v0[:3] / np.linalg.norm(v0[:3])
     ax.quiver(*start, *(2.4 * v0[:3] / np.linalg.norm(v0[:3])), color="#CC0000", lw=2.5, arrow_length_ratio=0.15)
