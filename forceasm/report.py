@@ -52,7 +52,9 @@ def render_figure(recipe: FigureRecipe) -> dict:
     import numpy as np
 
     np.random.seed(0)  # recipes must seed their own generators; this guards the global one
-    fig, tables = recipe.func()
+    fig, tables, *extra = recipe.func()
+    # An optional third item, {label: path under build/}, lists files the figure links to (replays).
+    links = {label: str(Path(path).resolve().relative_to(BUILD.resolve())) for label, path in (extra[0] if extra else {}).items()}
     if hasattr(tables, "to_csv"):
         tables = {"": tables}
     fig_dir = BUILD / "figures" / recipe.paper
@@ -67,22 +69,65 @@ def render_figure(recipe: FigureRecipe) -> dict:
     return {"id": recipe.id, "title": recipe.title, "caption": recipe.caption,
             "png": str((fig_dir / f"{recipe.id}.png").relative_to(BUILD)),
             "svg": str((fig_dir / f"{recipe.id}.svg").relative_to(BUILD)),
-            "csv": csvs, "chosen": chosen_parameters(recipe.data)}
+            "csv": csvs, "chosen": chosen_parameters(recipe.data), "links": links}
 
 
-def _counts(papers: list[dict]) -> tuple[int, int, int, int]:
-    rows = [r for p in papers for r in p["claims"]]
-    reproduced = sum(r["status"] == "pass" for r in rows)
-    errata = sum(r["status"] == "erratum" for r in rows)
-    total_non_erratum = sum(r["kind"] != "erratum" for r in rows)
-    failing = sum(r["status"] == "fail" for r in rows)
-    return reproduced, total_non_erratum, errata, failing
+def _counts(rows: list[dict]) -> dict:
+    """Claims reproduced (confirmations apart from consistency checks) and errata by origin."""
+    passed = [r for r in rows if r["status"] == "pass"]
+    errata = [r for r in rows if r["status"] == "erratum"]
+    return {
+        "reproduced": len(passed),
+        "total": sum(r["kind"] != "erratum" for r in rows),
+        "confirmation": sum(r.get("evidence") == "confirmation" for r in passed),
+        "consistency": sum(r.get("evidence") == "consistency" for r in passed),
+        "not_reproduced": sum(r["status"] == ledger.NOT_REPRODUCED for r in rows),
+        "stale": sum(r["status"] == ledger.STALE for r in rows),
+        "errata": len(errata),
+        **{origin: sum(r.get("origin") == origin for r in errata) for origin in ledger.ORIGINS},
+        "failing": sum(r["status"] == "fail" for r in rows),
+    }
+
+
+def count_text(rows: list[dict]) -> str:
+    """E.g. '250 of 265 claims reproduced (221 confirmations, 29 consistency checks), 36 errata documented
+    (24 source errors, 9 OCR repairs, 3 consequences)'."""
+    n = _counts(rows)
+    line = (f"{n['reproduced']} of {n['total']} claims reproduced ({n['confirmation']} confirmations, "
+            f"{n['consistency']} consistency checks)")
+    if n["not_reproduced"]:
+        line += f", {n['not_reproduced']} not reproduced"
+    if n["stale"]:
+        line += f", {n['stale']} stale (regenerate their sweep tables)"
+    line += (f", {n['errata']} errata documented ({n['source']} source errors, {n['ocr']} OCR repairs, "
+             f"{n['consequence']} consequences)")
+    return line + (f", {n['failing']} FAILING" if n["failing"] else "")
 
 
 def summary_line(papers: list[dict]) -> str:
-    reproduced, total, errata, failing = _counts(papers)
-    line = f"{reproduced} of {total} claims reproduced, {errata} errata documented"
-    return line + (f", {failing} FAILING" if failing else "")
+    return count_text([r for p in papers for r in p["claims"]])
+
+
+def _kind_text(row: dict) -> str:
+    """Kind with its evidence (consistency checks marked) and an erratum's origin."""
+    if row["kind"] == "erratum":
+        origin = row.get("origin", "")
+        return f"erratum ({origin} of {row['follows']})" if origin == "consequence" else f"erratum ({origin})"
+    return row["kind"] + (" · consistency" if row.get("evidence") == "consistency" else "")
+
+
+def _paper_value(row: dict) -> str:
+    if row["kind"] == "erratum":
+        return f"{row['paper_value']} → {row['corrected']}"
+    return row["paper_value"] or ("success" if row["kind"] == "outcome" else "")
+
+
+def _reproduced_value(row: dict) -> str:
+    """The reproduced value; a success rate also as k/n with its Wilson interval."""
+    if not row.get("n") or row["reproduced_value"].startswith("ERROR"):
+        return row["reproduced_value"]
+    k = round(float(row["reproduced_value"]) * int(row["n"]))
+    return f"{k}/{row['n']} = {row['reproduced_value']} [{row['ci_low']}, {row['ci_high']}]"
 
 
 def _md_escape(text: str) -> str:
@@ -103,23 +148,23 @@ def write(papers: list[dict]) -> None:
         md += [f"## {title}", "", f"{cite} — `{p['paper']}`; notes, choices and errata in `{readme}`.", ""]
         body += [f"<h2 id='{p['paper']}'>{html.escape(title)}</h2>",
                  f"<p>{html.escape(cite)} — <code>{p['paper']}</code>; notes, choices and errata in <code>{readme}</code>.</p>"]
-        n_ok = sum(r["status"] != "fail" for r in p["claims"])
-        md += [f"{n_ok} of {len(p['claims'])} claims reproduced or documented.", "",
+        counts = count_text(p["claims"]) + "."
+        md += [counts, "",
                "| id | kind | quantity | source | paper | reproduced | abs err | tol | status |",
                "|---|---|---|---|---|---|---|---|---|"]
         rows_html = []
         for r in p["claims"]:
-            paper_val = r["paper_value"] + (f" → {r['corrected']}" if r["kind"] == "erratum" else "")
+            paper_val, reproduced, kind = _paper_value(r), _reproduced_value(r), _kind_text(r)
             md.append("| " + " | ".join(_md_escape(x) for x in (
-                r["claim_id"], r["kind"], r["quantity"], r["source"], _short(paper_val),
-                _short(r["reproduced_value"]), r["abs_error"], r["tolerance"], r["status"])) + " |")
+                r["claim_id"], kind, r["quantity"], r["source"], _short(paper_val),
+                _short(reproduced), r["abs_error"], r["tolerance"], r["status"])) + " |")
             note = f"<br><small>{html.escape(r['note'])}</small>" if r.get("note") else ""
             rows_html.append(
-                f"<tr class='{r['status']}'><td>{html.escape(r['claim_id'])}</td><td>{r['kind']}</td>"
+                f"<tr class='{r['status'].replace(' ', '-')}'><td>{html.escape(r['claim_id'])}</td><td>{html.escape(kind)}</td>"
                 f"<td>{html.escape(r['quantity'])}{note}</td><td>{html.escape(r['source'])}</td>"
-                f"<td class='v'>{html.escape(_short(paper_val))}</td><td class='v'>{html.escape(_short(r['reproduced_value']))}</td>"
+                f"<td class='v'>{html.escape(_short(paper_val))}</td><td class='v'>{html.escape(_short(reproduced))}</td>"
                 f"<td>{r['abs_error']}</td><td>{r['tolerance']}</td><td class='st'>{r['status']}</td></tr>")
-        body.append(f"<p>{n_ok} of {len(p['claims'])} claims reproduced or documented.</p>")
+        body.append(f"<p>{html.escape(counts)}</p>")
         body.append("<table class='claims'><tr><th>id</th><th>kind</th><th>quantity</th><th>source</th>"
                     "<th>paper</th><th>reproduced</th><th>abs err</th><th>tol</th><th>status</th></tr>"
                     + "".join(rows_html) + "</table>")
@@ -130,6 +175,10 @@ def write(papers: list[dict]) -> None:
             uri = "data:image/png;base64," + base64.b64encode(png).decode("ascii")
             body += [f"<figure id='{p['paper']}-{f['id']}'><img src='{uri}' alt='{html.escape(f['title'])}'>",
                      f"<figcaption><b>{html.escape(f['title'])}.</b> {html.escape(f['caption'])}"]
+            if f.get("links"):
+                md.append("Linked: " + ", ".join(f"[{label}]({path})" for label, path in f["links"].items()))
+                body.append("<br>Linked: " + ", ".join(f"<a href='{html.escape(path)}'>{html.escape(label)}</a>"
+                                                      for label, path in f["links"].items()))
             if f["csv"]:
                 md.append("Data: " + ", ".join(f"`build/{c}`" for c in f["csv"]))
                 body.append("<br><small>Data: " + ", ".join(html.escape(c) for c in f["csv"]) + "</small>")
@@ -152,7 +201,7 @@ table {{ border-collapse: collapse; font-size: 0.8em; margin: 0.5em 0 1.5em; }}
 th, td {{ border: 1px solid #ccc; padding: 2px 5px; vertical-align: top; text-align: left; }}
 td.v {{ font-family: monospace; max-width: 18em; overflow-wrap: anywhere; }}
 tr.pass td.st {{ color: #1a7f37; }} tr.erratum td.st {{ color: #9a6700; font-weight: bold; }}
-tr.fail td.st {{ color: #cf222e; font-weight: bold; }}
+tr.fail td.st, tr.not-reproduced td.st {{ color: #cf222e; font-weight: bold; }}
 figure {{ margin: 1.5em 0; border-top: 1px solid #eee; padding-top: 1em; }}
 figure img {{ max-width: 100%; }}
 figcaption {{ font-size: 0.9em; }}

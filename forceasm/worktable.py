@@ -47,7 +47,8 @@ import numpy as np
 from scipy import optimize
 
 from forceasm import data
-from forceasm.conventions import check_rotation, matrix_to_rotvec, rodrigues_to_matrix, rotvec_to_matrix
+from forceasm.conventions import (check_rotation, matrix_to_rodrigues, matrix_to_rotvec, rodrigues_to_matrix,
+                                  rotvec_to_matrix)
 from forceasm.solvers import BrownResult, ConvergenceError, brown, deflation_roots
 from forceasm.validation import as_array, positive
 
@@ -850,6 +851,28 @@ def trajectory_points(points) -> tuple[np.ndarray, np.ndarray]:
     return p[:, :3].copy(), p[:, 3:] / 1000.0
 
 
+def in_program_workspace(R, T) -> np.ndarray:
+    """Whether platform poses lie in the workspace the program accepts: INTRA's open box (§5.2.3, App. A).
+
+    The thesis counts only "physically allowable platform locations" among the FK roots
+    (§5.2.3); the only such set it defines is what INTRA lets the operator command:
+    −60 < x, y < 60, 260 < z < 320 (mm) and |1000ρ_i| < 200, ρ = 2 tan(δ/2)â. ``R``
+    (..., 3, 3) need not be exactly orthonormal (CORD4's frame is re-orthonormalised);
+    ``T`` (..., 3) in mm. Returns a bool array (...).
+
+    >>> bool(in_program_workspace(np.eye(3), [0.0, 0.0, 290.0])), bool(in_program_workspace(np.eye(3), [0, 0, 333.8]))
+    (True, False)
+    """
+    d = data.load(DATA_FILE)
+    R = as_array(R, "R", (..., 3, 3))
+    T = as_array(T, "T", (..., 3))
+    xy, (zlo, zhi), rho_limit = d["trajectory_xy_limit"], d["trajectory_z_range"], d["trajectory_rodrigues_limit"]
+    frames = np.asarray([_orthonormal_frame(r) for r in R.reshape(-1, 3, 3)]).reshape(R.shape)
+    rho = 1000.0 * matrix_to_rodrigues(frames)
+    return (np.all(np.abs(T[..., :2]) < xy, -1) & (T[..., 2] > zlo) & (T[..., 2] < zhi)
+            & np.all(np.abs(rho) < rho_limit, -1))
+
+
 @dataclass(frozen=True)
 class TrajectoryNumbers:
     """What OPER1 sends to the table for a trajectory (rows = trajectory points).
@@ -1065,10 +1088,20 @@ __all__ = [
 ]
 
 
-if __name__ == "__main__":
+def print_census() -> None:
+    """Print :func:`extreme_leg_census` (``python -m forceasm sweep worktable``)."""
     rows = extreme_leg_census()
     for row in rows:
         print(f"{row['legs']}  roots {row['roots']:3d}  feasible with δ < 90°: {row['feasible_90deg']}  "
               f"with the census bound: {row['feasible']}")
     print(f"{sum(r['feasible_90deg'] > 1 for r in rows)} of {len(rows)} sets have a second root below 90°; "
           f"{sum(r['feasible'] == 1 for r in rows)} have exactly one within the census bound")
+
+
+if __name__ == "__main__":
+    import argparse
+
+    argparse.ArgumentParser(prog="python -m forceasm.worktable",
+                            description="census of forward-kinematics roots (same as: python -m forceasm sweep worktable)"
+                            ).parse_args()
+    print_census()
