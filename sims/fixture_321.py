@@ -469,32 +469,49 @@ def _order_matches(order: np.ndarray, reference_times: np.ndarray, dt: float) ->
     return bool(len(seen) == len(reference_times) and np.all(np.diff(seen) >= -dt * (1 + 1e-9)))
 
 
-def provenance() -> str:
-    """The table's first line: the command, the commit it runs (``+dirty`` with uncommitted changes), Drake, the date."""
-    import datetime
-    import subprocess
+#: What a sweep row depends on besides its trial (hashed by :func:`model_hash`).
+MODEL_FILES = ("sims/fixture_321.py", "sims/common.py", "forceasm/spatial.py", "forceasm/quasistatic.py",
+               "forceasm/fixtures.py", "forceasm/friction.py")
+COMMAND = "python -m sims.fixture_321 --sweep"
+
+
+def engine_version() -> str:
+    """``"drake <version>"`` of the installed wheel."""
     from importlib.metadata import version
 
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    # uncommitted changes to what the sweep runs (the library, the sims, the data), not to the papers' prose
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "forceasm", "sims",
-                            "data/schimmels1992/fixture_321.toml", "data/schimmels1992/drake_fixture_321.toml"],
-                           capture_output=True, text=True).stdout.strip()
-    return (f"# python -m sims.fixture_321 --sweep; commit {commit}{'+dirty' if dirty else ''}; "
-            f"drake {version('drake')}; {datetime.date.today().isoformat()}\n")
+    return f"drake {version('drake')}"
 
 
-def write_results(frame, path, header: str) -> None:
-    """The sweep table under its provenance line (:func:`provenance`, taken when the sweep started)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(header + frame.to_csv(index=False, float_format="%.6g"), encoding="utf-8")
+def model_hash() -> str:
+    """Hash of the code and data values the sweep's rows depend on (:data:`MODEL_FILES`, the values of
+    both data files, the Drake version): a committed table made by other code is stale."""
+    import hashlib
+    import json
+
+    from forceasm import ROOT
+
+    h = hashlib.sha256()
+    for rel in MODEL_FILES:
+        h.update((ROOT / rel).read_bytes())
+    for key in (spatial.DATA_321, DATA):
+        h.update(json.dumps(fdata.load(key), sort_keys=True).encode())
+    h.update(engine_version().encode())
+    return h.hexdigest()[:16]
 
 
 def read_results(relpath: str = RESULTS) -> "pd.DataFrame":
-    """The committed sweep table (``data/<relpath>``), its provenance line skipped."""
-    import pandas as pd
+    """The committed sweep table (``data/<relpath>``, :func:`forceasm.results.read_table`).
 
-    return pd.read_csv(fdata.DATA / relpath, comment="#")
+    Raises :class:`forceasm.ledger.StaleResults` when it was made by other code (another
+    :func:`model_hash`): rerun ``make sweep-fixture-321``.
+    """
+    from forceasm import ledger, results
+
+    meta, frame = results.read_table(fdata.DATA / relpath)
+    if not results.is_current(meta, model_hash()):
+        raise ledger.StaleResults(f"{relpath} was made by model {meta['model']}; the code is model {model_hash()}: "
+                                  "rerun make sweep-fixture-321")
+    return frame
 
 
 def main(argv=None) -> None:
@@ -507,7 +524,9 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     if not args.sweep:
         parser.error("nothing to do without --sweep (make reproduce reads the committed table)")
-    header = provenance()               # before anything runs
+    from forceasm import results as fresults
+
+    model = model_hash()                # before anything runs: the code that makes the rows
     n = args.trials or int(fdata.value(DATA, "sweep_trials"))
     per_design = {name: sweep_trials(n, name) for name in ("1992", "1994")}
     trials = [t for ts, _ in per_design.values() for t in ts]
@@ -529,7 +548,7 @@ def main(argv=None) -> None:
         offset += len(ts)
     frame = pd.concat(frames, ignore_index=True)
     path = fdata.DATA / RESULTS
-    write_results(frame, path, header)
+    fresults.write_table(path, frame, command=COMMAND, engine=engine_version(), model=model)
     print(frame.to_string(index=False))
     print(f"wrote {path}")
 

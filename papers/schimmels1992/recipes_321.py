@@ -16,6 +16,7 @@ from functools import lru_cache
 import numpy as np
 
 from forceasm import data, fixtures, friction, quasistatic, spatial
+from forceasm.ledger import SuccessRate
 
 FIXTURE = spatial.DATA_321
 DRAKE = "schimmels1992/drake_fixture_321.toml"
@@ -392,18 +393,18 @@ def drake_rates_1994() -> list[float]:
     return drake_rates("1994")
 
 
-def drake_rate_within_provable(design: str) -> float:
-    """Drake success rate pooled over the swept μ ≤ μ_NS (where App. A guarantees assembly, to first order)."""
+def drake_rate_within_provable(design: str) -> SuccessRate:
+    """Drake successes in the valid runs pooled over the swept μ ≤ μ_NS (where App. A guarantees assembly)."""
     rows = _design_rows(design)
     rows = rows[rows["mu"] <= provable_friction()[design]]
-    return float(rows["drake_inserted"].sum() / rows["valid"].sum())
+    return SuccessRate(int(rows["drake_inserted"].sum()), int(rows["valid"].sum()))
 
 
-def drake_rate_within_provable_1992() -> float:
+def drake_rate_within_provable_1992() -> SuccessRate:
     return drake_rate_within_provable("1992")
 
 
-def drake_rate_within_provable_1994() -> float:
+def drake_rate_within_provable_1994() -> SuccessRate:
     return drake_rate_within_provable("1994")
 
 
