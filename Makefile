@@ -11,7 +11,7 @@ STAMP   := $(VENV)/.installed
 PAPERS  := schimmels1992 schimmels1994 simunovic1979 pham1979
 LIB     := $(shell find forceasm sims -name '*.py' -o -name '*.mplstyle')
 
-.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-unimate sweep-worktable sweep-fixture-drake sweep-fast-contact unimate-experiment
+.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-unimate sweep-worktable sweep-fixture-drake sweep-fixture-321 sweep-fast-contact unimate-experiment
 .DELETE_ON_ERROR:
 .SECONDEXPANSION:
 
@@ -44,7 +44,7 @@ bench: $(STAMP)
 	$(PY) -m forceasm bench
 
 # Long sweeps, outside `make reproduce` (minutes to hours; progress on the terminal).
-sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-bias sweep-unimate sweep-worktable sweep-insertion sweep-fast-contact
+sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-fixture-321 sweep-bias sweep-unimate sweep-worktable sweep-insertion sweep-fast-contact
 
 sweep-fixtures: $(STAMP)
 	$(PY) -m forceasm sweep fixtures
@@ -54,6 +54,10 @@ sweep-friction: $(STAMP)
 
 sweep-fixture-drake: $(STAMP)
 	$(PY) -m forceasm sweep fixture-drake
+
+# Writes the committed table data/schimmels1992/results/fixture_321_sweep.csv (make reproduce reads it).
+sweep-fixture-321: $(STAMP)
+	$(PY) -m forceasm sweep fixture-321
 
 sweep-bias: $(STAMP)
 	$(PY) -m forceasm sweep bias

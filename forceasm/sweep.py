@@ -91,6 +91,12 @@ def _run_fixture_drake(executor, _trials_per_cell) -> None:
     fixture.main(["--sweep"], executor=executor)
 
 
+def _run_fixture_321(_executor, _trials_per_cell) -> None:
+    from sims import fixture_321
+
+    fixture_321.main(["--sweep"])
+
+
 def _run_fixtures(_executor, _trials_per_cell) -> None:
     from forceasm import quasistatic
 
@@ -131,6 +137,9 @@ SWEEPS = {s.name: s for s in (
     Sweep("fixture-drake", "S&P 1992/1994: Drake fixture misalignment and friction sweeps -> build/sims/fixture/",
           lambda _: "sweep_trials poses per cell (data/schimmels199*/drake_fixture.toml)", _run_fixture_drake,
           uses_executor=True),
+    Sweep("fixture-321", "extension: the 3-2-1 fixture in Drake (6-DOF), both designs against μ "
+          "-> data/schimmels1992/results/", lambda _: "sweep_trials misalignments per μ and design "
+          "(data/schimmels1992/drake_fixture_321.toml)", _run_fixture_321),
     Sweep("fixtures", "S&P 1992 §VII: quasi-static LCP Monte Carlo, 10 000 trials per magnitude",
           lambda _: "120 000 quasi-static trials", _run_fixtures),
     Sweep("friction", "S&P 1994: success-rate and finite-motion sweeps -> build/schimmels1994_*.csv",
