@@ -71,7 +71,7 @@ lock:
 	rm -rf build/lockvenv && $(PYTHON3) -m venv build/lockvenv
 	build/lockvenv/bin/pip install --quiet -r requirements.in
 	{ echo "# Exact pins for Python 3.11 (x86_64 Linux). Regenerate with 'make lock'."; \
-	  build/lockvenv/bin/pip freeze --all | grep -v "^pip=="; } > requirements.lock.tmp && mv requirements.lock.tmp requirements.lock
+	  build/lockvenv/bin/pip freeze --all --exclude-editable | grep -v "^pip=="; } > requirements.lock.tmp && mv requirements.lock.tmp requirements.lock
 
 clean:
 	rm -rf build
