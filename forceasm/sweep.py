@@ -54,6 +54,48 @@ def _run_insertion(executor, trials_per_cell: int | None) -> None:
     print(f"wrote {out / 'insertion_trials.csv'} and {out / 'insertion_cells.csv'}")
 
 
+def _mujoco_size(trials_per_cell: int | None) -> str:
+    from sims import mujoco_insertion as mi
+
+    n = sum(len(t) for t in mi.headline_trials(trials_per_cell).values())
+    return f"{n} MuJoCo trials in {len(mi.HEADLINE_CELLS)} cells"
+
+
+def _mujoco_command(name: str, trials_per_cell: int | None) -> str:
+    return f"python -m forceasm sweep {name}" + (
+        f" --trials-per-cell {trials_per_cell}" if trials_per_cell is not None else "")
+
+
+def _run_insertion_mujoco(executor, trials_per_cell: int | None) -> None:
+    from forceasm import results
+    from sims import mujoco_insertion as mi
+
+    trials, cells = mi.sweep(executor=executor, trials_per_cell=trials_per_cell)
+    out = ROOT / "data" / "pham1979" / "results"
+    for name, frame in (("mujoco_trials.csv", trials), ("mujoco_cells.csv", cells)):
+        results.write_table(out / name, frame, command=_mujoco_command("insertion-mujoco", trials_per_cell),
+                            engine=mi.engine_version(), model=mi.model_hash())
+    print(cells.to_string(index=False))
+    print(f"wrote {out / 'mujoco_trials.csv'} and {out / 'mujoco_cells.csv'}")
+
+
+def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
+    from forceasm import results
+    from sims import insertion as ins
+    from sims import mujoco_insertion as mi
+
+    flat = [t for trials in mi.headline_trials(trials_per_cell).values() for t in trials]
+    drake = ins.run_trials_cached(flat, executor=executor)
+    mujoco = mi.run_trials_cached(flat, executor=executor)
+    table = mi.trial_comparison(drake, mujoco)
+    path = results.write_table(ROOT / "data" / "pham1979" / "results" / "engine_trials.csv", table,
+                               command=_mujoco_command("insertion-engines", trials_per_cell),
+                               engine=f"{ins.engine_version()} + {mi.engine_version()}",
+                               model=f"{ins.model_hash()}+{mi.model_hash()}")
+    print(table[~table.agree].to_string(index=False))
+    print(f"{int(table.agree.sum())}/{len(table)} trials agree; wrote {path}")
+
+
 def _run_fixture_drake(executor, _trials_per_cell) -> None:
     from sims import fixture
 
@@ -87,6 +129,10 @@ def _run_worktable(_executor, _trials_per_cell) -> None:
 SWEEPS = {s.name: s for s in (
     Sweep("insertion", "Pham §6.4: compliant-wrist insertion cells (Drake) -> data/pham1979/results/",
           _insertion_size, _run_insertion, uses_executor=True, takes_trials_per_cell=True),
+    Sweep("insertion-mujoco", "Pham §6.4: the headline insertion cells in MuJoCo (second engine) -> data/pham1979/results/",
+          _mujoco_size, _run_insertion_mujoco, uses_executor=True, takes_trials_per_cell=True),
+    Sweep("insertion-engines", "Drake and MuJoCo on the same headline trials, trial by trial -> data/pham1979/results/",
+          lambda n: _mujoco_size(n).replace("MuJoCo trials", "trials in Drake and in MuJoCo"), _run_insertion_engines, uses_executor=True, takes_trials_per_cell=True),
     Sweep("fixture-drake", "S&P 1992/1994: Drake fixture misalignment and friction sweeps -> build/sims/fixture/",
           lambda _: "sweep_trials poses per cell (data/schimmels199*/drake_fixture.toml)", _run_fixture_drake,
           uses_executor=True),
@@ -108,7 +154,7 @@ def _epilog() -> str:
             size = sweep.size(None)
         except Exception as exc:  # a sweep whose inputs cannot be read still gets listed
             size = f"size unknown ({type(exc).__name__})"
-        rows.append(f"  {sweep.name:<14} {sweep.description}\n  {'':<14} size: {size}")
+        rows.append(f"  {sweep.name:<17} {sweep.description}\n  {'':<17} size: {size}")
     return "sweeps:\n" + "\n".join(rows)
 
 

@@ -398,3 +398,201 @@ def run_trial(trial: ins.Trial, settings: MujocoSettings | None = None, *, keep_
         simulated_s=float(t_last), wall_seconds=time.perf_counter() - started,
         trace={key: np.asarray(val) for key, val in trace.items()} if keep_trace else {},
         timing=dict(setup_cpu_s=setup_cpu, step_cpu_s=step_cpu, steps=k, total_cpu_s=setup_cpu + step_cpu))
+
+
+# --------------------------------------------------------------------------- #
+# many trials, a result cache, the headline sweep
+# --------------------------------------------------------------------------- #
+
+#: The cells both engines run (the lead's list in :mod:`sims.insertion` when it has one).
+HEADLINE_CELLS = getattr(ins, "HEADLINE_CELLS", (
+    "unimate_1.0mm", "unimate_1.2mm", "unimate_1.0mm_tilted", "unimate_1.2mm_tilted"))
+#: Fewest valid trials a reported success rate may rest on (project standard).
+MIN_TRIALS = 30
+
+
+def _run_one(args) -> ins.TrialResult:
+    trial, settings, keep_trace = args
+    return run_trial(trial, settings, keep_trace=keep_trace)
+
+
+def run_trials(trials: list[ins.Trial], settings: MujocoSettings | None = None, *,
+               executor: Executor | None = None, keep_trace: bool = False, on_result=None) -> list[ins.TrialResult]:
+    """Run ``trials`` in MuJoCo through ``executor.submit`` (:func:`sims.sweeps.run_ordered`), results in order.
+
+    ``executor`` is any ``concurrent.futures.Executor`` (a local process pool by default,
+    or a Dask cluster's ``client.get_executor()``); ``on_result(index, result)`` is called
+    as each trial finishes.
+    """
+    settings = settings_from_data() if settings is None else settings
+    jobs = [(trial, settings, keep_trace) for trial in trials]
+    return sweeps.run_ordered(_run_one, jobs, executor=executor, on_result=on_result)
+
+
+def engine_version() -> str:
+    """``"mujoco <version>"`` of the installed MuJoCo bindings."""
+    import mujoco
+
+    return f"mujoco {mujoco.__version__}"
+
+
+@lru_cache(maxsize=1)
+def model_hash() -> str:
+    """Hash of what a MuJoCo trial's result and the headline tables depend on besides trial and settings.
+
+    This module's source, both data files, the MuJoCo version, the source of the pieces of
+    :mod:`sims.insertion` the model and its sweep take (hole, target depth, rest tilt, wedge
+    test, trial sampling and cells) and Eq. 6.3's numbers for a unit design, so that an
+    edit elsewhere in :mod:`sims.insertion` does not make these results stale.
+    """
+    import hashlib
+    import inspect
+
+    import mujoco
+
+    from forceasm import ROOT
+
+    digest = hashlib.sha256(mujoco.__version__.encode())
+    for rel in ("sims/mujoco_insertion.py", f"data/{DATA_FILE}", f"data/{ins.DATA_FILE}"):
+        digest.update((ROOT / rel).read_bytes())
+    for func in (ins.hole_pieces, ins.target_depth_m, ins._tilt_rotation, ins._is_wedge, ins.sample_trials,
+                 ins.sweep_cells, ins.cell_trials, ins.TrialSpace, ins.Trial):
+        digest.update(inspect.getsource(func).encode())
+    digest.update(repr(HEADLINE_CELLS).encode())
+    from sims.wrist import WristDesign
+
+    digest.update(np.ascontiguousarray(stiffness_matrix_si(WristDesign(1.0, 2.0, 3.0)), dtype=float).tobytes())
+    return digest.hexdigest()[:16]
+
+
+def _cache_path(trial: ins.Trial, settings: MujocoSettings, keep_trace: bool):
+    import hashlib
+
+    from forceasm import ROOT
+
+    key = hashlib.sha256(repr((trial, settings, keep_trace, model_hash())).encode()).hexdigest()[:24]
+    return ROOT / "build" / "sims" / "insertion_mujoco" / f"{key}.pkl"
+
+
+def run_trials_cached(trials: list[ins.Trial], settings: MujocoSettings | None = None, *,
+                      executor: Executor | None = None, keep_trace: bool = False) -> list[ins.TrialResult]:
+    """:func:`run_trials` with a result cache under ``build/sims/insertion_mujoco/``.
+
+    A result is reused only when the trial, the settings and :func:`model_hash` are
+    unchanged (the key hashes all three), so a cached result is what the code computes now.
+    """
+    settings = settings_from_data() if settings is None else settings
+    jobs = [(trial, settings, keep_trace) for trial in trials]
+    return sweeps.run_cached(_run_one, jobs, [_cache_path(t, settings, keep_trace) for t in trials],
+                             executor=executor)
+
+
+def headline_trials(trials_per_cell: int | None = None) -> dict[str, list[ins.Trial]]:
+    """The trials of every :data:`HEADLINE_CELLS` cell, exactly those the Drake full sweep runs.
+
+    ``trials_per_cell`` defaults to each cell's full count (``Cell.n_full``) and must be
+    at least :data:`MIN_TRIALS`.
+    """
+    if trials_per_cell is not None and (int(trials_per_cell) != trials_per_cell or trials_per_cell < MIN_TRIALS):
+        raise ValueError(f"trials_per_cell must be an integer ≥ {MIN_TRIALS}, got {trials_per_cell!r}")
+    cells = {cell.name: cell for cell in ins.sweep_cells()}
+    missing = [name for name in HEADLINE_CELLS if name not in cells]
+    if missing:
+        raise ValueError(f"headline cells {missing} are not in sims.insertion.sweep_cells()")
+    out = {name: ins.cell_trials(cells[name], full=True, trials_per_cell=trials_per_cell) for name in HEADLINE_CELLS}
+    short = {name: len(t) for name, t in out.items() if len(t) < MIN_TRIALS}
+    if short:
+        raise ValueError(f"cells {short} have fewer than {MIN_TRIALS} trials; pass trials_per_cell")
+    return out
+
+
+def result_tables(cell_results: dict[str, list[ins.TrialResult]]):
+    """``(per-trial DataFrame, per-cell DataFrame)`` in the columns of :func:`sims.insertion.sweep`."""
+    import pandas as pd
+
+    cells = {cell.name: cell for cell in ins.sweep_cells()}
+    rows, summary = [], []
+    for name, results in cell_results.items():
+        cell = cells[name]
+        head = {"cell": name, "group": cell.group, **dict(cell.keys)}
+        rows += [head | r.row() for r in results]
+        summary.append(head | ins.success_rate(results)
+                       | {o: sum(r.outcome == o for r in results if r.valid) for o in ins.OUTCOMES})
+    return pd.DataFrame(rows), pd.DataFrame(summary)
+
+
+def sweep(*, executor: Executor | None = None, trials_per_cell: int | None = None, cached: bool = True):
+    """Run the headline cells in MuJoCo; returns ``(per-trial DataFrame, per-cell DataFrame)``."""
+    per_cell = headline_trials(trials_per_cell)
+    flat = [t for trials in per_cell.values() for t in trials]
+    results = (run_trials_cached if cached else run_trials)(flat, executor=executor)
+    grouped, start = {}, 0
+    for name, trials in per_cell.items():
+        grouped[name], start = results[start:start + len(trials)], start + len(trials)
+    return result_tables(grouped)
+
+
+# --------------------------------------------------------------------------- #
+# Drake against MuJoCo
+# --------------------------------------------------------------------------- #
+
+
+def _interval_text(k: int, n: int, low: float, high: float) -> str:
+    return f"{k}/{n} [{low:.2f}, {high:.2f}]" if n else "0/0"
+
+
+def engine_comparison(drake_cells_frame, mujoco_cells_frame):
+    """Per-cell success rates of both engines: k/n of valid runs and the 95 % Wilson interval.
+
+    Both frames are per-cell tables as :func:`sims.insertion.sweep` and :func:`sweep` write
+    them (columns ``cell, n, inserted, invalid, low, high``; rates as
+    :func:`sims.insertion.success_rate`). Returns one row per cell present in both, in the
+    MuJoCo table's order: ``cell``, for each engine ``<engine>_k``, ``_n``, ``_invalid``,
+    ``_rate``, ``_low``, ``_high`` and ``<engine>`` (the text ``k/n [low, high]``).
+
+    >>> import pandas as pd
+    >>> d = pd.DataFrame([dict(cell="a", n=40, inserted=38, invalid=0, rate=0.95, low=0.835, high=0.986)])
+    >>> engine_comparison(d, d)[["cell", "drake", "mujoco"]].values.tolist()
+    [['a', '38/40 [0.83, 0.99]', '38/40 [0.83, 0.99]']]
+    """
+    import pandas as pd
+
+    need = ("cell", "n", "inserted", "invalid", "rate", "low", "high")
+    for label, frame in (("drake_cells_frame", drake_cells_frame), ("mujoco_cells_frame", mujoco_cells_frame)):
+        absent = [c for c in need if c not in frame.columns]
+        if absent:
+            raise ValueError(f"{label} lacks the columns {absent}")
+    columns = {"n": "n", "inserted": "k", "invalid": "invalid", "rate": "rate", "low": "low", "high": "high"}
+    frames = []
+    for engine, frame in (("drake", drake_cells_frame), ("mujoco", mujoco_cells_frame)):
+        part = frame[list(need)].rename(columns={c: f"{engine}_{columns[c]}" for c in need if c != "cell"})
+        part[engine] = [_interval_text(int(k), int(n), lo, hi) for k, n, lo, hi in
+                        part[[f"{engine}_k", f"{engine}_n", f"{engine}_low", f"{engine}_high"]].itertuples(index=False)]
+        frames.append(part)
+    both = frames[1][["cell"]].merge(frames[0], on="cell").merge(frames[1], on="cell")
+    if both.empty:
+        raise ValueError("the Drake and MuJoCo tables have no cell in common")
+    return both.reset_index(drop=True)
+
+
+def trial_comparison(drake_results: list[ins.TrialResult], mujoco_results: list[ins.TrialResult]):
+    """One row per trial run by both engines: outcomes, validity, penetration (µm), peak force, final tilt.
+
+    The two lists must hold the results of the same trials in the same order.
+    """
+    import pandas as pd
+
+    if [r.trial for r in drake_results] != [r.trial for r in mujoco_results]:
+        raise ValueError("drake_results and mujoco_results must be results of the same trials, in the same order")
+    rows = []
+    for dr, mj in zip(drake_results, mujoco_results):
+        t = dr.trial
+        rows.append(dict(trial=t.label, lateral_x_mm=1e3 * t.lateral_error_m[0], lateral_y_mm=1e3 * t.lateral_error_m[1],
+                         tilt_deg=math.degrees(t.tilt_rad), tilt_azimuth_rad=t.tilt_azimuth_rad, friction=t.friction,
+                         drake=dr.outcome, mujoco=mj.outcome, drake_valid=dr.valid, mujoco_valid=mj.valid,
+                         agree=dr.outcome == mj.outcome,
+                         drake_pen_um=1e6 * dr.max_penetration_m, mujoco_pen_um=1e6 * mj.max_penetration_m,
+                         drake_peak_N=dr.peak_force_N, mujoco_peak_N=mj.peak_force_N,
+                         drake_depth_mm=1e3 * dr.depth_m, mujoco_depth_mm=1e3 * mj.depth_m,
+                         drake_tilt_deg=math.degrees(dr.final_tilt_rad), mujoco_tilt_deg=math.degrees(mj.final_tilt_rad)))
+    return pd.DataFrame(rows)
