@@ -50,6 +50,8 @@ from sims.wrist import stiffness_matrix_si
 
 DATA_FILE = "pham1979/insertion_mujoco.toml"
 INTEGRATORS = ("discrete", "implicitfast", "implicit", "Euler", "RK4")
+#: Gravity along -z, m/s² (Drake's default, so both engines load the wrist alike).
+GRAVITY_M_PER_S2 = 9.81
 
 
 @dataclass(frozen=True)
@@ -164,7 +166,7 @@ def wrist_joint_gains(design) -> tuple[np.ndarray, np.ndarray]:
 
 def _static_sag(trial: ins.Trial, settings: ins.SimSettings, R_rest: np.ndarray, stiffness: np.ndarray) -> np.ndarray:
     """Joint displacement ``[δp; δθ]`` of the platform about O (rest frame) under gravity, ``K⁻¹ w``."""
-    g = np.array([0.0, 0.0, -9.81])
+    g = np.array([0.0, 0.0, -GRAVITY_M_PER_S2])
     radius, length = 0.5 * trial.peg_diameter_m, trial.peg_length_m
     peg_mass = settings.peg_density_kg_per_m3 * math.pi * radius**2 * length
     peg_centre = np.array([0.0, 0.0, 0.5 * length - trial.compliance_offset_m])
@@ -209,7 +211,7 @@ def model_xml(trial: ins.Trial, settings: MujocoSettings) -> tuple[str, dict]:
   <option timestep="{_num(dt)}" integrator="{settings.integrator}" cone="{settings.cone}" solver="{settings.solver}"
           iterations="{settings.solver_iterations}" tolerance="{_num(settings.solver_tolerance)}"
           ccd_tolerance="{_num(settings.ccd_tolerance)}" ccd_iterations="{settings.ccd_iterations}"
-          gravity="0 0 -9.81"/>
+          gravity="0 0 {_num(-GRAVITY_M_PER_S2)}"/>
   <worldbody>
     {chr(10).join(hole)}
     <body name="flange" pos="{_num(p_O[0])} {_num(p_O[1])} 0">
@@ -562,10 +564,10 @@ def engine_comparison(drake_cells_frame, mujoco_cells_frame):
         absent = [c for c in need if c not in frame.columns]
         if absent:
             raise ValueError(f"{label} lacks the columns {absent}")
-    columns = {"n": "n", "inserted": "k", "invalid": "invalid", "rate": "rate", "low": "low", "high": "high"}
+    columns = {"inserted": "k", "n": "n", "invalid": "invalid", "rate": "rate", "low": "low", "high": "high"}
     frames = []
     for engine, frame in (("drake", drake_cells_frame), ("mujoco", mujoco_cells_frame)):
-        part = frame[list(need)].rename(columns={c: f"{engine}_{columns[c]}" for c in need if c != "cell"})
+        part = frame[["cell", *columns]].rename(columns={c: f"{engine}_{short}" for c, short in columns.items()})
         part[engine] = [_interval_text(int(k), int(n), lo, hi) for k, n, lo, hi in
                         part[[f"{engine}_k", f"{engine}_n", f"{engine}_low", f"{engine}_high"]].itertuples(index=False)]
         frames.append(part)
