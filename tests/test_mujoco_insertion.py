@@ -135,3 +135,10 @@ def test_headline_trials_are_the_drake_sweep_trials():
         assert mine == ins.cell_trials(cells[name], full=True, trials_per_cell=30)
     with pytest.raises(ValueError, match="trials_per_cell"):
         mi.headline_trials(5)
+
+
+def test_docstring_examples():
+    import doctest
+
+    result = doctest.testmod(mi, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0 and result.failed == 0
