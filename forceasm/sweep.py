@@ -80,6 +80,8 @@ def _run_insertion_mujoco(executor, trials_per_cell: int | None) -> None:
 
 
 def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
+    from importlib import metadata  # pydrake has no __version__ (sims.insertion.engine_version says "unknown")
+
     from forceasm import results
     from sims import insertion as ins
     from sims import mujoco_insertion as mi
@@ -90,7 +92,7 @@ def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
     table = mi.trial_comparison(drake, mujoco)
     path = results.write_table(ROOT / "data" / "pham1979" / "results" / "engine_trials.csv", table,
                                command=_mujoco_command("insertion-engines", trials_per_cell),
-                               engine=f"{ins.engine_version()} + {mi.engine_version()}",
+                               engine=f"drake {metadata.version('drake')} + {mi.engine_version()}",
                                model=f"{ins.model_hash()}+{mi.model_hash()}")
     print(table[~table.agree].to_string(index=False))
     print(f"{int(table.agree.sum())}/{len(table)} trials agree; wrote {path}")
