@@ -2,26 +2,86 @@
 from its data, and every error found in it, each with the callable that computes it.
 
 A paper's ledger is ``papers/<key>/claims.toml`` plus any topic files
-``papers/<key>/claims_*.toml`` (ids unique across them). ``claims.toml`` opens
-with a ``[paper]`` table (title, authors, year, venue). Each claim::
+``papers/<key>/claims_*.toml``. Ids are unique across all four ledgers and say what
+they name: an equation, table or figure of the source (``VII-Bv``, ``C-52-…``,
+``FigE1-…``, ``T1-o1``), ``Ex1-``/``Ex2-`` for the worked Examples 1 and 2 of the 1994
+paper, ``ERR-``/``OCR-`` for a 1992 error of the authors / of our text, ``EXT-`` for an
+extension beyond the source. ``claims.toml`` opens with a ``[paper]`` table (title,
+authors, year, venue). Each claim::
 
     [[claim]]
-    id = "VII-Bv"                        # unique within the paper
-    kind = "printed"                     # printed | derived | erratum
+    id = "VII-Bv"
+    kind = "printed"                     # printed | derived | erratum | outcome
+    evidence = "confirmation"            # confirmation | consistency (see below)
     quantity = "nominal-velocity basis B_v = -(W^T)^-1"
     source = "§VII.A, Eq. (52)"          # as the paper names it; never a file of ours
-    value = [[1.414, -2.0, 1.0], ...]    # number, bool or nested list (erratum: the printed value)
+    value = [[1.414, -2.0, 1.0], ...]    # number, bool or nested list, digit for digit as printed
     unit = "-"
-    atol = 5e-4                          # |reproduced - value| <= atol + rtol*|value|, elementwise
-    rtol = 0.0                           # optional
     compute = "papers.schimmels1992.recipes:nominal_velocity_basis"   # zero-argument callable
+    # derived and erratum claims (and a printed claim that needs more than the rule):
+    atol = 5e-4                          # |reproduced - reference| <= atol + rtol*|reference|
+    rtol = 0.0                           # optional
+    tolerance_why = "..."                # printed only: why the tolerance rule is not enough
     # erratum only:
+    origin = "source"                    # source | ocr | consequence
+    follows = "T1-o1-text"               # consequence only: the erratum it follows from
     corrected = -4.0                     # the right value; reproduced must match it, not `value`
-    test = "tests/test_fixtures.py::test_erratum_E2"   # the test that shows which is right
+    test = "tests/test_fixtures.py::test_erratum_sign_of_eq20"   # the test that shows which is right
     note = "why the printed value is wrong"
+
+Evidence. ``confirmation``: our value is computed independently of the reference
+value (a printed number, or a reference reached by another route: a closed form, a
+second model) and agrees with it. ``consistency``: the reference value was an input
+of our reconstruction, so agreement shows only that the code is consistent with it;
+its ``note`` must say which of the three it is: *fitted* (a geometry, order or scale
+chosen to match it), *transcribed* (the number is read back from our own data file)
+or *by construction* (true whatever the code computes elsewhere). Never mark a fitted
+or transcribed value a confirmation.
+
+Origin of an erratum. ``source``: an error of the authors, shown by an independent
+derivation (this includes a printed value truncated where the rule below needs it
+rounded); ``ocr``: damage in our text of the source, the corrected value being what
+the source most likely prints; ``consequence``: an error that follows from another
+erratum of the same paper, named by ``follows``, and is not counted as a separate error.
+
+The tolerance rule for printed values (``printed_tolerance``). A printed number
+agrees with ours when they differ by at most half a unit of its last printed digit:
+``0.470`` ± 0.0005, ``-0.47`` ± 0.005, ``12`` ± 0.5; in scientific notation the unit is
+that of the mantissa's last digit, so the tolerance is relative (``4.06e35`` ±
+0.005e35). The value is therefore typed with exactly the printed digits. A number
+the source gives in closed form (``√2/2``) is typed to full double precision and
+compared to 1e-12 relative: floating-point, not a widening. Booleans compare exactly.
+Rounding, not truncation, is the rule for every claim: a printed value that is our
+value truncated is an erratum (origin ``source``). A printed claim that needs a wider
+tolerance sets ``atol`` (and ``rtol``) together with ``tolerance_why``; an erratum's
+printed ``value`` counts as matched under the same rule, so a printing difference
+within half a digit can never be called an erratum.
 
 Statuses: ``pass``/``fail`` for printed and derived claims; ``erratum`` when the
 reproduced value matches ``corrected`` and not the printed ``value``, else ``fail``.
+
+Success rates. A compute callable may return a :class:`SuccessRate` (``k`` successes
+in ``n`` valid trials). A ``derived`` claim then compares the rate ``k/n`` with
+``value`` within ``atol`` (a ``printed`` one under the rule above). A claim of kind ``outcome`` is a statement that
+something succeeds for which the source prints no rate ("consistently inserting")::
+
+    [[claim]]
+    id = "INS-drill-press-tilt"
+    kind = "outcome"                     # no value, unit or atol
+    evidence = "confirmation"
+    quantity = "simulated insertions from the drill-press misalignments"
+    source = "§6.4"
+    compute = "papers.pham1979.recipes_insertion:drill_press_success"   # returns a SuccessRate
+    note = "what 'success' means here"
+
+Its status is ``pass`` when the lower end of the 95 % Wilson interval of k/n is at
+least ``OUTCOME_LOWER_BOUND`` (0.8) and ``not reproduced`` otherwise; a rate needs at
+least ``MIN_TRIALS`` (30) valid trials, fewer is ``fail``. ``not reproduced`` is a
+finding, not a breakage: it is shown in the report and summary line, and
+``claims --check`` does not fail on it. A claim whose callable raises
+:class:`StaleResults` (its committed sweep table was made by other code) is ``stale``,
+shown and counted the same way. For every claim whose callable returns a
+SuccessRate, ``build/claims.csv`` fills the columns ``n``, ``ci_low`` and ``ci_high``.
 """
 
 from __future__ import annotations
@@ -30,7 +90,8 @@ import importlib
 import json
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from decimal import Decimal
 from pathlib import Path
 from typing import Any
 
@@ -38,16 +99,117 @@ import numpy as np
 
 from forceasm import ROOT
 
-KINDS = ("printed", "derived", "erratum")
-REQUIRED = ("id", "kind", "quantity", "source", "value", "unit", "atol", "compute")
+KINDS = ("printed", "derived", "erratum", "outcome")
+EVIDENCE = ("confirmation", "consistency")
+ORIGINS = ("source", "ocr", "consequence")
+CONSISTENCY_BASES = ("fitted", "transcribed", "by construction")
+REQUIRED = {
+    "printed": ("id", "kind", "evidence", "quantity", "source", "value", "unit", "compute"),
+    "derived": ("id", "kind", "evidence", "quantity", "source", "value", "unit", "atol", "compute"),
+    "erratum": ("id", "kind", "evidence", "origin", "quantity", "source", "value", "unit", "atol", "compute",
+                "corrected", "test"),
+    "outcome": ("id", "kind", "evidence", "quantity", "source", "compute"),
+}
+OPTIONAL = {
+    "printed": ("atol", "rtol", "tolerance_why", "note"),
+    "derived": ("rtol", "note"),
+    "erratum": ("rtol", "follows", "note"),
+    "outcome": ("note",),
+}
+CLOSED_FORM_RTOL = 1e-12   # a value typed to full precision from a closed form (see the rule)
 CSV_COLUMNS = (
     "paper", "claim_id", "kind", "quantity", "source", "paper_value",
-    "reproduced_value", "abs_error", "tolerance", "status",
+    "reproduced_value", "abs_error", "tolerance", "status", "n", "ci_low", "ci_high", "evidence", "origin",
 )
+OUTCOME_LOWER_BOUND = 0.8  # an outcome claim passes when the Wilson interval's lower end reaches this
+MIN_TRIALS = 30            # valid trials a reported success rate must rest on
+NOT_REPRODUCED = "not reproduced"
+STALE = "stale"
+
+
+class StaleResults(RuntimeError):
+    """Raised by a compute callable whose committed results table was made by other code.
+
+    The claim's status becomes ``stale`` (shown and counted, not failing ``--check``):
+    the table under ``data/<key>/results/`` must be regenerated by its sweep.
+    """
 
 
 class LedgerError(ValueError):
     """A malformed claims file."""
+
+
+@dataclass(frozen=True)
+class SuccessRate:
+    """``k`` successes in ``n`` valid trials.
+
+    >>> r = SuccessRate(28, 30)
+    >>> round(r.rate, 4), [round(x, 4) for x in r.wilson()]
+    (0.9333, [0.7868, 0.9815])
+    """
+
+    k: int
+    n: int
+
+    def __post_init__(self):
+        for name in ("k", "n"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise TypeError(f"SuccessRate.{name} must be an integer, got {type(value).__name__}")
+        if self.n < 1:
+            raise ValueError(f"SuccessRate needs n >= 1 valid trials, got n = {self.n}")
+        if not 0 <= self.k <= self.n:
+            raise ValueError(f"SuccessRate needs 0 <= k <= n, got k = {self.k}, n = {self.n}")
+
+    @property
+    def rate(self) -> float:
+        return self.k / self.n
+
+    def wilson(self, confidence: float = 0.95) -> tuple[float, float]:
+        """The Wilson score interval ``(low, high)`` of ``k/n`` at ``confidence``."""
+        from scipy.stats import binomtest
+
+        if not 0 < confidence < 1:
+            raise ValueError(f"confidence must lie in (0, 1), got {confidence}")
+        ci = binomtest(int(self.k), int(self.n)).proportion_ci(confidence_level=confidence, method="wilson")
+        return float(ci.low), float(ci.high)
+
+    def __str__(self) -> str:
+        low, high = self.wilson()
+        return f"{self.k}/{self.n} (95 % Wilson {low:.3f}–{high:.3f})"
+
+
+def printed_tolerance(value) -> Any:
+    """Half a unit of the last printed digit of each number (the rule of this module).
+
+    ``value`` holds the numbers as parsed with ``decimal.Decimal`` (so ``0.470`` keeps
+    its zero), ints or bools, possibly nested; the result has the same nesting, in floats.
+
+    >>> from decimal import Decimal as D
+    >>> printed_tolerance([D("0.470"), D("-0.47"), 12, D("4.06e35"), True])
+    [0.0005, 0.005, 0.5, 5e+32, 0.0]
+    >>> printed_tolerance(D("0.7071067811865476"))  # closed form typed in full: floating point
+    7.071067811865476e-13
+    """
+    if isinstance(value, list):
+        return [printed_tolerance(v) for v in value]
+    if isinstance(value, bool):
+        return 0.0
+    if isinstance(value, int):
+        return 0.5
+    if isinstance(value, Decimal):
+        half_digit = float(Decimal(5).scaleb(value.as_tuple().exponent - 1))
+        return max(half_digit, CLOSED_FORM_RTOL * abs(float(value)))
+    raise TypeError(f"a printed value must be a number, bool or list, got {type(value).__name__}")
+
+
+def _floats(value):
+    """Decimals (from parsing) to floats, keeping ints, bools and nesting."""
+    if isinstance(value, list):
+        return [_floats(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _floats(v) for k, v in value.items()}
+    return float(value) if isinstance(value, Decimal) else value
 
 
 @dataclass(frozen=True)
@@ -57,17 +219,31 @@ class Claim:
     kind: str
     quantity: str
     source: str
-    value: Any
-    unit: str
-    atol: float
     compute: str
+    evidence: str = "confirmation"
+    value: Any = None
+    unit: str = "-"
+    atol: float = 0.0
     rtol: float = 0.0
     corrected: Any = None
     test: str | None = None
     note: str = ""
     file: str = ""
+    origin: str | None = None
+    follows: str | None = None
+    tolerance_why: str = ""
+    printed_tol: Any = None  # half a unit of each printed digit (printed and erratum claims)
+
+    @property
+    def uses_rule(self) -> bool:
+        """Whether ``value`` is compared under the printed-digit rule rather than ``atol``."""
+        return self.kind == "printed" and not self.tolerance_why
 
     def tolerance_text(self) -> str:
+        if self.kind == "outcome":
+            return f"Wilson low >= {OUTCOME_LOWER_BOUND:g}"
+        if self.uses_rule:
+            return f"half digit ({float(np.min(self.printed_tol)):g})"
         return f"{self.atol:g}" if not self.rtol else f"{self.atol:g}+{self.rtol:g}|x|"
 
 
@@ -79,10 +255,11 @@ class Result:
     status: str = "fail"
     error: str = ""
     seconds: float = 0.0
-    extra: dict = field(default_factory=dict)
+    rate: SuccessRate | None = None
 
     def row(self) -> dict:
         c = self.claim
+        low, high = self.rate.wilson() if self.rate else ("", "")
         return {
             "paper": c.paper,
             "claim_id": c.id,
@@ -94,12 +271,45 @@ class Result:
             "abs_error": f"{self.abs_error:.3g}",
             "tolerance": c.tolerance_text(),
             "status": self.status,
+            "n": self.rate.n if self.rate else "",
+            "ci_low": f"{low:.4f}" if self.rate else "",
+            "ci_high": f"{high:.4f}" if self.rate else "",
+            "evidence": c.evidence,
+            "origin": c.origin or "",
         }
 
 
 def paper_info(paper: str) -> dict:
     with (ROOT / "papers" / paper / "claims.toml").open("rb") as fh:
         return tomllib.load(fh).get("paper", {})
+
+
+def _check_entry(entry: dict, where: str) -> None:
+    kind = entry.get("kind")
+    if kind not in KINDS:
+        raise LedgerError(f"{where}: kind must be one of {KINDS}, got {kind!r}")
+    missing = [k for k in REQUIRED[kind] if k not in entry]
+    if missing:
+        raise LedgerError(f"{where}: missing {missing}")
+    unknown = set(entry) - set(REQUIRED[kind]) - set(OPTIONAL[kind])
+    if unknown:
+        raise LedgerError(f"{where}: unknown keys {sorted(unknown)} for a {kind} claim"
+                          + (" (an outcome claim has no value, unit or tolerance)" if kind == "outcome" else ""))
+    if entry["evidence"] not in EVIDENCE:
+        raise LedgerError(f"{where}: evidence must be one of {EVIDENCE}, got {entry['evidence']!r}")
+    if entry["evidence"] == "consistency" and not any(b in entry.get("note", "").lower() for b in CONSISTENCY_BASES):
+        raise LedgerError(f"{where}: a consistency check's note must say whether the value is "
+                          f"{', '.join(CONSISTENCY_BASES)}")
+    if kind == "printed" and ("atol" in entry or "rtol" in entry) != ("tolerance_why" in entry):
+        raise LedgerError(f"{where}: a printed claim is compared under the printed-digit rule; "
+                          "a wider atol/rtol needs a tolerance_why, and a tolerance_why an atol")
+    if kind == "erratum":
+        if entry["origin"] not in ORIGINS:
+            raise LedgerError(f"{where}: origin must be one of {ORIGINS}, got {entry['origin']!r}")
+        if (entry["origin"] == "consequence") != ("follows" in entry):
+            raise LedgerError(f"{where}: an erratum of origin 'consequence' (and only one) names the erratum it follows")
+    if ":" not in entry["compute"]:
+        raise LedgerError(f"{where}: compute must be 'module:function'")
 
 
 def load_claims(paper: str) -> list[Claim]:
@@ -110,25 +320,34 @@ def load_claims(paper: str) -> list[Claim]:
     seen: dict[str, str] = {}
     for path in files:
         with path.open("rb") as fh:
-            raw = tomllib.load(fh)
+            raw = tomllib.load(fh, parse_float=Decimal)
         for entry in raw.get("claim", []):
             where = f"{path.relative_to(ROOT)} claim {entry.get('id', '?')!r}"
-            missing = [k for k in REQUIRED if k not in entry]
-            if missing:
-                raise LedgerError(f"{where}: missing {missing}")
-            unknown = set(entry) - set(REQUIRED) - {"rtol", "corrected", "test", "note"}
-            if unknown:
-                raise LedgerError(f"{where}: unknown keys {sorted(unknown)}")
-            if entry["kind"] not in KINDS:
-                raise LedgerError(f"{where}: kind must be one of {KINDS}, got {entry['kind']!r}")
-            if entry["kind"] == "erratum" and ("corrected" not in entry or "test" not in entry):
-                raise LedgerError(f"{where}: an erratum needs 'corrected' and 'test'")
-            if ":" not in entry["compute"]:
-                raise LedgerError(f"{where}: compute must be 'module:function'")
+            _check_entry(entry, where)
             if entry["id"] in seen:
                 raise LedgerError(f"{where}: id already used in {seen[entry['id']]}")
             seen[entry["id"]] = str(path.name)
-            claims.append(Claim(paper=paper, file=path.name, **entry))
+            printed_tol = printed_tolerance(entry["value"]) if entry["kind"] in ("printed", "erratum") else None
+            claims.append(Claim(paper=paper, file=path.name, printed_tol=printed_tol, **_floats(entry)))
+    errata = {c.id for c in claims if c.kind == "erratum"}
+    for c in claims:
+        if c.follows is not None and (c.follows not in errata or c.follows == c.id):
+            raise LedgerError(f"papers/{paper}/{c.file} claim {c.id!r}: follows {c.follows!r}, "
+                              "which is not another erratum of this paper")
+    return claims
+
+
+def load_all() -> list[Claim]:
+    """Every claim of every paper; ids must be unique across the ledgers."""
+    from forceasm import registry
+
+    claims, seen = [], {}
+    for paper in registry.papers():
+        for c in load_claims(paper):
+            if c.id in seen:
+                raise LedgerError(f"claim id {c.id!r} of {paper} is already used by {seen[c.id]}")
+            seen[c.id] = paper
+            claims.append(c)
     return claims
 
 
@@ -152,12 +371,20 @@ def max_abs_error(reproduced, expected) -> float:
     return float(np.max(np.where(np.isnan(diff), np.inf, diff)))
 
 
-def within(reproduced, expected, atol: float, rtol: float) -> bool:
+def within(reproduced, expected, atol, rtol: float = 0.0) -> bool:
+    """Elementwise ``|reproduced - expected| <= atol + rtol*|expected|``; ``atol`` may be an array."""
     a = np.asarray(reproduced, dtype=float)
     b = np.asarray(expected, dtype=float)
     if a.shape != b.shape:
         return False
-    return bool(np.all(np.abs(a - b) <= atol + rtol * np.abs(b)))
+    return bool(np.all(np.abs(a - b) <= np.asarray(atol, dtype=float) + rtol * np.abs(b)))
+
+
+def matches_printed(claim: Claim, reproduced) -> bool:
+    """Whether ``reproduced`` agrees with the printed ``value``: the rule, or the stated wider tolerance."""
+    if claim.kind == "printed" and claim.tolerance_why:
+        return within(reproduced, claim.value, claim.atol, claim.rtol)
+    return within(reproduced, claim.value, claim.printed_tol)
 
 
 def evaluate(claim: Claim) -> Result:
@@ -168,17 +395,37 @@ def evaluate(claim: Claim) -> Result:
     start = time.perf_counter()
     try:
         value = resolve(claim.compute)()
+    except StaleResults as exc:
+        result.status, result.error = STALE, str(exc)
+        result.seconds = time.perf_counter() - start
+        return result
+    except Exception as exc:  # a crashing claim is a failing claim, with its reason shown
+        result.error = f"{type(exc).__name__}: {exc}"
+        result.seconds = time.perf_counter() - start
+        return result
+    try:
+        if isinstance(value, SuccessRate):
+            result.rate, value = value, value.rate
+        elif claim.kind == "outcome":
+            raise TypeError(f"an outcome claim's callable must return a SuccessRate, got {type(value).__name__}")
         result.reproduced = np.asarray(value).tolist() if not isinstance(value, (bool, int, float)) else value
     except Exception as exc:  # a crashing claim is a failing claim, with its reason shown
         result.error = f"{type(exc).__name__}: {exc}"
         result.seconds = time.perf_counter() - start
         return result
     result.seconds = time.perf_counter() - start
+    if result.rate is not None and result.rate.n < MIN_TRIALS:
+        result.error = f"a success rate needs >= {MIN_TRIALS} valid trials, got {result.rate}"
+        return result
+    if claim.kind == "outcome":
+        result.status = "pass" if result.rate.wilson()[0] >= OUTCOME_LOWER_BOUND else NOT_REPRODUCED
+        return result
     result.abs_error = max_abs_error(result.reproduced, claim.value)
     if claim.kind == "erratum":
         matches_corrected = within(result.reproduced, claim.corrected, claim.atol, claim.rtol)
-        matches_printed = within(result.reproduced, claim.value, claim.atol, claim.rtol)
-        result.status = "erratum" if matches_corrected and not matches_printed else "fail"
+        result.status = "erratum" if matches_corrected and not matches_printed(claim, result.reproduced) else "fail"
+    elif claim.kind == "printed":
+        result.status = "pass" if matches_printed(claim, result.reproduced) else "fail"
     else:
         result.status = "pass" if within(result.reproduced, claim.value, claim.atol, claim.rtol) else "fail"
     return result
@@ -215,6 +462,7 @@ def results_to_json(results: list[Result]) -> list[dict]:
         row["corrected"] = format_value(r.claim.corrected)
         row["note"] = r.claim.note
         row["test"] = r.claim.test or ""
+        row["follows"] = r.claim.follows or ""
         out.append(row)
     return out
 

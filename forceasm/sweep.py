@@ -98,6 +98,19 @@ def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
     print(f"{int(table.agree.sum())}/{len(table)} trials agree; wrote {path}")
 
 
+def _run_fast_contact(executor, _trials_per_cell) -> None:
+    from forceasm import results
+    from sims import insertion as ins
+
+    frame = ins.configuration_comparison(ins.comparison_configurations(), executor=executor)
+    frame = frame.drop(columns=["cpu_s"])  # tables hold no machine-dependent numbers; `make bench` times trials
+    path = ROOT / "data" / "pham1979" / "results" / "fast_contact_comparison.csv"
+    results.write_table(path, frame, command="python -m forceasm sweep fast-contact", engine=ins.engine_version(),
+                        model=ins.model_hash())
+    same = frame.pivot(index="trial", columns="configuration", values="outcome")
+    print(f"same outcome on {(same['landed'] == same['fast']).sum()} of {len(same)} trials; wrote {path}")
+
+
 def _run_fixture_drake(executor, _trials_per_cell) -> None:
     from sims import fixture
 
@@ -135,6 +148,8 @@ SWEEPS = {s.name: s for s in (
           _mujoco_size, _run_insertion_mujoco, uses_executor=True, takes_trials_per_cell=True),
     Sweep("insertion-engines", "Drake and MuJoCo on the same headline trials, trial by trial -> data/pham1979/results/",
           lambda n: _mujoco_size(n).replace("MuJoCo trials", "trials in Drake and in MuJoCo"), _run_insertion_engines, uses_executor=True, takes_trials_per_cell=True),
+    Sweep("fast-contact", "issue 14: landed vs fast Drake configuration on one trial of each landed cell",
+          lambda _: "104 Drake trials (52 at 0.05 ms, about 7 CPU s each)", _run_fast_contact, uses_executor=True),
     Sweep("fixture-drake", "S&P 1992/1994: Drake fixture misalignment and friction sweeps -> build/sims/fixture/",
           lambda _: "sweep_trials poses per cell (data/schimmels199*/drake_fixture.toml)", _run_fixture_drake,
           uses_executor=True),

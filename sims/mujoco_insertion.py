@@ -127,14 +127,16 @@ class Model:
     model: object
     z_flange0_m: float
     trajectory_end_s: float
-    peg_geom: int
-    tip_site: int
     peg_body: int
-    #: per geom id: 0 = peg/other, 1 = bore, 2 = chamfer; and the azimuth of the hole piece (rad)
+    #: x of each peg axis and hole centre (one entry, or two for twin pegs), m
+    peg_offsets_m: tuple[float, ...]
+    #: per geom id: 0 = peg, 1 = bore, 2 = chamfer; the hole it belongs to; the piece's azimuth about its hole (rad)
     geom_kind: np.ndarray
+    geom_hole: np.ndarray
     geom_azimuth: np.ndarray
     #: joint stiffness of the wrist's six joints [x, y, z, θx, θy, θz] (empty when rigid)
     wrist_stiffness: np.ndarray
+    #: the joints' start: the static sag under gravity about the springs' rest pose
     initial_wrist_qpos: np.ndarray
 
 
@@ -164,42 +166,61 @@ def wrist_joint_gains(design) -> tuple[np.ndarray, np.ndarray]:
     return stiffness, design.ram_damping_N_s_per_m / design.ram_stiffness_N_per_m * stiffness
 
 
-def _static_sag(trial: ins.Trial, settings: ins.SimSettings, R_rest: np.ndarray, stiffness: np.ndarray) -> np.ndarray:
-    """Joint displacement ``[δp; δθ]`` of the platform about O (rest frame) under gravity, ``K⁻¹ w``."""
-    g = np.array([0.0, 0.0, -GRAVITY_M_PER_S2])
-    radius, length = 0.5 * trial.peg_diameter_m, trial.peg_length_m
-    peg_mass = settings.peg_density_kg_per_m3 * math.pi * radius**2 * length
-    peg_centre = np.array([0.0, 0.0, 0.5 * length - trial.compliance_offset_m])
-    force = R_rest.T @ ((peg_mass + settings.platform_mass_kg) * g)
-    torque = np.cross(peg_centre, R_rest.T @ (peg_mass * g))
-    return np.concatenate([force, torque]) / stiffness
+def start_and_rest_pose(trial: ins.Trial, settings: ins.SimSettings):
+    """``(tip_start, sag, R_rest, p_O)``: the misaligned start and the springs' rest pose, as in Drake.
+
+    The tip's lowest rim point starts ``start_gap_m`` above the chamfer; the platform's
+    start pose puts the tip at the lateral error with the axis tilted. ``sag`` is the
+    static displacement about O under gravity (:func:`sims.insertion._static_sag`).
+    With ``initial_pose = "hanging"`` the springs' rest pose is the start pose less the
+    sag, so the peg starts at the misalignment hanging in the wrist; with ``"rest"`` the
+    rest pose is the start pose (and the peg sags from it).
+    """
+    from forceasm.conventions import rotvec_to_matrix
+
+    R_start = ins._tilt_rotation(trial.tilt_rad, trial.tilt_azimuth_rad)
+    tip_start = np.array([*trial.lateral_error_m, settings.chamfer_width_m + settings.start_gap_m
+                          + 0.5 * trial.peg_diameter_m * math.sin(trial.tilt_rad)])
+    p_start = tip_start + R_start @ np.array([0.0, 0.0, trial.compliance_offset_m])
+    sag = np.zeros(6) if trial.wrist is None else ins._static_sag(trial, settings, R_start)
+    if settings.initial_pose == "hanging":
+        R_rest = R_start @ rotvec_to_matrix(-sag[3:])
+        return tip_start, sag, R_rest, p_start - R_rest @ sag[:3]
+    return tip_start, sag, R_start, p_start
 
 
 def model_xml(trial: ins.Trial, settings: MujocoSettings) -> tuple[str, dict]:
-    """The MJCF text of one trial and the facts the observer needs (rest pose, travel, gains)."""
+    """The MJCF text of one trial and the facts the observer needs (start, travel, gains)."""
     import mujoco
 
     s = settings.scenario
     dt = settings.time_step_s
     depth = ins.target_depth_m(trial, s) + 2 * s.min_target_depth_m
-    R_rest = ins._tilt_rotation(trial.tilt_rad, trial.tilt_azimuth_rad)
-    tip_rest = np.array([*trial.lateral_error_m, s.chamfer_width_m + s.start_gap_m])
-    p_O = tip_rest + R_rest @ np.array([0.0, 0.0, trial.compliance_offset_m])
+    outer = trial.hole_radius_m + 2 * s.chamfer_width_m + s.wall_thickness_m
+    if trial.twin_spacing_m and trial.twin_spacing_m <= 2 * outer:
+        raise ValueError(f"twin_spacing_m ({trial.twin_spacing_m} m) must exceed {2 * outer:.4f} m: the two holes "
+                         "and their chamfers would overlap")
+    tip_start, sag, R_rest, p_O = start_and_rest_pose(trial, s)
     quat = np.empty(4)
     mujoco.mju_mat2Quat(quat, R_rest.ravel())
     contact = (f'condim="{settings.condim}" friction="{_num(trial.friction)} 0 0" margin="{_num(settings.margin_m)}" '
                f'solref="{_num(settings.solref[0] * dt)} {_num(settings.solref[1])}" solimp="{_vec(settings.solimp)}"')
 
-    hole = []
-    for i, (kind, size, R, p) in enumerate(ins.hole_pieces(trial.hole_radius_m, s.chamfer_width_m, s.n_segments,
-                                                          s.wall_thickness_m, depth)):
-        hole.append(f'<geom name="{kind}_{i}" type="box" size="{_vec(0.5 * size)}" pos="{_vec(p)}" '
-                    f'xyaxes="{_vec(R[:, 0])} {_vec(R[:, 1])}" {contact}/>')
-
+    hole, pegs = [], []
     radius, length = 0.5 * trial.peg_diameter_m, trial.peg_length_m
+    for h, x in enumerate(trial.peg_offsets_m):
+        for i, (kind, size, R, p) in enumerate(ins.hole_pieces(trial.hole_radius_m, s.chamfer_width_m, s.n_segments,
+                                                              s.wall_thickness_m, depth)):
+            hole.append(f'<geom name="{kind}_{h}_{i}" type="box" size="{_vec(0.5 * size)}" '
+                        f'pos="{_vec(p + [x, 0.0, 0.0])}" xyaxes="{_vec(R[:, 0])} {_vec(R[:, 1])}" '
+                        f'user="{_num(math.atan2(p[1], p[0]))}" {contact}/>')
+        pegs.append(f'<geom name="peg_{h}" type="cylinder" pos="{_num(x)} 0 0" size="{_num(radius)} {_num(0.5 * length)}" '
+                    f'density="{_num(s.peg_density_kg_per_m3)}" {contact}/>'
+                    f'<site name="tip_{h}" pos="{_num(x)} 0 {_num(-0.5 * length)}"/>')
+
     r_p, h_p, m_p = s.platform_radius_m, 0.005, s.platform_mass_kg  # the Drake platform: a 5 mm disc
     platform_inertia = _vec([m_p * (3 * r_p**2 + h_p**2) / 12] * 2 + [m_p * r_p**2 / 2])
-    joints, stiffness, damping = "", np.zeros(0), np.zeros(0)
+    joints, stiffness = "", np.zeros(0)
     if trial.wrist is not None:
         stiffness, damping = wrist_joint_gains(trial.wrist)
         for i, axis in enumerate(("1 0 0", "0 1 0", "0 0 1") * 2):
@@ -208,6 +229,7 @@ def model_xml(trial: ins.Trial, settings: MujocoSettings) -> tuple[str, dict]:
     xml = f"""
 <mujoco model="pham1979_insertion">
   <compiler angle="radian" inertiafromgeom="auto"/>
+  <size nuser_geom="1"/>
   <option timestep="{_num(dt)}" integrator="{settings.integrator}" cone="{settings.cone}" solver="{settings.solver}"
           iterations="{settings.solver_iterations}" tolerance="{_num(settings.solver_tolerance)}"
           ccd_tolerance="{_num(settings.ccd_tolerance)}" ccd_iterations="{settings.ccd_iterations}"
@@ -221,37 +243,29 @@ def model_xml(trial: ins.Trial, settings: MujocoSettings) -> tuple[str, dict]:
         {joints}
         <inertial pos="0 0 0" mass="{_num(m_p)}" diaginertia="{platform_inertia}"/>
         <body name="peg" pos="0 0 {_num(-(trial.compliance_offset_m - 0.5 * length))}">
-          <geom name="peg" type="cylinder" size="{_num(radius)} {_num(0.5 * length)}"
-                density="{_num(s.peg_density_kg_per_m3)}" {contact}/>
-          <site name="tip" pos="0 0 {_num(-0.5 * length)}"/>
+          {chr(10).join(pegs)}
         </body>
       </body>
     </body>
   </worldbody>
 </mujoco>"""
-    travel = s.chamfer_width_m + s.start_gap_m + ins.target_depth_m(trial, s) + s.overtravel_m
-    sag = np.zeros(0) if trial.wrist is None else _static_sag(trial, s, R_rest, stiffness)
-    return xml, dict(z0=float(p_O[2]), t_end=travel / s.approach_speed_m_per_s, stiffness=stiffness, sag=sag)
+    travel = tip_start[2] + ins.target_depth_m(trial, s) + s.overtravel_m
+    return xml, dict(z0=float(p_O[2]), t_end=travel / s.approach_speed_m_per_s, stiffness=stiffness,
+                     sag=np.zeros(0) if trial.wrist is None else sag)
 
 
 def build_model(trial: ins.Trial, settings: MujocoSettings | None = None) -> Model:
-    """Compile the MuJoCo model of one trial (hole, flange, wrist, peg)."""
+    """Compile the MuJoCo model of one trial (hole(s), flange, wrist, peg(s))."""
     import mujoco
 
     settings = settings_from_data() if settings is None else settings
     xml, facts = model_xml(trial, settings)
     m = mujoco.MjModel.from_xml_string(xml)
-    kind = np.zeros(m.ngeom, dtype=int)
-    azimuth = np.zeros(m.ngeom)
-    for g in range(m.ngeom):
-        name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g)
-        if name.startswith(("bore", "chamfer")):
-            kind[g] = 1 if name.startswith("bore") else 2
-            azimuth[g] = math.atan2(m.geom_pos[g, 1], m.geom_pos[g, 0])
-    return Model(m, facts["z0"], facts["t_end"], mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "peg"),
-                 mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "tip"),
-                 mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "peg"), kind, azimuth,
-                 facts["stiffness"], facts["sag"])
+    names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) for g in range(m.ngeom)]
+    kind = np.array([1 if n.startswith("bore") else 2 if n.startswith("chamfer") else 0 for n in names])
+    hole = np.array([int(n.split("_")[1]) if k else -1 for n, k in zip(names, kind)])
+    return Model(m, facts["z0"], facts["t_end"], mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "peg"),
+                 trial.peg_offsets_m, kind, hole, m.geom_user[:, 0].copy(), facts["stiffness"], facts["sag"])
 
 
 # --------------------------------------------------------------------------- #
@@ -264,12 +278,12 @@ def _contacts(model: Model, d) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     n = d.ncon
     c = d.contact
     geom = c.geom[:n]
-    hole = np.where(geom[:, 0] == model.peg_geom, geom[:, 1], geom[:, 0])
-    return hole, -c.dist[:n], c.pos[:n]
+    first_is_peg = model.model.geom_bodyid[geom[:, 0]] == model.peg_body
+    return np.where(first_is_peg, geom[:, 1], geom[:, 0]), -c.dist[:n], c.pos[:n]
 
 
 def _peg_contact_force(model: Model, d) -> np.ndarray:
-    """Sum of the contact forces on the peg (world frame, N), from ``mj_contactForce``.
+    """Sum of the contact forces on the peg(s) (world frame, N), from ``mj_contactForce``.
 
     The force of contact ``i`` acts on its second geom along the contact frame's normal,
     so it is reversed when the peg is the first geom.
@@ -281,29 +295,54 @@ def _peg_contact_force(model: Model, d) -> np.ndarray:
         mujoco.mj_contactForce(model.model, d, i, local)
         contact = d.contact[i]
         world = contact.frame.reshape(3, 3).T @ local[:3]
-        total += -world if contact.geom[0] == model.peg_geom else world
+        total += -world if model.model.geom_bodyid[contact.geom[0]] == model.peg_body else world
     return total
 
 
 def _record_trace(trace: dict, model: Model, d, t: float, depth: float, axial: float, speed: float) -> None:
     """Append one sample of :attr:`sims.insertion._Observer.TRACE_KEYS` (the Drake traces' columns)."""
     force = _peg_contact_force(model, d)
-    tip = d.site_xpos[model.tip_site]
+    tip = d.site_xpos[0] - [model.peg_offsets_m[0], 0.0, 0.0]  # the first peg's tip about its hole's axis
     tilt = float(np.arccos(np.clip(d.xmat[model.peg_body][8], -1.0, 1.0)))
     for key, value in zip(ins._Observer.TRACE_KEYS, (t, depth, axial, float(np.hypot(force[0], force[1])),
                                                       float(np.hypot(tip[0], tip[1])), tilt, speed * t)):
         trace[key].append(value)
 
 
+def decided_penetration(depths: np.ndarray, penetrations: np.ndarray, outcome: str) -> float:
+    """Deepest penetration until the outcome was decided, the rule of :class:`sims.insertion._Observer`.
+
+    ``depths`` and ``penetrations`` are the tip depth and deepest contact of every state
+    the run went through. An inserted or missed run is decided at its end; a stuck one
+    when the peg stopped advancing in contact — the first state in contact from which
+    the tip goes on less than ``sims.insertion.STUCK_PROGRESS_M`` deeper (pushing a
+    wedged peg on to the force limit loads its contacts further without changing the
+    outcome). Here depth and contacts of a state are read together, so that state is
+    the last counted (Drake reads its contacts one step late and counts one more).
+
+    >>> decided_penetration(np.array([0.0, 1e-4, 2e-4, 2e-4]), np.array([0.0, 1e-7, 2e-7, 9e-7]), "wedged")
+    2e-07
+    """
+    if not len(depths):
+        return 0.0
+    if outcome in ("wedged", "jammed"):
+        stopped = np.flatnonzero((depths >= depths.max() - ins.STUCK_PROGRESS_M) & (penetrations > 0))
+        if len(stopped):
+            return float(penetrations[:stopped[0] + 1].max())
+    return float(penetrations.max())
+
+
 def run_trial(trial: ins.Trial, settings: MujocoSettings | None = None, *, keep_trace: bool = False) -> ins.TrialResult:
     """Simulate one insertion in MuJoCo and classify it as :func:`sims.insertion.run_trial` does.
 
-    ``inserted`` when the tip reaches :func:`sims.insertion.target_depth_m`; ``missed`` when a
-    contact lies on the chamfer slant beyond its top edge; when the low-passed axial contact
-    force reaches ``force_limit_N`` or the flange's stroke ends, ``wedged`` if the contacts
-    then are a wedge (:func:`sims.insertion._is_wedge`), else ``jammed``. The penetration is
-    the largest ``-dist`` over every contact of every step (bore and chamfer); a run above
-    ``penetration_fraction`` of the radial clearance is ``valid = False``.
+    ``inserted`` when the (shallower) tip reaches :func:`sims.insertion.target_depth_m`;
+    ``missed`` when a contact lies on a chamfer slant beyond its top edge; when the
+    low-passed axial contact force reaches ``force_limit_N`` or the flange's stroke ends,
+    ``wedged`` if the contacts then are a wedge in one hole (:func:`sims.insertion._is_wedge`),
+    else ``jammed``. The penetration is ``-dist`` of the contacts of every step (bore and
+    chamfer); a run whose penetration until its outcome was decided
+    (:func:`decided_penetration`) exceeds ``penetration_fraction`` of the radial
+    clearance is ``valid = False``.
     """
     import mujoco
 
@@ -320,9 +359,10 @@ def run_trial(trial: ins.Trial, settings: MujocoSettings | None = None, *, keep_
     if trial.wrist is not None:
         qpos[1:7] = model.initial_wrist_qpos  # joint velocities 0: the platform moves with the flange
     mujoco.mj_forward(m, d)
-    site_z = d.site_xpos[model.tip_site:model.tip_site + 1, 2:3]  # a view: updated by every step
+    tips_z = d.site_xpos[:, 2]  # a view of the tips' heights, updated by every step
+    twin = len(model.peg_offsets_m) > 1
     peg_xmat = d.xmat[model.peg_body]
-    kind_of, azimuth_of = model.geom_kind, model.geom_azimuth
+    kind_of, hole_of, azimuth_of = model.geom_kind, model.geom_hole, model.geom_azimuth
     bound = s.penetration_fraction * 0.5 * trial.diametral_clearance_m
     goal = ins.target_depth_m(trial, s)
     blend = min(1.0, dt / s.force_filter_time_s)
@@ -330,6 +370,7 @@ def run_trial(trial: ins.Trial, settings: MujocoSettings | None = None, *, keep_
     n_steps = int(math.ceil((model.trajectory_end_s + 10 * dt) / dt))
     stroke_end_step = model.trajectory_end_s / dt
     check_every = max(1, round(s.trace_period_s / dt))
+    depths, penetrations = np.zeros(n_steps), np.zeros(n_steps)
     pen = {1: 0.0, 2: 0.0}
     worst = (0.0, "", math.nan, math.nan)
     filtered = peak = impact = 0.0
@@ -357,15 +398,17 @@ def run_trial(trial: ins.Trial, settings: MujocoSettings | None = None, *, keep_
             if first_contact is None:
                 first_contact = (k - 1) * dt
             deepest = -d.contact.dist[:n].min()
+            penetrations[k - 1] = deepest
             if deepest > min(pen[1], pen[2]):
-                hole, depths, points = _contacts(model, d)
-                for g, depth, point in zip(hole, depths, points):
+                hole, found, points = _contacts(model, d)
+                for g, depth, point in zip(hole, found, points):
                     kind = int(kind_of[g])
                     if depth > pen[kind]:
                         pen[kind] = float(depth)
                         if depth >= worst[0]:
                             worst = (float(depth), ("bore", "chamfer")[kind - 1], (k - 1) * dt, float(point[2]))
-        depth_tip = -site_z[0, 0]
+        depth_tip = -(tips_z.max() if twin else tips_z[0])
+        depths[k - 1] = depth_tip
         if depth_tip > depth_max:
             depth_max = depth_tip
         if depth_tip >= goal:
@@ -387,28 +430,29 @@ def run_trial(trial: ins.Trial, settings: MujocoSettings | None = None, *, keep_
         if np.any((kind_of[hole] == 2) & (points[:, 2] > s.chamfer_width_m)):
             outcome = "missed"
         else:
-            walls = [(float(azimuth_of[g]), float(p[2])) for g, p in zip(hole, points)
+            walls = [(int(hole_of[g]), float(azimuth_of[g]), float(p[2])) for g, p in zip(hole, points)
                      if kind_of[g] == 1 or p[2] < ins.MOUTH_EDGE_BAND_M]
             outcome = "wedged" if ins._is_wedge(walls, trial) else "jammed"
     pen_counted = max(pen.values())
+    pen_decided = decided_penetration(depths[:k], penetrations[:k], outcome)
     return ins.TrialResult(
-        trial=trial, outcome=outcome, valid=pen_counted <= bound, depth_m=float(depth_max), target_depth_m=goal,
+        trial=trial, outcome=outcome, valid=pen_decided <= bound, depth_m=float(depth_max), target_depth_m=goal,
         peak_force_N=float(peak), peak_impact_force_N=float(impact),
         insertion_time_s=float(reached - first_contact) if reached is not None else math.nan,
         max_penetration_m=float(pen_counted), max_penetration_bore_m=pen[1], max_penetration_chamfer_m=pen[2],
         deepest_contact=worst[1:], final_tilt_rad=float(np.arccos(np.clip(peg_xmat[8], -1.0, 1.0))),
         simulated_s=float(t_last), wall_seconds=time.perf_counter() - started,
         trace={key: np.asarray(val) for key, val in trace.items()} if keep_trace else {},
-        timing=dict(setup_cpu_s=setup_cpu, step_cpu_s=step_cpu, steps=k, total_cpu_s=setup_cpu + step_cpu))
+        timing=dict(setup_cpu_s=setup_cpu, step_cpu_s=step_cpu, steps=k, total_cpu_s=setup_cpu + step_cpu),
+        max_penetration_decided_m=pen_decided)
 
 
 # --------------------------------------------------------------------------- #
 # many trials, a result cache, the headline sweep
 # --------------------------------------------------------------------------- #
 
-#: The cells both engines run (the lead's list in :mod:`sims.insertion` when it has one).
-HEADLINE_CELLS = getattr(ins, "HEADLINE_CELLS", (
-    "unimate_1.0mm", "unimate_1.2mm", "unimate_1.0mm_tilted", "unimate_1.2mm_tilted"))
+#: The cells both engines run (the lead's list, :data:`sims.insertion.HEADLINE_CELLS`).
+HEADLINE_CELLS = ins.HEADLINE_CELLS
 #: Fewest valid trials a reported success rate may rest on (project standard).
 MIN_TRIALS = 30
 
@@ -455,12 +499,13 @@ def model_hash() -> str:
     from forceasm import ROOT
 
     digest = hashlib.sha256(mujoco.__version__.encode())
-    for rel in ("sims/mujoco_insertion.py", f"data/{DATA_FILE}", f"data/{ins.DATA_FILE}"):
+    for rel in ("sims/mujoco_insertion.py", f"data/{DATA_FILE}", f"data/{ins.DATA_FILE}", f"data/{ins.LANDED_FILE}"):
         digest.update((ROOT / rel).read_bytes())
-    for func in (ins.hole_pieces, ins.target_depth_m, ins._tilt_rotation, ins._is_wedge, ins.sample_trials,
-                 ins.sweep_cells, ins.cell_trials, ins.TrialSpace, ins.Trial):
+    for func in (ins.hole_pieces, ins.target_depth_m, ins._tilt_rotation, ins._static_sag, ins._is_wedge,
+                 ins.sample_trials, ins.sweep_cells, ins.cell_trials, ins.wrist_from_data, ins.wrist_for_stiffness,
+                 ins.TrialSpace, ins.Trial, ins.SimSettings, ins.settings_from_data):
         digest.update(inspect.getsource(func).encode())
-    digest.update(repr(HEADLINE_CELLS).encode())
+    digest.update(repr((HEADLINE_CELLS, ins.MOUTH_EDGE_BAND_M, ins.STUCK_PROGRESS_M, ins.DEVICE_IN_BODY.tolist())).encode())
     from sims.wrist import WristDesign
 
     digest.update(np.ascontiguousarray(stiffness_matrix_si(WristDesign(1.0, 2.0, 3.0)), dtype=float).tobytes())

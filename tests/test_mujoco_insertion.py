@@ -36,28 +36,41 @@ def test_joint_stiffness_and_damping_are_eq63_diagonal():
 
 
 def test_model_takes_drake_geometry_and_data_file_settings():
+    import mujoco
+
     trial = small_trial(tilt_rad=math.radians(1.5), tilt_azimuth_rad=0.7)
     built = mi.build_model(trial, SETTINGS)
     m = built.model
     assert m.opt.timestep == SETTINGS.time_step_s <= 5e-5
-    assert m.opt.integrator == 4  # mjINT_DISCRETE
+    assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_DISCRETE
     assert (m.opt.ccd_tolerance, m.opt.ccd_iterations) == (1e-10, 200)
-    hole = m.geom_contype.size - 1
-    assert hole == 2 * SETTINGS.scenario.n_segments
+    assert np.sum(built.geom_kind > 0) == 2 * SETTINGS.scenario.n_segments
     np.testing.assert_allclose(m.geom_solref[:, 0], 2 * SETTINGS.time_step_s)
     np.testing.assert_allclose(m.geom_friction[:, 0], trial.friction)
     peg_mass = SETTINGS.scenario.peg_density_kg_per_m3 * math.pi * 0.006**2 * 0.025
     assert m.body_mass[built.peg_body] == pytest.approx(peg_mass, rel=1e-9)
-    # At the rest pose (joints at zero) the peg axis is tilted by the trial's tilt.
-    import mujoco
-
+    # At the start (joints at the static sag about the springs' rest pose) the peg has the
+    # trial's misalignment: tilt towards the azimuth, tip at the lateral error.
     d = mujoco.MjData(m)
+    d.qpos[0], d.qpos[1:7] = built.z_flange0_m, built.initial_wrist_qpos
     mujoco.mj_kinematics(m, d)
     axis = d.xmat[built.peg_body].reshape(3, 3)[:, 2]
-    assert math.acos(axis[2]) == pytest.approx(trial.tilt_rad, rel=1e-9)
-    assert math.atan2(axis[1], axis[0]) == pytest.approx(0.7, rel=1e-9)  # the axis leans towards the azimuth
-    records = fdata.records(mi.DATA_FILE)
-    assert all("chosen" in entry for entry in records.values())
+    assert math.acos(axis[2]) == pytest.approx(trial.tilt_rad, abs=1e-5)
+    assert math.atan2(axis[1], axis[0]) == pytest.approx(0.7, abs=1e-3)
+    np.testing.assert_allclose(d.site_xpos[0][:2], trial.lateral_error_m, atol=1e-6)
+    assert all("chosen" in entry for entry in fdata.records(mi.DATA_FILE).values())
+
+
+def test_twin_pegs_get_two_holes_and_two_pegs():
+    trial = small_trial(twin_spacing_m=0.04)
+    built = mi.build_model(trial, SETTINGS)
+    hole_pieces = built.geom_kind > 0
+    assert np.sum(hole_pieces) == 4 * SETTINGS.scenario.n_segments
+    centres = [built.model.geom_pos[hole_pieces & (built.geom_hole == h)][:, 0].mean() for h in (0, 1)]
+    np.testing.assert_allclose(centres, [-0.02, 0.02], atol=1e-12)
+    assert np.sum(built.model.geom_bodyid == built.peg_body) == 2 and built.model.nsite == 2
+    with pytest.raises(ValueError, match="twin_spacing_m"):
+        mi.build_model(small_trial(twin_spacing_m=0.02), SETTINGS)
 
 
 @pytest.fixture(scope="module")
