@@ -482,14 +482,37 @@ def engine_version() -> str:
     return f"mujoco {mujoco.__version__}"
 
 
+def _code(source: str, stop_at: str | None = None) -> str:
+    """The syntax tree of ``source`` without docstrings, cut before the definition named ``stop_at``.
+
+    Editing prose or comments leaves it unchanged; editing code changes it.
+    """
+    import ast
+    import textwrap
+
+    tree = ast.parse(textwrap.dedent(source))
+    if stop_at is not None:
+        names = [getattr(node, "name", None) for node in tree.body]
+        tree.body = tree.body[:names.index(stop_at)]
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree)
+
+
 @lru_cache(maxsize=1)
 def model_hash() -> str:
     """Hash of what a MuJoCo trial's result and the headline tables depend on besides trial and settings.
 
-    This module's source, both data files, the MuJoCo version, the source of the pieces of
-    :mod:`sims.insertion` the model and its sweep take (hole, target depth, rest tilt, wedge
-    test, trial sampling and cells) and Eq. 6.3's numbers for a unit design, so that an
-    edit elsewhere in :mod:`sims.insertion` does not make these results stale.
+    The code of this module that simulates a trial (down to the sweep section), the values
+    of both data files (not their reasons), the MuJoCo version, the code of the pieces of
+    :mod:`sims.insertion` the model and its sweep take (hole, start pose, target depth,
+    sag, wedge test, device, trial sampling and cells, settings), their constants, the
+    headline cells and Eq. 6.3's numbers for a unit design — all as syntax trees without
+    docstrings, so that prose edits, and code elsewhere in :mod:`sims.insertion`, do not
+    make these results stale.
     """
     import hashlib
     import inspect
@@ -497,17 +520,17 @@ def model_hash() -> str:
     import mujoco
 
     from forceasm import ROOT
+    from sims.wrist import WristDesign
 
     digest = hashlib.sha256(mujoco.__version__.encode())
-    for rel in ("sims/mujoco_insertion.py", f"data/{DATA_FILE}", f"data/{ins.DATA_FILE}", f"data/{ins.LANDED_FILE}"):
-        digest.update((ROOT / rel).read_bytes())
+    digest.update(_code((ROOT / "sims" / "mujoco_insertion.py").read_text(encoding="utf-8"), stop_at="_run_one").encode())
+    for rel in (DATA_FILE, ins.DATA_FILE, ins.LANDED_FILE):
+        digest.update(repr(sorted(fdata.load(rel).items())).encode())
     for func in (ins.hole_pieces, ins.target_depth_m, ins._tilt_rotation, ins._static_sag, ins._is_wedge,
                  ins.sample_trials, ins.sweep_cells, ins.cell_trials, ins.wrist_from_data, ins.wrist_for_stiffness,
                  ins.TrialSpace, ins.Trial, ins.SimSettings, ins.settings_from_data):
-        digest.update(inspect.getsource(func).encode())
+        digest.update(_code(inspect.getsource(func)).encode())
     digest.update(repr((HEADLINE_CELLS, ins.MOUTH_EDGE_BAND_M, ins.STUCK_PROGRESS_M, ins.DEVICE_IN_BODY.tolist())).encode())
-    from sims.wrist import WristDesign
-
     digest.update(np.ascontiguousarray(stiffness_matrix_si(WristDesign(1.0, 2.0, 3.0)), dtype=float).tobytes())
     return digest.hexdigest()[:16]
 
@@ -625,6 +648,8 @@ def engine_comparison(drake_cells_frame, mujoco_cells_frame):
 def trial_comparison(drake_results: list[ins.TrialResult], mujoco_results: list[ins.TrialResult]):
     """One row per trial run by both engines: outcomes, validity, penetration (µm), peak force, final tilt.
 
+    The penetrations are those the validity rule tests (until the outcome was decided).
+
     The two lists must hold the results of the same trials in the same order.
     """
     import pandas as pd
@@ -635,10 +660,11 @@ def trial_comparison(drake_results: list[ins.TrialResult], mujoco_results: list[
     for dr, mj in zip(drake_results, mujoco_results):
         t = dr.trial
         rows.append(dict(trial=t.label, lateral_x_mm=1e3 * t.lateral_error_m[0], lateral_y_mm=1e3 * t.lateral_error_m[1],
-                         tilt_deg=math.degrees(t.tilt_rad), tilt_azimuth_rad=t.tilt_azimuth_rad, friction=t.friction,
+                         tilt_deg=math.degrees(t.tilt_rad), tilt_azimuth_rad=t.tilt_azimuth_rad,
+                         tilt_direction=ins.direction_of(t), friction=t.friction,
                          drake=dr.outcome, mujoco=mj.outcome, drake_valid=dr.valid, mujoco_valid=mj.valid,
                          agree=dr.outcome == mj.outcome,
-                         drake_pen_um=1e6 * dr.max_penetration_m, mujoco_pen_um=1e6 * mj.max_penetration_m,
+                         drake_pen_um=1e6 * dr.max_penetration_decided_m, mujoco_pen_um=1e6 * mj.max_penetration_decided_m,
                          drake_peak_N=dr.peak_force_N, mujoco_peak_N=mj.peak_force_N,
                          drake_depth_mm=1e3 * dr.depth_m, mujoco_depth_mm=1e3 * mj.depth_m,
                          drake_tilt_deg=math.degrees(dr.final_tilt_rad), mujoco_tilt_deg=math.degrees(mj.final_tilt_rad)))
