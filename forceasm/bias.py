@@ -271,6 +271,83 @@ def tpc6d(x_hp, radius: float, c: float, *, full_output: bool = False):
     return (h, dh, branch) if full_output else (h, dh)
 
 
+def _rotation_and_right_jacobian(f1: float, f2: float, f3: float):
+    """``A = R(φ)ᵀ`` and ``J_r(φ)`` of one rotation vector as nested tuples of floats (the scalar path of TPC6D)."""
+    t2 = f1 * f1 + f2 * f2 + f3 * f3
+    if t2 < kin.SMALL_ANGLE**2:
+        sinc, k2 = 1.0 - t2 / 6.0, 0.5 - t2 / 24.0                      # sin t/t, (1 − cos t)/t²
+        c_outer, c_skew = 1.0 / 6.0 - t2 / 120.0, -0.5 + t2 / 24.0
+    else:
+        t = math.sqrt(t2)
+        sinc, k2 = math.sin(t) / t, (1.0 - math.cos(t)) / t2
+        c_outer, c_skew = (1.0 - sinc) / t2, -k2
+    o11, o12, o13, o22, o23, o33 = f1 * f1, f1 * f2, f1 * f3, f2 * f2, f2 * f3, f3 * f3
+    # R = I + sinc [φ]× + k2 ([φ]×² = φφᵀ − t² I); A = Rᵀ
+    A = ((1.0 + k2 * (o11 - t2), sinc * f3 + k2 * o12, -sinc * f2 + k2 * o13),
+         (-sinc * f3 + k2 * o12, 1.0 + k2 * (o22 - t2), sinc * f1 + k2 * o23),
+         (sinc * f2 + k2 * o13, -sinc * f1 + k2 * o23, 1.0 + k2 * (o33 - t2)))
+    J = ((sinc + c_outer * o11, c_outer * o12 - c_skew * f3, c_outer * o13 + c_skew * f2),
+         (c_outer * o12 + c_skew * f3, sinc + c_outer * o22, c_outer * o23 - c_skew * f1),
+         (c_outer * o13 - c_skew * f2, c_outer * o23 + c_skew * f1, sinc + c_outer * o33))
+    return A, J
+
+
+def _cross_columns(v, J):
+    """``[v]× J`` for 3-vectors and 3×3 nested tuples, column by column (``out[j]`` = ``v × J[:, j]``)."""
+    v0, v1, v2 = v
+    (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = J
+    return ((v1 * c0 - v2 * b0, v2 * a0 - v0 * c0, v0 * b0 - v1 * a0),
+            (v1 * c1 - v2 * b1, v2 * a1 - v0 * c1, v0 * b1 - v1 * a1),
+            (v1 * c2 - v2 * b2, v2 * a2 - v0 * c2, v0 * b2 - v1 * a2))
+
+
+def tpc6d_point(x_hp, radius: float, c: float) -> tuple[np.ndarray, np.ndarray, int]:
+    """:func:`tpc6d` for one pose in plain floats: ``(h (2,), dh (2, 6), branch)``; no input checks.
+
+    The recursive estimator evaluates the constraint some ten times per point (Newton
+    steps onto the contact); numpy's per-call cost on 3-vectors dominated it. The
+    test suite checks it against :func:`tpc6d` in every branch.
+    """
+    r1, r2, r3, f1, f2, f3 = x_hp.tolist() if isinstance(x_hp, np.ndarray) else map(float, x_hp)
+    A, J = _rotation_and_right_jacobian(f1, f2, f3)
+    inv = 1.0 / radius
+    p = (-(A[0][0] * r1 + A[0][1] * r2 + A[0][2] * r3), -(A[1][0] * r1 + A[1][1] * r2 + A[1][2] * r3),
+         -(A[2][0] * r1 + A[2][1] * r2 + A[2][2] * r3))
+    a = (A[0][0], A[1][0], A[2][0])
+    pJ, aJ = _cross_columns(p, J), _cross_columns(a, J)   # ∂p/∂φ = [p]× J_r, ∂a1/∂φ = [a1]× J_r (DBDX)
+    b = (p[0] * inv, p[1] * inv, p[2] * inv)
+    cos_t = a[0]
+    sin_t = math.sqrt(max(1.0 - cos_t * cos_t, 0.0))
+    rho = math.sqrt(b[1] * b[1] + b[2] * b[2])
+    U = rho * rho - b[0] * b[0] - c * (2.0 - c)
+    toward = a[2] * b[2] + a[1] * b[1]
+    inside = rho - 1.0 + (1.0 - c) * cos_t
+    safe_rho = rho if rho > 0 else 1.0
+    if toward <= 0:
+        branch, h1, d_b, d_a = TPC6D_TILT_AWAY, toward, (0.0, a[1], a[2]), (0.0, b[1], b[2])
+    elif inside <= 0:
+        branch, h1 = TPC6D_INSIDE, inside
+        d_b, d_a = (0.0, b[1] / safe_rho, b[2] / safe_rho), (1.0 - c, 0.0, 0.0)
+    else:
+        radial = 2.0 * (sin_t + b[0] * cos_t / safe_rho)
+        branch, h1 = TPC6D_CONTACT, sin_t * U + 2.0 * b[0] * cos_t * rho
+        d_b = (2.0 * (cos_t * rho - sin_t * b[0]), radial * b[1], radial * b[2])
+        d_a = (2.0 * b[0] * rho - cos_t * U / (sin_t if sin_t > 0 else 1.0), 0.0, 0.0)
+    h2 = -a[2] * b[1] + a[1] * b[2]
+    # ∂b/∂r = −A/R, ∂b/∂φ = [p]× J_r/R, ∂a1/∂r = 0, ∂a1/∂φ = [a1]× J_r
+    g1 = (d_b[0] * inv, d_b[1] * inv, d_b[2] * inv)
+    g2 = (0.0, -a[2] * inv, a[1] * inv)
+    dh = np.empty((2, 6))
+    for k in range(3):
+        dh[0, k] = -(g1[0] * A[0][k] + g1[1] * A[1][k] + g1[2] * A[2][k])
+        dh[1, k] = -(g2[1] * A[1][k] + g2[2] * A[2][k])
+        col_p, col_a = pJ[k], aJ[k]
+        dh[0, 3 + k] = (g1[0] * col_p[0] + g1[1] * col_p[1] + g1[2] * col_p[2]
+                        + d_a[0] * col_a[0] + d_a[1] * col_a[1] + d_a[2] * col_a[2])
+        dh[1, 3 + k] = g2[1] * col_p[1] + g2[2] * col_p[2] + b[2] * col_a[1] - b[1] * col_a[2]
+    return np.array([h1, h2]), dh, branch
+
+
 # --------------------------------------------------------------------------- #
 # Appendix C: Fisher information and the Cramér–Rao bound (C-26 ... C-52)
 # --------------------------------------------------------------------------- #
@@ -457,6 +534,10 @@ class ContactModel:
         """``(∂x/∂z, ∂x/∂b)`` of :meth:`state_from_measurement`."""
         raise NotImplementedError
 
+    def bias_from_measurement(self, z, x) -> np.ndarray:  # pragma: no cover
+        """``b`` with ``g(b, x) = z`` (RCSV6's start: ``x^{RH} = XXX(ZRP, XPH)``)."""
+        raise NotImplementedError
+
     def constraint(self, x) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
         """``(h, ∂h/∂x)`` with shapes ``(..., k_h)`` and ``(..., k_h, k_x)``."""
         raise NotImplementedError
@@ -464,6 +545,18 @@ class ContactModel:
     def constraint_point(self, x) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`constraint` for one pose ``(k_x,)``; models may override it with a faster unchecked version."""
         return self.constraint(x)
+
+    def measure_point(self, b, x) -> np.ndarray:
+        """:meth:`measure` for one pose; models may override it with a faster unchecked version."""
+        return self.measure(b, x)
+
+    def linearize_point(self, b, x) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(g, ∂g/∂b, ∂g/∂x)`` for one pose (the recursive estimator's linearisation)."""
+        return (self.measure(b, x), *self.measure_jacobians(b, x))
+
+    def state_point(self, z, b) -> np.ndarray:
+        """:meth:`state_from_measurement` for one measurement, as a new float array."""
+        return np.array(self.state_from_measurement(z, b), dtype=float)
 
 
 _EYE3 = np.eye(3)
@@ -493,6 +586,9 @@ class PlanarContactModel(ContactModel):
     def state_from_measurement(self, z, b):
         return np.asarray(z) - np.asarray(b)
 
+    def bias_from_measurement(self, z, x):
+        return np.asarray(z) - np.asarray(x)
+
     def state_jacobians(self, z, b):
         eye = np.broadcast_to(np.eye(3), np.shape(z)[:-1] + (3, 3))
         return eye, -eye
@@ -507,6 +603,56 @@ class PlanarContactModel(ContactModel):
         h = (x2 * x2 - x1 * x1) * s + 2 * x1 * x2 * co - cc * s
         dh = [-2 * x1 * s + 2 * x2 * co, 2 * x2 * s + 2 * x1 * co, (x2 * x2 - x1 * x1) * co - 2 * x1 * x2 * s - cc * co]
         return np.array([h]), np.array([dh])
+
+
+def _rotation_point(phi) -> np.ndarray:
+    """``R(φ)`` of one rotation vector (3×3), by Rodrigues' formula."""
+    A, _ = _rotation_and_right_jacobian(float(phi[0]), float(phi[1]), float(phi[2]))
+    return np.array(A).T
+
+
+def _right_jacobian_point(phi) -> np.ndarray:
+    """``J_r(φ)`` of one rotation vector (3×3), as :func:`forceasm.kinematics.right_jacobian`."""
+    return np.array(_rotation_and_right_jacobian(float(phi[0]), float(phi[1]), float(phi[2]))[1])
+
+
+def _right_jacobian_inv_point(phi) -> np.ndarray:
+    """``J_r(φ)⁻¹`` of one rotation vector (3×3), as :func:`forceasm.kinematics.right_jacobian_inv` (A‑56)."""
+    f1, f2, f3 = phi.tolist() if isinstance(phi, np.ndarray) else map(float, phi)
+    t2 = f1 * f1 + f2 * f2 + f3 * f3
+    if t2 < kin.SMALL_ANGLE**2:
+        a, c = 1.0 - t2 / 12.0, (1.0 + t2 / 60.0) / 12.0
+    else:
+        t = math.sqrt(t2)
+        a = 0.5 * t / math.tan(0.5 * t)
+        c = (1.0 - a) / t2
+    h1, h2, h3 = 0.5 * f1, 0.5 * f2, 0.5 * f3
+    return np.array([[a + c * f1 * f1, c * f1 * f2 - h3, c * f1 * f3 + h2],
+                     [c * f2 * f1 + h3, a + c * f2 * f2, c * f2 * f3 - h1],
+                     [c * f3 * f1 - h2, c * f3 * f2 + h1, a + c * f3 * f3]])
+
+
+def _rotvec_point(R: np.ndarray) -> np.ndarray:
+    """Rotation vector (|φ| ≤ π) of one rotation matrix; scipy only near π, where the axis needs the symmetric part."""
+    cos_angle = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    if cos_angle > 1.0 - 1e-8:   # |φ| < 1.4e-4: φ ≈ (1 + |φ|²/6) vee(R − Rᵀ)/2
+        half = 0.5 * axis
+        return half * (1.0 + (half @ half) / 6.0)
+    if cos_angle < -0.99:
+        return kin.dcm_to_rotvec(R.T)
+    angle = math.acos(min(1.0, cos_angle))
+    return axis * (0.5 * angle / math.sin(angle))
+
+
+def _compose_point(x12, x23):
+    """``compose_x`` of one pair: ``(x13, R12, R23, R13)``."""
+    R12, R23 = _rotation_point(x12[3:]), _rotation_point(x23[3:])
+    R13 = R23 @ R12
+    x13 = np.empty(6)
+    x13[:3] = x23[:3] + R23 @ x12[:3]
+    x13[3:] = _rotvec_point(R13)
+    return x13, R12, R23, R13
 
 
 class TwoPointContactModel(ContactModel):
@@ -544,12 +690,46 @@ class TwoPointContactModel(ContactModel):
     def state_from_measurement(self, z, b):
         return kin.compose_x(kin.invert_x(b), z)
 
+    def bias_from_measurement(self, z, x):
+        return kin.compose_x(z, kin.invert_x(x))
+
     def state_jacobians(self, z, b):
         _, dx_dbinv, dx_dz = kin.compose_x_jacobians(kin.invert_x(b), z)
         return dx_dz, dx_dbinv @ kin.invert_x_jacobian(b)
 
     def constraint(self, x):
         return tpc6d(x, self.radius, self.c)
+
+    def constraint_point(self, x):
+        h, dh, _ = tpc6d_point(x, self.radius, self.c)
+        return h, dh
+
+    # one-pose versions of compose_x and its Jacobians (A-70 ... A-75) on 3×3 arrays: no scipy, no checks
+    def measure_point(self, b, x):
+        return _compose_point(b, x)[0]
+
+    def linearize_point(self, b, x):
+        A12, J12 = _rotation_and_right_jacobian(*b[3:].tolist())
+        A23, J23 = _rotation_and_right_jacobian(*x[3:].tolist())
+        R12, R23 = np.array(A12).T, np.array(A23).T
+        z = np.empty(6)
+        z[:3] = x[:3] + R23 @ b[:3]
+        z[3:] = _rotvec_point(R23 @ R12)
+        J23 = np.array(J23)
+        Jinv13 = _right_jacobian_inv_point(z[3:])
+        d12 = np.zeros((6, 6))
+        d12[:3, :3] = R23
+        d12[3:, 3:] = Jinv13 @ np.array(J12)
+        d23 = np.eye(6)
+        r1, r2, r3 = b[:3].tolist()
+        d23[:3, 3:] = -R23 @ np.array([[0.0, -r3, r2], [r3, 0.0, -r1], [-r2, r1, 0.0]]) @ J23
+        d23[3:, 3:] = Jinv13 @ R12.T @ J23
+        return z, d12, d23
+
+    def state_point(self, z, b):
+        R = _rotation_point(b[3:])
+        inverse_b = np.concatenate([-(R.T @ b[:3]), -b[3:]])
+        return _compose_point(inverse_b, z)[0]
 
 
 # --------------------------------------------------------------------------- #
@@ -627,34 +807,190 @@ class RecursiveEstimate:
         return np.cumsum(self.nis) / np.arange(1, self.nis.size + 1)
 
 
+def _dependent_candidates(dh: np.ndarray, k_h: int):
+    """Sets of ``k_h`` components of x by decreasing |det| of their minor of ``∂h/∂x`` (zero minors left out).
+
+    A generator: the first (the thesis' choice) costs one vectorised determinant; the
+    others are ordered only if it fails.
+    """
+    if k_h == 1:
+        size = np.abs(dh[0])
+    else:
+        pairs = _PAIRS.get((dh.shape[1], k_h))
+        if pairs is None:
+            pairs = _PAIRS[(dh.shape[1], k_h)] = np.array(list(itertools.combinations(range(dh.shape[1]), k_h)))
+        if k_h == 2:   # 15 minors of TPC6D: plain floats beat numpy's per-call cost here
+            r0, r1 = dh.tolist()
+            size = [abs(r0[i] * r1[j] - r0[j] * r1[i]) for i, j in _PAIR_LISTS.setdefault(dh.shape[1], pairs.tolist())]
+            first = max(range(len(size)), key=size.__getitem__)
+            if size[first] == 0:
+                return
+            yield pairs[first]
+            for i in sorted(range(len(size)), key=lambda k: -size[k]):
+                if i != first and size[i] > 1e-12 * size[first]:
+                    yield pairs[i]
+            return
+        else:
+            size = np.abs(np.linalg.det(dh[:, pairs].transpose(1, 0, 2)))
+    first = int(np.argmax(size))
+    if size[first] == 0:
+        return
+    yield np.array([first]) if k_h == 1 else pairs[first]
+    for i in np.argsort(-size, kind="stable"):
+        if i != first and size[i] > 1e-12 * size[first]:
+            yield np.array([i]) if k_h == 1 else pairs[i]
+
+
+_PAIRS: dict[tuple[int, int], np.ndarray] = {}
+_PAIR_LISTS: dict[int, list] = {}
+
+
 def _dependent_components(dh: np.ndarray, k_h: int) -> np.ndarray:
     """The ``k_h`` components of x whose minor of ``∂h/∂x`` has the largest |det| (App. F §2, ZHOFX)."""
-    if k_h == 1:
-        return np.array([int(np.argmax(np.abs(dh[0])))])
-    pairs = list(itertools.combinations(range(dh.shape[1]), k_h))
-    dets = np.abs(np.linalg.det(np.stack([dh[:, list(p)] for p in pairs])))
-    return np.array(pairs[int(np.argmax(dets))])
+    return next(_dependent_candidates(dh, k_h))
 
 
-def _solve_dependent(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: float, max_iter: int):
-    """Newton iteration on ``x[dep]`` so that ``h(x) = 0`` with the free components fixed (F‑29, ZHOFX)."""
+def _solve_dependent(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: float, max_iter: int,
+                     start=None):
+    """Newton iteration on ``x[dep]`` so that ``h(x) = 0`` with the free components fixed (F‑29, ZHOFX).
+
+    Each step is halved until it reduces ``max |h|`` (a damped Newton method), so an
+    overshoot on the curved constraint cannot run away. ``start`` is ``(h, ∂h/∂x)`` at
+    ``x`` if known. Returns ``(x, steps, ∂h/∂x)`` with the Jacobian of the last Newton
+    step (one step of size below ``tol`` from the returned ``x``), or ``(None, steps,
+    None)`` when the line ``x[free] = const`` does not reach ``h = 0`` from here (the
+    step stalls or the minor is singular): along some directions C‑3 has no real
+    root, e.g. ``x1`` at a small offset ``x2``.
+    """
+    h, dh = model.constraint_point(x) if start is None else start
+    if dep.size == 1:
+        return _solve_dependent_scalar(model, x, int(dep[0]), tol, max_iter, h, dh)
+    if dep.size == 2:
+        return _solve_dependent_pair(model, x, int(dep[0]), int(dep[1]), tol, max_iter, h, dh)
+    size = float(np.max(np.abs(h)))
     for it in range(1, max_iter + 1):
-        h, dh = model.constraint_point(x)
-        if dep.size == 1:  # scalar Newton step: the planar case, called in bulk
-            i = int(dep[0])
-            step = float(h[0]) / float(dh[0, i])
-            x[i] -= step
-            if abs(step) <= tol * (1.0 + abs(x[i])):
-                return x, it
-            continue
-        step = np.linalg.solve(dh[:, dep], h)
-        x[dep] -= step
+        try:
+            step = np.linalg.solve(dh[:, dep], h)
+        except np.linalg.LinAlgError:
+            return None, it, None
+        if not np.all(np.isfinite(step)):
+            return None, it, None
         if np.all(np.abs(step) <= tol * (1.0 + np.abs(x[dep]))):
-            return x, it
+            x[dep] -= step
+            return x, it, dh
+        t = 1.0
+        while True:
+            trial = x.copy()
+            trial[dep] -= t * step
+            h_t, dh_t = model.constraint_point(trial)
+            size_t = float(np.max(np.abs(h_t)))
+            if size_t < size:
+                break
+            t *= 0.5
+            if t < 1e-3:
+                return None, it, None
+        x, h, dh, size = trial, h_t, dh_t, size_t
+    return None, max_iter, None
+
+
+def _solve_dependent_scalar(model: ContactModel, x: np.ndarray, i: int, tol: float, max_iter: int, h, dh):
+    """:func:`_solve_dependent` for one dependent component (the planar case, called in bulk): plain floats."""
+    value, slope = float(h[0]), float(dh[0, i])
+    for it in range(1, max_iter + 1):
+        if slope == 0.0 or not math.isfinite(value / slope):
+            return None, it, None
+        step = value / slope
+        xi = float(x[i])
+        if abs(step) <= tol * (1.0 + abs(xi)):
+            x[i] = xi - step
+            return x, it, dh
+        t = 1.0
+        while True:
+            x[i] = xi - t * step
+            h, dh = model.constraint_point(x)
+            if abs(float(h[0])) < abs(value):
+                break
+            t *= 0.5
+            if t < 1e-3:
+                x[i] = xi
+                return None, it, None
+        value, slope = float(h[0]), float(dh[0, i])
+    return None, max_iter, None
+
+
+def _solve_dependent_pair(model: ContactModel, x: np.ndarray, i: int, j: int, tol: float, max_iter: int, h, dh):
+    """:func:`_solve_dependent` for two dependent components (TPC6D), the 2×2 systems solved by Cramer's rule."""
+    h0, h1 = float(h[0]), float(h[1])
+    for it in range(1, max_iter + 1):
+        a, b, c, d = float(dh[0, i]), float(dh[0, j]), float(dh[1, i]), float(dh[1, j])
+        det = a * d - b * c
+        if det == 0.0:
+            return None, it, None
+        si, sj = (d * h0 - b * h1) / det, (a * h1 - c * h0) / det
+        if not (math.isfinite(si) and math.isfinite(sj)):
+            return None, it, None
+        xi, xj = float(x[i]), float(x[j])
+        if abs(si) <= tol * (1.0 + abs(xi)) and abs(sj) <= tol * (1.0 + abs(xj)):
+            x[i], x[j] = xi - si, xj - sj
+            return x, it, dh
+        size, t = max(abs(h0), abs(h1)), 1.0
+        while True:
+            x[i], x[j] = xi - t * si, xj - t * sj
+            h, dh = model.constraint_point(x)
+            if max(abs(float(h[0])), abs(float(h[1]))) < size:
+                break
+            t *= 0.5
+            if t < 1e-3:
+                x[i], x[j] = xi, xj
+                return None, it, None
+        h0, h1 = float(h[0]), float(h[1])
+    return None, max_iter, None
+
+
+def _onto_contact(model: ContactModel, x: np.ndarray, tol: float, max_iter: int):
+    """Put ``x`` on ``h = 0`` by solving its dependent components (ZHOFX): ``(x, dep, ∂h/∂x, Newton steps)``.
+
+    The dependent set is the one with the largest minor of ``∂h/∂x`` at ``x`` (the
+    thesis' choice). If its Newton solution fails (no root along those components
+    nearby) the next-largest minor is tried, and so on: any set is a valid
+    parameterisation, since the free components carry no prior information (F‑23).
+    Raises :class:`ContactModelError` only when no set reaches the constraint.
+    """
+    h, dh = model.constraint_point(x)
+    steps = 0
+    for dep in _dependent_candidates(dh, model.k_h):
+        solved, used, dh_solved = _solve_dependent(model, x.copy(), dep, tol, max_iter, start=(h, dh))
+        steps += used
+        if solved is not None:
+            return solved, dep, dh_solved, steps
     raise ContactModelError(
-        f"the dependent components {dep.tolist()} did not converge onto h(x) = 0 in {max_iter} Newton steps "
-        f"(last step {np.max(np.abs(step)):.3g}); the measurement is far from the contact model"
+        f"no choice of {model.k_h} dependent component(s) reaches h(x) = 0 by Newton's method from "
+        f"x = {np.array2string(np.asarray(x), precision=4)} (|h| = {np.max(np.abs(h)):.3g}); "
+        "the measurement is far from the contact model"
     )
+
+
+#: RCSV6's initial covariance, ``Σ(0|0) = 10·R(first)`` (``SNN(I,J)=R(I,J)*10.``, printed ``SWN``)
+RCSV6_COVARIANCE_FACTOR = 10.0
+
+
+def rcsv6_start(z, R, model: ContactModel, x_first=None) -> tuple[np.ndarray, np.ndarray]:
+    """The thesis' start of the recursive estimator (RCSV6): ``(b0, Σ0)``.
+
+    The pose of the first point is taken as ``x_first`` (default 0: the listing's
+    ``x^{HP}(0) = 0``, or a pose the user typed in), the bias as the one that explains
+    the first measurement with it, ``x^{RH}(0) = XXX(z(1), x^{PH})``, and its covariance
+    as ``10 R(1)``. Nothing says how far the first pose is from ``x_first``: with
+    ``x_first = 0`` the prior is off by the whole first pose, many of its own σ.
+
+    >>> b0, P0 = rcsv6_start([[0.1, 0.2, 0.3]] * 3, 1e-4, PlanarContactModel(0.012))
+    >>> b0, np.diag(P0)
+    (array([0.1, 0.2, 0.3]), array([0.001, 0.001, 0.001]))
+    """
+    z = _measurements(z, model)
+    Rn = _measurement_covariances(R, z.shape[0], model.k_z)
+    x0 = np.zeros(model.k_x) if x_first is None else as_array(x_first, "x_first", (model.k_x,))
+    return np.asarray(model.bias_from_measurement(z[0], x0), dtype=float), RCSV6_COVARIANCE_FACTOR * Rn[0]
 
 
 def recursive_estimator(
@@ -667,6 +1003,7 @@ def recursive_estimator(
     iterations: int = 1,
     linearize: str = "measurement",
     relinearize: bool = False,
+    bias_drift=None,
     newton_tol: float = 1e-10,
     newton_max_iter: int = 50,
     check_fit: float | None = 25.0,
@@ -700,12 +1037,16 @@ def recursive_estimator(
         Measurement and contact model (:class:`PlanarContactModel`, :class:`TwoPointContactModel`).
     b0, b0_cov : array_like
         Prior mean and covariance of the bias. The thesis (RCSV6) starts from the
-        first measurement and a pose the user supplies, with ``Σ(0|0) = 10 R``. An
-        EKF started far from the truth with little noise locks in the errors of its
-        first linearisations (see the efficiency study in the paper README).
+        first measurement and a pose the user supplies, with ``Σ(0|0) = 10 R``:
+        :func:`rcsv6_start`. An EKF started far from the truth with little noise
+        locks in the errors of its first linearisations (see the efficiency study
+        in the paper README).
     iterations : int
         Gauss–Newton passes per point; 1 is the thesis' EKF, more re-linearise (an
-        iterated EKF, our extension).
+        iterated EKF, our extension). The passes of an iterated filter are damped:
+        each step is halved until it lowers the point's cost
+        ``(b − b̂(n−1))ᵀ Λ_b (b − b̂(n−1)) + νᵀ R⁻¹ ν``, so that a pass never
+        overshoots on the curved contact while the bias is still poorly known.
     linearize : {"measurement", "previous"}
         Where the free components start at each point: ``"previous"`` is the thesis
         (``Z`` and ``H`` evaluated at ``x̂(n−1|n−1)``, App. F §2); ``"measurement"``
@@ -720,6 +1061,11 @@ def recursive_estimator(
         at the new bias. It removes the error floor that the EKF's frozen early
         linearisations leave on a strongly curved contact surface, at a cost that
         grows with ``n``; the estimate at ``n`` still uses only ``z(1…n)``.
+    bias_drift : array_like, shape (k_b, k_b), optional
+        Our extension: covariance ``Q_b`` of a random-walk step of the bias between
+        two points, ``Σ_b(n+1|n) = Σ_b(n|n) + Q_b``. Ch. II §5 says the recursive
+        filter "allows for slow time drifts on the bias term"; F‑21 and the listings
+        keep the bias constant (``Q_b = 0``, the default), which cannot track a drift.
     newton_tol : float
         Relative tolerance of the Newton solution of ``q`` (the thesis: 1e-6).
     check_fit : float or None
@@ -748,9 +1094,12 @@ def recursive_estimator(
     if linearize not in ("measurement", "previous"):
         raise ValueError(f"linearize must be 'measurement' or 'previous', got {linearize!r}")
     info_b = info_0 = np.linalg.inv(P0)
-    cov_b = P0.copy()
+    drift = None if bias_drift is None else as_array(bias_drift, "bias_drift", (kb, kb))
+    if drift is not None and (not np.allclose(drift, drift.T) or np.any(np.linalg.eigvalsh(drift) < 0)):
+        raise ValueError("bias_drift must be symmetric positive semi-definite")
+    if drift is not None and relinearize:
+        raise ValueError("bias_drift needs the filter's own information: it cannot be combined with relinearize")
     b0_mean = b.copy()
-    all_idx = range(kx)
     free_of: dict[tuple, np.ndarray] = {}
 
     out = RecursiveEstimate(
@@ -758,54 +1107,143 @@ def recursive_estimator(
         innovation=np.empty((n, model.k_z)), residual=np.empty((n, model.k_z)), nis=np.empty(n),
         dependent=np.empty((n, kh), dtype=int), newton_iterations=np.empty(n, dtype=int),
     )
-    x = np.array(model.state_from_measurement(z[0], b), dtype=float)
+    off_contact = np.zeros(n, dtype=bool)   # states updated along p only, not yet put back onto h = 0
+    info_history = np.empty((n, kb, kb))     # Λ_b(n|n); the covariances are inverted in one call at the end
+    x = model.state_point(z[0], b)
     for k in range(n):
+        if drift is not None and k > 0:
+            info_b = np.linalg.inv(np.linalg.inv(info_b) + drift)
         b_prior, info_prior = b.copy(), info_b
         if linearize == "measurement" and k > 0:
-            x = np.array(model.state_from_measurement(z[k], b), dtype=float)
-        _, dh = model.constraint_point(x)
-        dep = _dependent_components(dh, kh)
-        key = tuple(dep.tolist())
-        free = free_of.get(key)
-        if free is None:
-            free = free_of[key] = np.array([i for i in all_idx if i not in key])
-        x, newton_steps = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
+            x = model.state_point(z[k], b)
+        x, dep, dh, newton_steps = _onto_contact(model, x, newton_tol, newton_max_iter)
         for it in range(iterations):
-            nu = z[k] - model.measure(b, x)
-            Hb, Jx = model.measure_jacobians(b, x)
-            _, dh = model.constraint_point(x)
+            free = _free_components(free_of, dep, kx)
+            g, Hb, Jx = model.linearize_point(b, x)
+            nu = z[k] - g
             if kh == 1:
                 Hp = Jx[:, free] - np.outer(Jx[:, dep[0]], dh[0, free] / dh[0, dep[0]])
             else:
-                Hp = Jx[:, free] - Jx[:, dep] @ np.linalg.solve(dh[:, dep], dh[:, free])
-            RinvHp = Rinv[k] @ Hp
-            Ainv = np.linalg.inv(Hp.T @ RinvHp)
-            W = Rinv[k] - RinvHp @ Ainv @ RinvHp.T
-            HbtW = Hb.T @ W
-            info_b = info_prior + HbtW @ Hb
-            cov_b = np.linalg.inv(info_b)
-            gradient = HbtW @ nu
+                Hp = Jx[:, free] - Jx[:, dep] @ _solve_minor(dh, dep, free)
+            # the joint information H^T R^-1 H of [b; p] and H^T R^-1 nu, then p eliminated (F-28 with F-20)
+            H = np.concatenate([Hb, Hp], axis=1)
+            RinvH = Rinv[k] @ H
+            G = H.T @ RinvH
+            m = RinvH.T @ nu
+            Ainv = np.linalg.inv(G[kb:, kb:])
+            y = Ainv @ m[kb:]
+            gain_p = G[:kb, kb:] @ Ainv
+            info_b = info_prior + G[:kb, :kb] - gain_p @ G[kb:, :kb]
+            gradient = m[:kb] - G[:kb, kb:] @ y
+            delta_b = np.linalg.solve(info_b, gradient - info_prior @ (b - b_prior) if it else gradient)
             if it == 0:
-                # ν (S + H_p Q H_pᵀ)⁻¹ ν for Q → ∞, by Woodbury: νᵀWν − gᵀ Λ_b⁻¹ g
+                # ν (S + H_p Q H_pᵀ)⁻¹ ν for Q → ∞, by Woodbury: νᵀWν − gᵀ Λ_b⁻¹ g, W = R⁻¹ − R⁻¹H_p A⁻¹ H_pᵀR⁻¹
                 out.innovation[k] = nu
-                out.nis[k] = nu @ W @ nu - gradient @ cov_b @ gradient
-            delta_b = cov_b @ (gradient - info_prior @ (b - b_prior))
-            delta_p = Ainv @ (RinvHp.T @ (nu - Hb @ delta_b))
-            b = b + delta_b
-            x[free] += delta_p
-            x, more = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
+                out.nis[k] = nu @ Rinv[k] @ nu - m[kb:] @ y - gradient @ delta_b
+            delta_p = y - gain_p.T @ delta_b
+            if iterations == 1:   # the thesis' EKF: x goes back onto h = 0 after the loop, all points at once
+                b = b + delta_b
+                x[free] += delta_p
+                continue
+            step = _damped_point_step(model, z[k], Rinv[k], b_prior, info_prior, b, x, free, delta_b, delta_p,
+                                      newton_tol, newton_max_iter)
+            if step is None:
+                break
+            b, x, dep, dh, more = step
             newton_steps += more
         if relinearize:
-            b, info_b, cov_b = _gauss_newton_step(z[: k + 1], Rn[: k + 1], model, b, b0_mean, info_0)
-            x = np.array(model.state_from_measurement(z[k], b), dtype=float)
-            x, more = _solve_dependent(model, x, dep, newton_tol, newton_max_iter)
+            b, info_b, _ = _gauss_newton_step(z[: k + 1], Rn[: k + 1], model, b, b0_mean, info_0)
+            x, dep, dh, more = _onto_contact(model, model.state_point(z[k], b), newton_tol, newton_max_iter)
             newton_steps += more
-        out.bias[k], out.bias_cov[k], out.state[k] = b, cov_b, x
-        out.residual[k] = z[k] - model.measure(b, x)
+        out.bias[k], out.state[k], info_history[k] = b, x, info_b
         out.dependent[k], out.newton_iterations[k] = dep, newton_steps
+        off_contact[k] = iterations == 1 and not relinearize
+    out.bias_cov = np.linalg.inv(info_history)
+    if off_contact.any():
+        out.state[off_contact], steps = _onto_contact_batch(model, out.state[off_contact], out.dependent[off_contact],
+                                                             newton_tol, newton_max_iter)
+        out.newton_iterations[off_contact] += steps
+    out.residual = z - model.measure(out.bias, out.state)
     if check_fit is not None:
         _check_fit(out.nis, kh, check_fit, "recursive_estimator")
     return out
+
+
+def _onto_contact_batch(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: float, max_iter: int):
+    """Newton's method on ``x[n, dep[n]]`` for every pose at once (vectorised constraint): ``(x, steps per pose)``.
+
+    After an EKF update each pose is within second order of the contact, so plain
+    Newton converges in two or three steps; a pose that does not is handed to
+    :func:`_onto_contact` (damped, other dependent sets).
+    """
+    start = np.array(x, dtype=float)
+    x = start.copy()
+    rows = np.arange(x.shape[0])[:, None]
+    steps = np.zeros(x.shape[0], dtype=int)
+    active = np.ones(x.shape[0], dtype=bool)
+    for _ in range(max_iter):
+        h, dh = model.constraint(x[active])
+        minor = np.take_along_axis(dh, dep[active][:, None, :], axis=2)
+        try:
+            step = np.linalg.solve(minor, h[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            break
+        if not np.all(np.isfinite(step)):
+            break
+        where = rows[active]
+        x[where, dep[active]] -= step
+        steps[active] += 1
+        done = np.all(np.abs(step) <= tol * (1.0 + np.abs(x[where, dep[active]])), axis=1)
+        active[np.flatnonzero(active)[done]] = False
+        if not active.any():
+            return x, steps
+    for i in np.flatnonzero(active):   # rare: the damped, fall-back solver from the pose as it came
+        x[i], _, _, more = _onto_contact(model, start[i], tol, max_iter)
+        steps[i] += more
+    return x, steps
+
+
+def _solve_minor(dh: np.ndarray, dep: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """``(∂h/∂q)⁻¹ ∂h/∂p`` (F‑30 without its sign); the 2×2 minor of TPC6D inverted in closed form."""
+    if dep.size != 2:
+        return np.linalg.solve(dh[:, dep], dh[:, free])
+    (a, b), (c, d) = dh[:, dep].tolist()
+    det = a * d - b * c
+    return np.array([[d, -b], [-c, a]]) @ dh[:, free] / det
+
+
+def _free_components(cache: dict, dep: np.ndarray, k_x: int) -> np.ndarray:
+    """The components of x not in ``dep`` (cached per dependent set)."""
+    key = tuple(dep.tolist())
+    free = cache.get(key)
+    if free is None:
+        free = cache[key] = np.setdiff1d(np.arange(k_x), dep)
+    return free
+
+
+def _damped_point_step(model, z, Rinv, b_prior, info_prior, b, x, free, delta_b, delta_p, tol, max_iter):
+    """One damped pass of the iterated filter at one point: ``(b, x, dep, ∂h/∂x, Newton steps)``, or ``None`` if no fraction
+    of the Gauss–Newton step ``(δb, δp)`` lowers ``(b − b_prior)ᵀ Λ (b − b_prior) + νᵀ R⁻¹ ν`` (converged)."""
+
+    def cost(bv, xv):
+        nu, db = z - model.measure_point(bv, xv), bv - b_prior
+        return float(nu @ Rinv @ nu + db @ info_prior @ db)
+
+    current = cost(b, x)
+    t, steps = 1.0, 0
+    while t >= 1e-3:
+        trial = x.copy()
+        trial[free] += t * delta_p
+        try:
+            trial, dep, dh, more = _onto_contact(model, trial, tol, max_iter)
+        except ContactModelError:
+            trial = None
+        if trial is not None:
+            steps += more
+            if cost(b + t * delta_b, trial) <= current:
+                return b + t * delta_b, trial, dep, dh, steps
+        t *= 0.5
+    return None
 
 
 def _gauss_newton_step(z, Rn, model: ContactModel, b, b_prior, info_prior):
@@ -813,7 +1251,9 @@ def _gauss_newton_step(z, Rn, model: ContactModel, b, b_prior, info_prior):
 
     The weights ``(J R Jᵀ)⁻¹`` depend on ``b`` too; differentiating the whitened
     residuals (not freezing the weights) makes the fixed point the minimiser of the
-    smooth estimator's ML cost.
+    smooth estimator's ML cost. The step is not damped: halving it until the cost
+    falls made the filter stall in early valleys (the 99th percentile of the error
+    over the bound rose from 2.4 to 5 in a 150-case random study).
     """
     e = _whitened_residuals(z, Rn, model, b, "ml")
     Je = _central_jacobian(lambda v: _whitened_residuals(z, Rn, model, v, "ml"), b)
@@ -1032,7 +1472,9 @@ def estimate_bias_2d(
     b0_std: float = 0.1,
     cost: str = "ml",
     iterations: int = 1,
+    linearize: str = "measurement",
     relinearize: bool = False,
+    start: str = "prior",
     full_output: bool = False,
 ):
     """Bias ``(b1, b2, b6)`` of a peg kept in two-point contact, from ``z(n) = x(n) + b + v(n)`` (Ch. II).
@@ -1057,8 +1499,13 @@ def estimate_bias_2d(
         Smooth estimator's cost (see :func:`smooth_cost_terms`). The default is the
         maximum-likelihood weighting; ``"thesis"`` is L″ as coded in LKFCT, which is
         biased under noise (see the paper README).
-    iterations, relinearize
-        Options of :func:`recursive_estimator` (defaults: the thesis' EKF).
+    iterations, linearize, relinearize
+        Options of :func:`recursive_estimator` (``iterations=1`` is the thesis' EKF;
+        ``linearize="previous"`` its linearisation point).
+    start : {"prior", "rcsv6"}
+        Recursive estimator's start: the prior ``b0``, ``b0_std`` (default), or the
+        thesis' RCSV6 start from the first measurement with ``Σ(0|0) = 10 r I``
+        (:func:`rcsv6_start`; ``b0`` and ``b0_std`` are then not used).
     full_output : bool
         Return the :class:`RecursiveEstimate` / :class:`SmoothEstimate` instead.
 
@@ -1080,8 +1527,13 @@ def estimate_bias_2d(
     z = _measurements(z, model)
     b0 = np.zeros(3) if b0 is None else as_array(b0, "b0", (3,))
     if method == "recursive":
-        b0_std = positive(b0_std, "b0_std")
-        est = recursive_estimator(z, r, model, b0=b0, b0_cov=b0_std**2 * np.eye(3), iterations=iterations,
+        if start == "rcsv6":
+            b0, b0_cov = rcsv6_start(z, r, model)
+        elif start == "prior":
+            b0_cov = positive(b0_std, "b0_std") ** 2 * np.eye(3)
+        else:
+            raise ValueError(f"start must be 'prior' or 'rcsv6', got {start!r}")
+        est = recursive_estimator(z, r, model, b0=b0, b0_cov=b0_cov, iterations=iterations, linearize=linearize,
                                   relinearize=relinearize)
     elif method == "smooth":
         est = smooth_estimator(z, r, model, b0=b0, cost=cost)

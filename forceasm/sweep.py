@@ -40,13 +40,18 @@ def _insertion_size(trials_per_cell: int | None) -> str:
     return f"{n} Drake trials in {len(cells)} cells"
 
 
-def _run_insertion(executor, trials_per_cell: int | None) -> None:
+def _run_insertion(executor, trials_per_cell: int | None, complete_cells_only: bool = False) -> None:
     from forceasm import results
     from sims import insertion as ins
 
-    trials, cells = ins.sweep(full=True, executor=executor, trials_per_cell=trials_per_cell)
+    trials, cells = ins.sweep(full=True, executor=executor, trials_per_cell=trials_per_cell,
+                              complete_cells_only=complete_cells_only)
     command = "python -m forceasm sweep insertion" + (
-        f" --trials-per-cell {trials_per_cell}" if trials_per_cell is not None else "")
+        f" --trials-per-cell {trials_per_cell}" if trials_per_cell is not None else "") + (
+        " --complete-cells-only" if complete_cells_only else "")
+    if complete_cells_only:
+        missing = sorted({c.name for c in ins.sweep_cells()} - set(cells["cell"]))
+        print(f"tabulated {len(cells)} complete cells; not yet run: {', '.join(missing) or 'none'}")
     out = ROOT / "data" / "pham1979" / "results"
     for name, frame in (("insertion_trials.csv", trials), ("insertion_cells.csv", cells)):
         results.write_table(out / name, frame, command=command, engine=ins.engine_version(), model=ins.model_hash())
@@ -80,8 +85,6 @@ def _run_insertion_mujoco(executor, trials_per_cell: int | None) -> None:
 
 
 def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
-    from importlib import metadata  # pydrake has no __version__ (sims.insertion.engine_version says "unknown")
-
     from forceasm import results
     from sims import insertion as ins
     from sims import mujoco_insertion as mi
@@ -92,10 +95,23 @@ def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
     table = mi.trial_comparison(drake, mujoco)
     path = results.write_table(ROOT / "data" / "pham1979" / "results" / "engine_trials.csv", table,
                                command=_mujoco_command("insertion-engines", trials_per_cell),
-                               engine=f"drake {metadata.version('drake')} + {mi.engine_version()}",
+                               engine=f"{ins.engine_version()} + {mi.engine_version()}",
                                model=f"{ins.model_hash()}+{mi.model_hash()}")
     print(table[~table.agree].to_string(index=False))
     print(f"{int(table.agree.sum())}/{len(table)} trials agree; wrote {path}")
+
+
+def _run_insertion_landed(executor, _trials_per_cell) -> None:
+    from forceasm import results
+    from sims import insertion as ins
+
+    settings = ins.comparison_configurations()["fast"]
+    _, cells = ins.sweep(full=True, executor=executor, cells=ins.landed_cells(), settings=settings)
+    path = ROOT / "data" / "pham1979" / "results" / "insertion_landed_cells.csv"
+    results.write_table(path, cells, command="python -m forceasm sweep insertion-landed",
+                        engine=ins.engine_version(), model=ins.model_hash())
+    print(cells.to_string(index=False))
+    print(f"wrote {path}")
 
 
 def _run_fast_contact(executor, _trials_per_cell) -> None:
@@ -132,7 +148,13 @@ def _run_friction(_executor, _trials_per_cell) -> None:
 def _run_bias(_executor, _trials_per_cell) -> None:
     from papers.simunovic1979 import recipes
 
-    recipes.sweep(200)
+    recipes.sweep(recipes.SWEEP_RUNS)
+
+
+def _run_unimate_mc(_executor, _trials_per_cell) -> None:
+    from papers.simunovic1979 import montecarlo_unimate
+
+    montecarlo_unimate.main([])
 
 
 def _run_worktable(_executor, _trials_per_cell) -> None:
@@ -148,6 +170,8 @@ SWEEPS = {s.name: s for s in (
           _mujoco_size, _run_insertion_mujoco, uses_executor=True, takes_trials_per_cell=True),
     Sweep("insertion-engines", "Drake and MuJoCo on the same headline trials, trial by trial -> data/pham1979/results/",
           lambda n: _mujoco_size(n).replace("MuJoCo trials", "trials in Drake and in MuJoCo"), _run_insertion_engines, uses_executor=True, takes_trials_per_cell=True),
+    Sweep("insertion-landed", "issue 14: the landed model's 52 cells at the fast configuration (its speed check)",
+          lambda _: "750 Drake trials", _run_insertion_landed, uses_executor=True),
     Sweep("fast-contact", "issue 14: landed vs fast Drake configuration on one trial of each landed cell",
           lambda _: "104 Drake trials (52 at 0.05 ms, about 7 CPU s each)", _run_fast_contact, uses_executor=True),
     Sweep("fixture-drake", "S&P 1992/1994: Drake fixture misalignment and friction sweeps -> build/sims/fixture/",
@@ -158,7 +182,9 @@ SWEEPS = {s.name: s for s in (
     Sweep("friction", "S&P 1994: success-rate and finite-motion sweeps -> build/schimmels1994_*.csv",
           lambda _: "sweep_trials misalignments per μ (data/schimmels1994/simulation.toml)", _run_friction),
     Sweep("bias", "Simunovic Ch. II: estimator efficiency against the Cramér–Rao bound",
-          lambda _: "200 seeded runs per (N, noise) cell", _run_bias),
+          lambda _: "SWEEP_RUNS seeded runs per (N, noise) cell -> data/simunovic1979/results/", _run_bias),
+    Sweep("unimate-mc", "Simunovic Ch. II §5: Monte Carlo of the Unimate experiment with calibration drift "
+          "-> data/simunovic1979/results/", lambda _: "200 seeded kinematic replays", _run_unimate_mc),
     Sweep("worktable", "Pham Ch. 5: census of forward-kinematics roots over extreme leg sets",
           lambda _: "every extreme leg set of the work table", _run_worktable),
 )}
@@ -187,6 +213,8 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
     parser.add_argument("--workers", type=int, metavar="N",
                         help="worker processes of the local pool or of --scheduler local (default: all cores)")
     parser.add_argument("--trials-per-cell", type=int, metavar="N", help="override each cell's trial count")
+    parser.add_argument("--complete-cells-only", action="store_true",
+                        help="insertion: run nothing, tabulate the cells whose trials are all cached")
     return parser
 
 
@@ -203,6 +231,11 @@ def run(args: argparse.Namespace) -> int:
         raise SystemExit(f"--workers must be a positive integer, got {args.workers}")
     if args.workers is not None and args.scheduler not in (None, "local"):
         raise SystemExit("--workers does not apply to a remote scheduler: its cluster sets the workers")
+    if args.complete_cells_only:
+        if sweep.name != "insertion":
+            raise SystemExit("--complete-cells-only applies to the insertion sweep")
+        _run_insertion(None, args.trials_per_cell, complete_cells_only=True)
+        return 0
     print(f"sweep {sweep.name}: {sweep.size(args.trials_per_cell)}", flush=True)
     started = time.perf_counter()
     if sweep.uses_executor:

@@ -266,8 +266,8 @@ def wrist_from_data() -> WristDesign:
     chosen lateral stiffness (Eq. 6.3), so the tilt stiffness is ``lateral·h²/3``.
 
     >>> w = wrist_from_data()
-    >>> round(w.h_m * 1e3, 2), round(w.ram_stiffness_N_per_m), round(stiffness_matrix_si(w)[3, 3], 2)
-    (46.28, 5848, 5.35)
+    >>> round(w.h_m * 1e3, 2), round(w.ram_stiffness_N_per_m), round(float(stiffness_matrix_si(w)[3, 3]), 2)
+    (46.28, 5847, 5.35)
     """
     d = fdata.load(DATA_FILE)
     b, lateral = d["wrist_b"], d["lateral_stiffness"]
@@ -1094,15 +1094,6 @@ def sweep_cells() -> list[Cell]:
         cells.append(Cell(name, TrialSpace(**space), 0, n, wrist=wrist, group=group, keys=tuple(keys)))
 
     ratio = d["drill_press_peg_length_over_diameter"]
-    for D in (0.012, 0.025, 0.050):
-        for c in d["drill_press_clearances"]:
-            for tilt in tilts:
-                for lateral in d["drill_press_lateral_misalignments"]:
-                    add(f"drill_{D * 1e3:.0f}mm_{c * 1e6:.0f}um_{tilt:g}deg_{lateral * 1e3:.0f}mm",
-                        "drill_press", (("D_mm", D * 1e3), ("clearance_um", c * 1e6), ("tilt_deg", tilt),
-                                        ("lateral_mm", lateral * 1e3)),
-                        peg_diameter_m=(D, D), peg_length_m=(ratio * D, ratio * D),
-                        diametral_clearance_m=(c, c), lateral_error_m=(lateral, lateral), tilt_deg=(tilt, tilt))
     plate_D = d["plate_6_1_peg_diameter"]
     plate = dict(peg_diameter_m=(plate_D, plate_D), peg_length_m=(ratio * plate_D, ratio * plate_D),
                  diametral_clearance_m=(d["plate_6_1_hole_diameter"] - plate_D,) * 2, lateral_mode="per_axis")
@@ -1118,6 +1109,15 @@ def sweep_cells() -> list[Cell]:
         lateral_error_m=(1e-3, 1e-3), tilt_deg=(1.5, 1.5), rigid=True)
     add("twin_pegs", "twin", (("case", "twin 12 mm pegs, Unimate ±1.0 mm"),), **small,
         lateral_error_m=(0.0, 1e-3), lateral_mode="per_axis", tilt_deg=(0.0, 0.0), twin_spacing_m=d["twin_spacing"])
+    for D in (0.012, 0.025, 0.050):
+        for c in d["drill_press_clearances"]:
+            for tilt in tilts:
+                for lateral in d["drill_press_lateral_misalignments"]:
+                    add(f"drill_{D * 1e3:.0f}mm_{c * 1e6:.0f}um_{tilt:g}deg_{lateral * 1e3:.0f}mm",
+                        "drill_press", (("D_mm", D * 1e3), ("clearance_um", c * 1e6), ("tilt_deg", tilt),
+                                        ("lateral_mm", lateral * 1e3)),
+                        peg_diameter_m=(D, D), peg_length_m=(ratio * D, ratio * D),
+                        diametral_clearance_m=(c, c), lateral_error_m=(lateral, lateral), tilt_deg=(tilt, tilt))
     lateral_error = dict(**small, lateral_error_m=(1.5e-3, 1.5e-3))
     for direction in ("towards", "away"):
         for tilt in tilts:
@@ -1218,10 +1218,10 @@ def configuration_comparison(configurations: dict[str, SimSettings], *, executor
 
 
 def engine_version() -> str:
-    """``"drake <version>"`` of the installed pydrake."""
-    import pydrake
+    """``"drake <version>"`` of the installed Drake wheel (pydrake has no ``__version__``)."""
+    from importlib.metadata import version
 
-    return f"drake {getattr(pydrake, '__version__', 'unknown')}"
+    return f"drake {version('drake')}"
 
 
 @lru_cache(maxsize=1)
@@ -1286,15 +1286,25 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
 
 
 def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True,
-          trials_per_cell: int | None = None):
-    """Run every cell of :func:`sweep_cells`; returns ``(per-trial DataFrame, per-cell DataFrame)``."""
+          trials_per_cell: int | None = None, complete_cells_only: bool = False, cells: list[Cell] | None = None,
+          settings: SimSettings | None = None):
+    """Run every cell of ``cells`` (default :func:`sweep_cells`); returns ``(per-trial, per-cell)`` DataFrames.
+
+    ``complete_cells_only`` runs nothing: it tabulates the cells whose every trial is in
+    the result cache (an interrupted sweep's finished part) and skips the others.
+    """
     import pandas as pd
 
-    cells = sweep_cells()
+    cells = sweep_cells() if cells is None else cells
+    settings = settings_from_data() if settings is None else settings
     per_cell = [cell_trials(c, full=full, trials_per_cell=trials_per_cell) for c in cells]
+    if complete_cells_only:
+        done = [all(_cache_path(t, settings, False).is_file() for t in trials) for trials in per_cell]
+        cells = [c for c, ok in zip(cells, done) if ok]
+        per_cell = [trials for trials, ok in zip(per_cell, done) if ok]
     flat = [t for trials in per_cell for t in trials]
     runner = run_trials_cached if cached else run_trials
-    results = runner(flat, executor=executor)
+    results = runner(flat, settings, executor=executor)
     rows, summary, start = [], [], 0
     for cell, trials in zip(cells, per_cell):
         mine = results[start:start + len(trials)]

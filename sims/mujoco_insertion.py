@@ -508,11 +508,11 @@ def model_hash() -> str:
 
     The code of this module that simulates a trial (down to the sweep section), the values
     of both data files (not their reasons), the MuJoCo version, the code of the pieces of
-    :mod:`sims.insertion` the model and its sweep take (hole, start pose, target depth,
-    sag, wedge test, device, trial sampling and cells, settings), their constants, the
-    headline cells and Eq. 6.3's numbers for a unit design — all as syntax trees without
-    docstrings, so that prose edits, and code elsewhere in :mod:`sims.insertion`, do not
-    make these results stale.
+    :mod:`sims.insertion` the model takes (hole, tilt, target depth, sag, wedge test,
+    trial and settings), their constants, the headline trials themselves (their full
+    ``repr``, wrist included) and Eq. 6.3's numbers for a unit design — code as syntax
+    trees without docstrings, so that prose edits, code elsewhere in
+    :mod:`sims.insertion` and a reordering of its cells do not make these results stale.
     """
     import hashlib
     import inspect
@@ -527,10 +527,10 @@ def model_hash() -> str:
     for rel in (DATA_FILE, ins.DATA_FILE, ins.LANDED_FILE):
         digest.update(repr(sorted(fdata.load(rel).items())).encode())
     for func in (ins.hole_pieces, ins.target_depth_m, ins._tilt_rotation, ins._static_sag, ins._is_wedge,
-                 ins.sample_trials, ins.sweep_cells, ins.cell_trials, ins.wrist_from_data, ins.wrist_for_stiffness,
-                 ins.TrialSpace, ins.Trial, ins.SimSettings, ins.settings_from_data):
+                 ins.Trial, ins.SimSettings, ins.settings_from_data):
         digest.update(_code(inspect.getsource(func)).encode())
-    digest.update(repr((HEADLINE_CELLS, ins.MOUTH_EDGE_BAND_M, ins.STUCK_PROGRESS_M, ins.DEVICE_IN_BODY.tolist())).encode())
+    digest.update(repr((ins.MOUTH_EDGE_BAND_M, ins.STUCK_PROGRESS_M, ins.DEVICE_IN_BODY.tolist())).encode())
+    digest.update(repr(headline_trials()).encode())  # the trials themselves, however the cells are coded
     digest.update(np.ascontiguousarray(stiffness_matrix_si(WristDesign(1.0, 2.0, 3.0)), dtype=float).tobytes())
     return digest.hexdigest()[:16]
 

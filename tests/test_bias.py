@@ -212,7 +212,7 @@ def kf6d_reference(z, r, model, b0, P0):
         _, dh = model.constraint(x)
         dep = B._dependent_components(dh, kh)
         free = np.setdiff1d(np.arange(kx), dep)
-        x, _ = B._solve_dependent(model, x, dep, 1e-12, 50)
+        x, _, _ = B._solve_dependent(model, x, dep, 1e-12, 50)
         Hb, Jx = model.measure_jacobians(b, x)
         _, dh = model.constraint(x)
         dqdp = -np.linalg.solve(dh[:, dep], dh[:, free])
@@ -284,6 +284,84 @@ def test_relinearized_recursive_removes_the_ekf_error_floor():
     assert np.all(np.abs(relin.estimate - BIAS) < 4 * bound)
     assert np.max(np.abs(ekf.estimate - BIAS) / bound) > 5
     assert np.allclose(np.sqrt(np.diag(relin.cov)), bound, rtol=0.02)   # the prior and linearisation point: ~0.3 %
+
+
+def test_iterated_relinearized_filter_of_the_issue_runs():
+    """Issue 16: iterations=3 with relinearize=True raised ContactModelError on 120 C-26 points, √r = 0.002
+    (the dependent component was kept from before the update, along which C-3 had no root)."""
+    for seed in range(4):
+        x, z = simulated(0.002, n=120, seed=seed)
+        est = B.estimate_bias_2d(z, 0.002**2, C, iterations=3, relinearize=True, full_output=True)
+        bound = np.sqrt(np.diag(B.constrained_bias_crb(x, BIAS, 0.002**2, B.PlanarContactModel(C))))
+        assert np.all(np.abs(est.estimate - BIAS) < 5 * bound)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(noise=st.floats(5e-4, 0.01), rho=st.floats(0.8, 1.5), start=st.floats(0.05, 0.3), sweep=st.floats(0.3, 0.6),
+       n=st.integers(50, 150), iterations=st.integers(1, 3), relinearize=st.booleans(),
+       linearize=st.sampled_from(["measurement", "previous"]), seed=st.integers(0, 2**16))
+def test_every_recursive_option_works_on_valid_data(noise, rho, start, sweep, n, iterations, relinearize, linearize,
+                                                    seed):
+    """Every documented option combination, over noise levels and C-26 trajectories: no exception, states on the
+    contact, a positive covariance (that only shrinks for the EKF), no divergence (each component within 2.5 prior
+    σ: the EKF variants keep an error floor of several bounds) and, re-linearised, an error near the bound.
+    ρ ≥ 0.8: below it the surface curves so strongly that the plain EKF can lose the contact at small noise
+    (README, "What we chose")."""
+    x = B.pivot_contact_points(np.linspace(start, start + sweep, n), rho, C)
+    z = x + BIAS + np.random.default_rng(seed).normal(scale=noise, size=x.shape)
+    model = B.PlanarContactModel(C)
+    est = B.recursive_estimator(z, noise**2, model, b0=np.zeros(3), b0_cov=0.01 * np.eye(3), iterations=iterations,
+                                relinearize=relinearize, linearize=linearize)
+    assert np.max(np.abs(B.contact_residual_2d(est.state, C))) < 1e-9
+    assert np.all(np.linalg.eigvalsh(est.cov) > 0)
+    error = np.abs(est.estimate - BIAS)
+    bound = np.sqrt(np.diag(B.constrained_bias_crb(x, BIAS, noise**2, model)))
+    assert np.all(error < 0.25), error   # no divergence: within 2.5 prior σ (the EKF variants keep an error floor)
+    if not relinearize:   # information only accumulates (the relinearised filter recomputes it at each new b)
+        assert np.all(np.diff(np.trace(est.bias_cov, axis1=1, axis2=2)) <= 1e-12)
+    else:
+        assert np.all(error < 6 * bound), error / bound
+
+
+def test_rcsv6_start_is_the_first_measurement_with_ten_times_its_covariance():
+    x, z = simulated(0.002, n=30)
+    model = B.PlanarContactModel(C)
+    b0, P0 = B.rcsv6_start(z, 0.002**2, model)
+    assert np.array_equal(b0, z[0]) and np.allclose(P0, 10 * 0.002**2 * np.eye(3))   # x^HP(0) = 0
+    b0, _ = B.rcsv6_start(z, 0.002**2, model, x_first=x[0])
+    assert np.allclose(b0, z[0] - x[0])
+    est = B.estimate_bias_2d(z, 0.002**2, C, start="rcsv6", linearize="previous", full_output=True)
+    assert np.array_equal(est.bias.shape, (30, 3))
+    with pytest.raises(ValueError, match="start"):
+        B.estimate_bias_2d(z, 0.002**2, C, start="first")
+    # 3-D: XXX(ZRP, XPH) inverts the measurement model
+    model3 = B.TwoPointContactModel(95.25, C)
+    pose = contact_pose_3d(0.08, 0.2, C, 95.25, 0.3)
+    b = np.array([1.0, -2.0, 1.5, 0.01, -0.02, 0.015])
+    zz = model3.measure(b, pose)
+    assert np.allclose(model3.bias_from_measurement(zz, pose), b, atol=1e-12)
+    b0, P0 = B.rcsv6_start(np.stack([zz] * 3), np.eye(6) * 1e-4, model3)
+    assert np.allclose(b0, zz) and np.allclose(P0, 1e-3 * np.eye(6))
+
+
+def test_scalar_tpc6d_and_one_pose_kinematics_match_the_vectorised_ones():
+    rng = np.random.default_rng(3)
+    model = B.TwoPointContactModel(95.25, C)
+    branches = set()
+    for _ in range(500):
+        x = np.r_[rng.normal(scale=60, size=3), rng.normal(scale=0.3, size=3) * rng.choice([1e-2, 1.0, 3.0])]
+        b = np.r_[rng.normal(scale=60, size=3), rng.normal(scale=0.5, size=3)]
+        h, dh, branch = B.tpc6d(x, 95.25, C, full_output=True)
+        h1, dh1, branch1 = B.tpc6d_point(x, 95.25, C)
+        branches.add(int(branch))
+        assert branch1 == branch and np.allclose(h1, h, rtol=1e-12, atol=1e-12)
+        assert np.allclose(dh1, dh, rtol=1e-7, atol=1e-9)     # cos θ → sin θ loses digits at small tilt
+        g, dz_db, dz_dx = model.linearize_point(b, x)
+        assert np.allclose(g, model.measure(b, x), atol=1e-10)
+        assert np.allclose(dz_db, model.measure_jacobians(b, x)[0], atol=1e-9)
+        assert np.allclose(dz_dx, model.measure_jacobians(b, x)[1], atol=1e-9)
+        assert np.allclose(model.state_point(g, b), model.state_from_measurement(g, b), atol=1e-9)
+    assert branches == {B.TPC6D_CONTACT, B.TPC6D_TILT_AWAY, B.TPC6D_INSIDE}
 
 
 def test_smooth_ml_estimate_and_covariance():

@@ -72,7 +72,7 @@ def test_errata_follow_the_rule_and_name_real_causes():
 # --------------------------------------------------------------------------- coverage tables
 
 #: Papers whose coverage table is knowingly below the target, with the work that closes it.
-COVERAGE_PENDING = {"simunovic1979": "the App. F, RCSV6, geometry-header and Monte Carlo claims of issue 16"}
+COVERAGE_PENDING: dict[str, str] = {}
 COVERAGE_TARGET = 0.95
 
 

@@ -68,8 +68,15 @@ def _rows(*, cell: str | None = None, group: str | None = None, direction: str |
         mask &= trials["group"] == group
     if direction is not None:
         mask &= trials["direction"] == direction
+    if group is not None:  # a pooled rate needs every cell of its group, not the part a sweep finished
+        expected = {c.name for c in ins.sweep_cells() if c.group == group}
+        missing = sorted(expected - set(trials.loc[trials["group"] == group, "cell"]))
+        if missing:
+            raise StaleResults(f"the committed sweep lacks {len(missing)} of the {len(expected)} {group!r} cells "
+                               f"({', '.join(missing[:3])}…): finish `python -m forceasm sweep insertion`")
     if not mask.any():
-        raise KeyError(f"no trials for cell={cell!r}, group={group!r}, direction={direction!r}")
+        raise StaleResults(f"the committed sweep has no trials for cell={cell!r}, group={group!r}, "
+                           f"direction={direction!r}: run `python -m forceasm sweep insertion`")
     return trials.loc[mask]
 
 
@@ -212,6 +219,29 @@ def trace_pair() -> tuple:
     return tuple(ins.run_trials_cached(list(trace_trials()), keep_trace=True))
 
 
-def trace_outcomes() -> list[str]:
-    """[towards, away] outcomes of the traced pair."""
-    return [r.outcome for r in trace_pair()]
+def quasi_static_trace(trial: ins.Trial):
+    """:func:`forceasm.compliant_insertion.profile` for a traced trial (its device, mounting and errors)."""
+    from forceasm import compliant_insertion as qs
+
+    settings = ins.settings_from_data()
+    stiffness = np.diag(stiffness_matrix_si(trial.wrist))
+    return qs.profile(peg_diameter=trial.peg_diameter_m, diametral_clearance=trial.diametral_clearance_m,
+                      chamfer_width=settings.chamfer_width_m, lateral_stiffness=stiffness[0],
+                      angular_stiffness=stiffness[3], centre_height=trial.compliance_offset_m,
+                      lateral_error=float(np.hypot(*trial.lateral_error_m)), tilt=trial.tilt_rad,
+                      tilt_direction=ins.direction_of(trial), mu=trial.friction,
+                      force_limit=settings.force_limit_N)
+
+
+def trace_replays() -> dict:
+    """Write the Meshcat replays of the traced trials under ``build/replays/``: ``{label: path}``."""
+    from forceasm import BUILD
+    from sims.replay import replay_html
+
+    links = {}
+    for trial in trace_trials():
+        name = trial.label.split(": ")[1].replace(" ", "_")
+        replay = replay_html(trial, BUILD / "replays" / f"pham1979_{name}.html", replay_time_step_s=1e-4)
+        links[f"replay, {trial.label.split(': ')[1]} ({replay['outcome']})"] = replay["path"]
+    return links
+
