@@ -14,12 +14,15 @@ differ. Model (world frame: z up, hole axis = z axis, bore top edge at z = 0):
   (:func:`sims.wrist.add_joint_wrist`): three slide and three hinge joints of the platform
   anchored at O, along the axes of the rest pose, with joint ``stiffness`` = the diagonal of
   Eq. 6.3 (:func:`sims.wrist.stiffness_matrix_si`, diagonal about O) and ``damping`` =
-  ``(c/k)·stiffness`` (the rams' stiffness-proportional damping). The rest pose (lateral error,
-  tilt towards ``tilt_azimuth_rad``) is the platform's reference orientation, so it is the
-  springs' reference pose (``springref`` = 0) and the tilt does not relax before contact; the
-  joints start at the static sag under gravity. ``wrist = None`` welds the platform to the flange;
-- peg: a cylinder of the trial's diameter and length and the steel density, welded to the
-  platform (``platform_mass_kg``) with its tip ``compliance_offset_m`` below O.
+  ``(c/k)·stiffness`` (the rams' stiffness-proportional damping). The springs' rest pose is the
+  platform's reference orientation (``springref`` = 0), so the tilt does not relax before
+  contact; as in Drake it is the misaligned pose (lateral error, tilt towards
+  ``tilt_azimuth_rad``) less the static sag under gravity when ``initial_pose = "hanging"``,
+  and the joints start at that sag (:func:`start_and_rest_pose`). ``wrist = None`` welds the
+  platform to the flange;
+- peg: a cylinder of the trial's diameter and length and the steel density (two, into two
+  holes, for twin pegs), welded to the platform (``platform_mass_kg``) with its tip
+  ``compliance_offset_m`` below O.
 
 Per step Python only imposes the flange, reads the axial contact force (the slide's
 constraint force: the z component of every contact force on the peg) through the same
