@@ -3,7 +3,7 @@
 The same 12 mm bench trial and Plate 6.1 peg as the Drake rows (:mod:`benchmarks.bench_insertion`),
 at the MuJoCo settings of ``data/pham1979/insertion_mujoco.toml``. CPU time, best of two runs
 after an untimed warm-up; the split between MuJoCo's steps and the rest is printed. The
-target is the speed MuJoCo's 2e-5 s step allows (about 45 µs of CPU per step, 0.44× real
+target is the speed MuJoCo's 2e-5 s step allows (about 35–40 µs of CPU per step, 0.5× real
 time): MuJoCo is the cross-check, not the fast path.
 """
 
