@@ -190,7 +190,7 @@ def clearance_ratio_plate_6_1() -> float:
 def chamfer_reaction_ld(friction: float) -> float:
     """Height (over D) above the rim contact at which the simulated chamfer reaction crosses the peg axis.
 
-    The untilted Plate 6.1 peg on the chosen wrist, offset 1 mm, slides down the 45° chamfer;
+    The untilted Plate 6.1 peg on the tilt-stiff landed device, offset 1 mm, slides down the 45° chamfer;
     the Drake contact force ``f`` at the contact point ``p`` (on the rim, ``D/2`` off
     the axis) is extended to the axis. §6.4's rule puts the compliance centre there:
     ``L/D = 0.5`` for a frictionless 45° chamfer, ``tan(45° + atan μ)/2`` with friction
@@ -198,9 +198,12 @@ def chamfer_reaction_ld(friction: float) -> float:
     """
     d = fdata.load(ins.DATA_FILE)
     D = d["plate_6_1_peg_diameter"]
+    # The closed form is for an untilted peg: the tilt-stiff landed device keeps it so (the soft
+    # Ch. 6 device turns it by ≈ 0.5° on the chamfer, which moves the crossing by 0.005 D).
     trial = ins.Trial(D, 0.05, d["plate_6_1_hole_diameter"] - D, (1e-3, 0.0), 0.0, 0.0, friction, 0.5 * D,
-                      ins.wrist_from_data(), label="chamfer reaction")
-    contact = ins.first_chamfer_contact(trial)
+                      ins.landed_wrist(), label="chamfer reaction")
+    # At the fine 0.05 ms step throughout: the 2 ms step's friction force is an average over a step.
+    contact = ins.first_chamfer_contact(trial, ins.landed_settings())
     p, f = contact["point"], contact["force"]
     axis_point = np.array([contact["tip"][0], contact["tip"][1]])
     radial = p[:2] - axis_point
