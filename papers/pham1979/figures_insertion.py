@@ -250,3 +250,39 @@ def ins_traces():
     bottom.set_xlabel("tip depth below the bore's top edge (mm)")
     top.legend(fontsize=7)
     return fig, tables, ri.trace_replays()
+
+
+@figure("ins-7", title="Drake against MuJoCo on the same trials of the headline cells",
+        caption="Success (k/n of valid runs, 95 % Wilson interval) of the two engines on the identical 30 trials of "
+                "each headline cell (sims.insertion.HEADLINE_CELLS): MuJoCo 4.1 at 2·10⁻⁵ s, discrete integrator, "
+                "solref 2·dt, elliptic cone (data/pham1979/insertion_mujoco.toml). Bars: Drake (green), MuJoCo (blue). "
+                "The engines agree on every untilted trial; on tilted ones MuJoCo, whose contact is about 100× "
+                "stiffer, wedges where Drake inserts (README). From data/pham1979/results/mujoco_cells.csv and the "
+                "Drake sweep tables.", data=DATA + ["pham1979/insertion_mujoco.toml"])
+def ins_engines():
+    from forceasm import results
+    from sims import mujoco_insertion as mj
+
+    try:
+        drake = ri.cell_table()
+        meta, mujoco = results.read_table(ri.RESULTS / "mujoco_cells.csv")
+        if not results.is_current(meta, mj.model_hash()):
+            raise StaleResults(f"mujoco_cells.csv was made by model {meta['model']}: rerun "
+                               "`python -m forceasm sweep insertion-mujoco`")
+        table = mj.engine_comparison(drake, mujoco)
+    except (StaleResults, ValueError) as exc:
+        return _stale_figure(exc)
+    fig, ax = plt.subplots(figsize=(7.2, 0.9 + 0.55 * len(table)))
+    y = np.arange(len(table))[::-1]
+    for offset, engine, colour in ((0.18, "drake", "tab:green"), (-0.18, "mujoco", "tab:blue")):
+        rate = table[f"{engine}_rate"]
+        ax.barh(y + offset, rate, height=0.34, color=colour, label=engine)
+        ax.errorbar(rate, y + offset, xerr=[rate - table[f"{engine}_low"], table[f"{engine}_high"] - rate],
+                    fmt="none", ecolor="k", capsize=2)
+    ax.set_yticks(y, [f"{c}\nDrake {d}\nMuJoCo {m}" for c, d, m in zip(table["cell"], table["drake"], table["mujoco"])],
+                  fontsize=7)
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("success rate (valid runs)")
+    ax.legend(fontsize=7, loc="lower right")
+    return fig, {"engines": table}
+
