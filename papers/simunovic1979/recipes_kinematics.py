@@ -256,14 +256,15 @@ def residues_are_white() -> bool:
 
 
 def degrades_at_a_tenth() -> bool:
-    """Ch. II §5 ('for √r/R > .1 the performance degrades'): at √r/R = 0.1 at least a quarter of the
-    Monte Carlo runs of the recursive estimator fail (their Newton solution of the contact diverges),
-    at the smallest noise of the sweep none does."""
+    """Ch. II §5 ('for √r/R > .1 the performance degrades'): at √r/R = 0.1 the recursive estimate of
+    b1 is no better than its prior (RMS error ≥ the prior σ), at the smallest noise of the sweep it is
+    (RMS below half the prior σ). The damped Newton solution of the contact no longer fails there, so
+    degradation shows in the error, not in failed runs."""
     from papers.simunovic1979 import recipes as rc
 
-    runs = rc.simulation()["monte_carlo_runs"]
-    failed = [rc.monte_carlo(noise, "recursive")["failures"] / runs for noise in (0.1, min(rc.simulation()["degradation_levels"]))]
-    return bool(failed[0] >= 0.25 and failed[1] == 0.0)
+    p = rc.simulation()
+    rms_b1 = [rc.monte_carlo(noise, "recursive")["rms"][0] for noise in (0.1, min(p["degradation_levels"]))]
+    return bool(rms_b1[0] >= p["prior_std"] and rms_b1[1] < 0.5 * p["prior_std"])
 
 
 # --------------------------------------------------------------------------- App. F
