@@ -1109,15 +1109,6 @@ def sweep_cells() -> list[Cell]:
         lateral_error_m=(1e-3, 1e-3), tilt_deg=(1.5, 1.5), rigid=True)
     add("twin_pegs", "twin", (("case", "twin 12 mm pegs, Unimate ±1.0 mm"),), **small,
         lateral_error_m=(0.0, 1e-3), lateral_mode="per_axis", tilt_deg=(0.0, 0.0), twin_spacing_m=d["twin_spacing"])
-    for D in (0.012, 0.025, 0.050):
-        for c in d["drill_press_clearances"]:
-            for tilt in tilts:
-                for lateral in d["drill_press_lateral_misalignments"]:
-                    add(f"drill_{D * 1e3:.0f}mm_{c * 1e6:.0f}um_{tilt:g}deg_{lateral * 1e3:.0f}mm",
-                        "drill_press", (("D_mm", D * 1e3), ("clearance_um", c * 1e6), ("tilt_deg", tilt),
-                                        ("lateral_mm", lateral * 1e3)),
-                        peg_diameter_m=(D, D), peg_length_m=(ratio * D, ratio * D),
-                        diametral_clearance_m=(c, c), lateral_error_m=(lateral, lateral), tilt_deg=(tilt, tilt))
     lateral_error = dict(**small, lateral_error_m=(1.5e-3, 1.5e-3))
     for direction in ("towards", "away"):
         for tilt in tilts:
@@ -1136,6 +1127,15 @@ def sweep_cells() -> list[Cell]:
                 add(f"mu_tilt_{tilt:g}deg_{friction:g}_{direction}", "mu_tilt",
                     (("tilt_deg", tilt), ("mu", friction), ("direction", direction)), **lateral_error,
                     tilt_deg=(tilt, tilt), tilt_direction=direction, friction=(friction, friction))
+    for D in (0.012, 0.025, 0.050):
+        for c in d["drill_press_clearances"]:
+            for tilt in tilts:
+                for lateral in d["drill_press_lateral_misalignments"]:
+                    add(f"drill_{D * 1e3:.0f}mm_{c * 1e6:.0f}um_{tilt:g}deg_{lateral * 1e3:.0f}mm",
+                        "drill_press", (("D_mm", D * 1e3), ("clearance_um", c * 1e6), ("tilt_deg", tilt),
+                                        ("lateral_mm", lateral * 1e3)),
+                        peg_diameter_m=(D, D), peg_length_m=(ratio * D, ratio * D),
+                        diametral_clearance_m=(c, c), lateral_error_m=(lateral, lateral), tilt_deg=(tilt, tilt))
     return cells
 
 
