@@ -1059,6 +1059,9 @@ def landed_cells() -> list[Cell]:
     return cells
 
 
+#: Extra trials of the untilted Unimate cells, whose claims need 30 valid runs and lost up to two of
+#: their first 30 to the penetration bound (the first trials of a cell do not change with its count).
+UNTILTED_SPARE = 3
 #: Cells that the second engine (MuJoCo, :mod:`sims.mujoco_insertion`) also runs.
 HEADLINE_CELLS = ("unimate_1.0mm", "unimate_1.0mm_tilted", "drill_12mm_12um_1.5deg_1mm", "twin_pegs")
 
@@ -1089,9 +1092,9 @@ def sweep_cells() -> list[Cell]:
     tilts = tuple(d["drill_press_angular_misalignments"])
     cells = []
 
-    def add(name, group, keys, wrist=device, **space):
+    def add(name, group, keys, wrist=device, spare=0, **space):
         space = dict(dict(friction=(mu, mu), mounting="root", lateral_mode="radial"), **space)
-        cells.append(Cell(name, TrialSpace(**space), 0, n, wrist=wrist, group=group, keys=tuple(keys)))
+        cells.append(Cell(name, TrialSpace(**space), 0, n + spare, wrist=wrist, group=group, keys=tuple(keys)))
 
     ratio = d["drill_press_peg_length_over_diameter"]
     plate_D = d["plate_6_1_peg_diameter"]
@@ -1101,7 +1104,7 @@ def sweep_cells() -> list[Cell]:
         for tilted in (False, True):
             add(f"unimate_{rep * 1e3:.1f}mm" + ("_tilted" if tilted else ""), "unimate",
                 (("repeatability_mm", rep * 1e3), ("tilted", tilted)), **plate, lateral_error_m=(0.0, rep),
-                tilt_deg=tilts if tilted else (0.0, 0.0))
+                tilt_deg=tilts if tilted else (0.0, 0.0), spare=0 if tilted else UNTILTED_SPARE)
     add("unimate_1.2mm_rigid", "rigid", (("case", "Unimate ±1.2 mm, no tilt"),), wrist=None, **plate,
         lateral_error_m=(0.0, 1.2e-3), tilt_deg=(0.0, 0.0), rigid=True)
     small = dict(peg_diameter_m=(0.012, 0.012), peg_length_m=(0.025, 0.025), diametral_clearance_m=(20e-6, 20e-6))
