@@ -26,7 +26,9 @@ _QS_NOTE = ("Blue 'QS a/b' under each count: the planar quasi-static prediction 
 _SWEEP_NOTE = ("From the committed full sweep (data/pham1979/results/insertion_*.csv, "
                "`python -m forceasm sweep insertion`, 30 trials per cell); each cell: inserted/valid, "
                "j/w/m = jammed/wedged/missed, 'inv' = runs flagged by the penetration bound (not counted); "
-               "* = fewer than 30 valid runs: a smoke test, not a result; cells not yet run are blank.")
+               "* = fewer than 30 valid runs: a smoke test, not a result; '(all K/N)' = inserted over every run, invalid "
+               "ones included (not a result: shown because the invalid runs are not a random subset, README); "
+               "cells not yet run are blank.")
 
 
 def _stale_figure(exc: Exception):
@@ -52,7 +54,8 @@ def _annotation(row) -> str:
     if row["invalid"]:
         failures.append(f"{row['invalid']} inv")
     small = "*" if row["n"] < MIN_TRIALS else ""
-    return f"{row['inserted']}/{row['n']}{small}" + ("\n" + " ".join(failures) if failures else "")
+    every = f"\n(all {row['inserted_all_runs']}/{row['runs']})" if row["invalid"] else ""
+    return f"{row['inserted']}/{row['n']}{small}" + ("\n" + " ".join(failures) if failures else "") + every
 
 
 def _map(ax, cells: pd.DataFrame, x: str, y: str, xlabel: str, ylabel: str, xfmt="{:g}", yfmt="{:g}"):
@@ -116,7 +119,7 @@ def _direction_maps(group: str, x: str, y: str, xlabel: str, ylabel: str, **fmt)
             ax.text(xs.index(row[x]), ys.index(row[y]) - 0.36,
                     f"QS {_QS_MARK[row['qs_sliding']]}/{_QS_MARK[row['qs_whitney']]}", ha="center", va="center",
                     fontsize=7, color="navy")
-        ax.set_title(f"peg leaning {direction} the hole axis", fontsize=9)
+        ax.set_title(f"peg leaning {'towards' if direction == 'towards' else 'away from'} the hole axis", fontsize=9)
     fig.colorbar(image, ax=axes, label="success rate")
     return fig, {"cells": cells}
 
