@@ -563,10 +563,12 @@ def run_trials_cached(trials: list[ins.Trial], settings: MujocoSettings | None =
 def headline_trials(trials_per_cell: int | None = None) -> dict[str, list[ins.Trial]]:
     """The trials of every :data:`HEADLINE_CELLS` cell, exactly those the Drake full sweep runs.
 
-    ``trials_per_cell`` defaults to each cell's full count (``Cell.n_full``) and must be
-    at least :data:`MIN_TRIALS`.
+    ``trials_per_cell`` defaults to the data file's ``trials_per_cell`` (30: the first 30 trials
+    of a cell, whatever spares the Drake sweep adds) and must be at least :data:`MIN_TRIALS`.
     """
-    if trials_per_cell is not None and (int(trials_per_cell) != trials_per_cell or trials_per_cell < MIN_TRIALS):
+    if trials_per_cell is None:
+        trials_per_cell = int(fdata.load(ins.DATA_FILE)["trials_per_cell"])
+    if int(trials_per_cell) != trials_per_cell or trials_per_cell < MIN_TRIALS:
         raise ValueError(f"trials_per_cell must be an integer ≥ {MIN_TRIALS}, got {trials_per_cell!r}")
     cells = {cell.name: cell for cell in ins.sweep_cells()}
     missing = [name for name in HEADLINE_CELLS if name not in cells]

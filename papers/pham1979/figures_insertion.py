@@ -261,14 +261,16 @@ def ins_traces():
                 "solref 2·dt, elliptic cone (data/pham1979/insertion_mujoco.toml). Bars: Drake (green), MuJoCo (blue). "
                 "The engines agree on every untilted trial; on tilted ones MuJoCo, whose contact is about 100× "
                 "stiffer, wedges where Drake inserts (README). From data/pham1979/results/mujoco_cells.csv and the "
-                "Drake sweep tables.", data=DATA + ["pham1979/insertion_mujoco.toml"])
+                "Drake sweep tables (the same first 30 trials of each cell). * = fewer than 30 valid runs: a smoke test, "
+                "not a result (Drake's invalid runs are wedged pegs pressed hard and snapping pegs, README).",
+        data=DATA + ["pham1979/insertion_mujoco.toml"])
 def ins_engines():
     from forceasm import results
     from sims import mujoco_insertion as mj
 
     try:
-        drake = ri.cell_table()
         meta, mujoco = results.read_table(ri.RESULTS / "mujoco_cells.csv")
+        drake = ri.cell_table(first=int(mujoco["n"].add(mujoco["invalid"]).max()))  # the trials both ran
         if not results.is_current(meta, mj.model_hash()):
             raise StaleResults(f"mujoco_cells.csv was made by model {meta['model']}: rerun "
                                "`python -m forceasm sweep insertion-mujoco`")
@@ -282,8 +284,9 @@ def ins_engines():
         ax.barh(y + offset, rate, height=0.34, color=colour, label=engine)
         ax.errorbar(rate, y + offset, xerr=[rate - table[f"{engine}_low"], table[f"{engine}_high"] - rate],
                     fmt="none", ecolor="k", capsize=2)
-    ax.set_yticks(y, [f"{c}\nDrake {d}\nMuJoCo {m}" for c, d, m in zip(table["cell"], table["drake"], table["mujoco"])],
-                  fontsize=7)
+    small = {engine: ["*" if n < MIN_TRIALS else "" for n in table[f"{engine}_n"]] for engine in ("drake", "mujoco")}
+    ax.set_yticks(y, [f"{c}\nDrake {d}{sd}\nMuJoCo {m}{sm}" for c, d, m, sd, sm in
+                      zip(table["cell"], table["drake"], table["mujoco"], small["drake"], small["mujoco"])], fontsize=7)
     ax.set_xlim(0, 1)
     ax.set_xlabel("success rate (valid runs)")
     ax.legend(fontsize=7, loc="lower right")

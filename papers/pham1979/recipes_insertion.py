@@ -142,9 +142,14 @@ def invalid_fraction() -> float:
     return float(1.0 - trials["valid"].astype(bool).mean())
 
 
-def cell_table(group: str | None = None) -> pd.DataFrame:
-    """Per-cell k/n with 95 % Wilson intervals (valid runs), and inserted/all runs, from the trials table."""
+def cell_table(group: str | None = None, first: int | None = None) -> pd.DataFrame:
+    """Per-cell k/n with 95 % Wilson intervals (valid runs), and inserted/all runs, from the trials table.
+
+    ``first`` keeps each cell's first trials only (the ones another engine also ran).
+    """
     trials = sweep_tables()[0]
+    if first is not None:
+        trials = trials.loc[trials["label"].str.rsplit("#", n=1).str[1].astype(int) < first]
     rows = []
     for name, cell in trials.groupby("cell", sort=False):
         if group is not None and cell["group"].iloc[0] != group:
