@@ -136,10 +136,6 @@ def rigid_unimate_success() -> SuccessRate:
     return claimed(_rows(cell="unimate_1.2mm_rigid"))
 
 
-def invalid_fraction() -> float:
-    """Fraction of the full sweep's runs flagged invalid by the penetration bound."""
-    trials = sweep_tables()[0]
-    return float(1.0 - trials["valid"].astype(bool).mean())
 
 
 def cell_table(group: str | None = None, first: int | None = None) -> pd.DataFrame:
@@ -179,9 +175,6 @@ def drake_wrist_stiffness_error() -> float:
     return float(np.max(np.abs(measured - eq63) / scale))
 
 
-def device_height_ratio() -> float:
-    """h/b of the chosen device: the work table's, rounded in the data file (Ch. 6 opening)."""
-    return float(fdata.load(ins.DATA_FILE)["wrist_h_over_b"])
 
 
 def clearance_ratio_plate_6_1() -> float:
