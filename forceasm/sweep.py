@@ -54,7 +54,7 @@ def _run_insertion(executor, trials_per_cell: int | None, complete_cells_only: b
         print(f"tabulated {len(cells)} complete cells; not yet run: {', '.join(missing) or 'none'}")
     out = ROOT / "data" / "pham1979" / "results"
     for name, frame in (("insertion_trials.csv", trials), ("insertion_cells.csv", cells)):
-        results.write_table(out / name, frame, command=command, engine=ins.engine_version(), model=ins.model_hash())
+        results.write_table(out / name, frame, command=command, engine=ins.engine_version(), model=ins.sweep_hash())
     print(cells.to_string(index=False))
     print(f"wrote {out / 'insertion_trials.csv'} and {out / 'insertion_cells.csv'}")
 
@@ -90,13 +90,13 @@ def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
     from sims import mujoco_insertion as mi
 
     flat = [t for trials in mi.headline_trials(trials_per_cell).values() for t in trials]
-    drake = ins.run_trials_cached(flat, executor=executor)
+    drake, _ = ins.run_trials_valid(flat, executor=executor)  # the outcomes the Drake sweep reports
     mujoco = mi.run_trials_cached(flat, executor=executor)
     table = mi.trial_comparison(drake, mujoco)
     path = results.write_table(ROOT / "data" / "pham1979" / "results" / "engine_trials.csv", table,
                                command=_mujoco_command("insertion-engines", trials_per_cell),
                                engine=f"{ins.engine_version()} + {mi.engine_version()}",
-                               model=f"{ins.model_hash()}+{mi.model_hash()}")
+                               model=f"{ins.sweep_hash()}+{mi.model_hash()}")
     print(table[~table.agree].to_string(index=False))
     print(f"{int(table.agree.sum())}/{len(table)} trials agree; wrote {path}")
 
@@ -106,7 +106,7 @@ def _run_insertion_landed(executor, _trials_per_cell) -> None:
     from sims import insertion as ins
 
     settings = ins.comparison_configurations()["fast"]
-    _, cells = ins.sweep(full=True, executor=executor, cells=ins.landed_cells(), settings=settings)
+    _, cells = ins.sweep(full=True, executor=executor, cells=ins.landed_cells(), settings=settings, escalate=False)
     path = ROOT / "data" / "pham1979" / "results" / "insertion_landed_cells.csv"
     results.write_table(path, cells, command="python -m forceasm sweep insertion-landed",
                         engine=ins.engine_version(), model=ins.model_hash())

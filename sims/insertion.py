@@ -1059,9 +1059,10 @@ def landed_cells() -> list[Cell]:
     return cells
 
 
-#: Extra trials of the untilted Unimate cells, whose claims need 30 valid runs and lost up to two of
-#: their first 30 to the penetration bound (the first trials of a cell do not change with its count).
-UNTILTED_SPARE = 3
+#: Extra trials of every cell beyond ``trials_per_cell``, so that a cell keeps 30 valid runs when a
+#: few stay over the penetration bound after the validity ladder (:func:`run_trials_valid`); the
+#: first trials of a cell do not change with its count. The untilted Unimate cells had three already.
+SPARE_TRIALS = 3
 #: Cells that the second engine (MuJoCo, :mod:`sims.mujoco_insertion`) also runs.
 HEADLINE_CELLS = ("unimate_1.0mm", "unimate_1.0mm_tilted", "drill_12mm_12um_1.5deg_1mm", "twin_pegs")
 
@@ -1092,7 +1093,7 @@ def sweep_cells() -> list[Cell]:
     tilts = tuple(d["drill_press_angular_misalignments"])
     cells = []
 
-    def add(name, group, keys, wrist=device, spare=0, **space):
+    def add(name, group, keys, wrist=device, spare=SPARE_TRIALS, **space):
         space = dict(dict(friction=(mu, mu), mounting="root", lateral_mode="radial"), **space)
         cells.append(Cell(name, TrialSpace(**space), 0, n + spare, wrist=wrist, group=group, keys=tuple(keys)))
 
@@ -1104,7 +1105,7 @@ def sweep_cells() -> list[Cell]:
         for tilted in (False, True):
             add(f"unimate_{rep * 1e3:.1f}mm" + ("_tilted" if tilted else ""), "unimate",
                 (("repeatability_mm", rep * 1e3), ("tilted", tilted)), **plate, lateral_error_m=(0.0, rep),
-                tilt_deg=tilts if tilted else (0.0, 0.0), spare=0 if tilted else UNTILTED_SPARE)
+                tilt_deg=tilts if tilted else (0.0, 0.0))
     add("unimate_1.2mm_rigid", "rigid", (("case", "Unimate ±1.2 mm, no tilt"),), wrist=None, **plate,
         lateral_error_m=(0.0, 1.2e-3), tilt_deg=(0.0, 0.0), rigid=True)
     small = dict(peg_diameter_m=(0.012, 0.012), peg_length_m=(0.025, 0.025), diametral_clearance_m=(20e-6, 20e-6))
@@ -1288,13 +1289,95 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
     return sweeps.run_cached(_run_one, jobs, paths, executor=executor)
 
 
+#: The validity ladder's data (:func:`escalated_settings`).
+VALIDITY_FILE = "pham1979/insertion_validity.toml"
+
+
+def escalated_settings(settings: SimSettings | None = None) -> SimSettings:
+    """``settings`` with the stiffer contact and finer impact step a run over the bound is redone with.
+
+    The values and their reasons are in ``data/pham1979/insertion_validity.toml``.
+
+    >>> s = escalated_settings()
+    >>> s.contact_stiffness_N_per_m, s.fine_time_step_s, s.time_step_s
+    (10000000000.0, 1e-05, 0.002)
+    """
+    settings = settings_from_data() if settings is None else settings
+    d = fdata.load(VALIDITY_FILE)
+    return replace(settings, contact_stiffness_N_per_m=d["escalated_contact_stiffness"],
+                   fine_time_step_s=d["escalated_fine_time_step"])
+
+
+def run_trials_valid(trials: list[Trial], settings: SimSettings | None = None, *,
+                     executor: Executor | None = None, cached: bool = True) -> tuple[list[TrialResult], list[bool]]:
+    """Run ``trials``; redo each run over the penetration bound once at :func:`escalated_settings`.
+
+    Returns ``(results, escalated)``: a redone trial's result is its second run (valid or
+    not), and ``escalated[i]`` says which. The bound is the model's rigidity test — a run
+    whose contacts sank more than 10 % of the radial clearance has simulated a softer hole
+    than the one drawn — so the redo asks the same trial of a stiffer contact rather than
+    dropping it: dropping would bias the rates, since wedged pegs (whose two contacts carry
+    ≈ F/2μ) break the bound far more often than free ones. Both attempts use the cache of
+    :func:`run_trials_cached` when ``cached``.
+    """
+    settings = settings_from_data() if settings is None else settings
+    runner = run_trials_cached if cached else run_trials
+    results = list(runner(trials, settings, executor=executor))
+    redo = [i for i, r in enumerate(results) if not r.valid]
+    escalated = [False] * len(results)
+    if redo:
+        again = runner([trials[i] for i in redo], escalated_settings(settings), executor=executor)
+        for i, result in zip(redo, again):
+            results[i], escalated[i] = result, True
+    return results, escalated
+
+
+def _is_complete(trials: list[Trial], settings: SimSettings) -> bool:
+    """Whether every trial's result, and its redo when over the bound, is in the cache."""
+    import pickle
+
+    stiff = escalated_settings(settings)
+    for trial in trials:
+        path = _cache_path(trial, settings, False)
+        if not path.is_file():
+            return False
+        if not pickle.loads(path.read_bytes()).valid and not _cache_path(trial, stiff, False).is_file():
+            return False
+    return True
+
+
+@lru_cache(maxsize=1)
+def sweep_hash() -> str:
+    """:func:`model_hash` extended by the validity ladder: what the sweep tables depend on.
+
+    Adds the code of :func:`escalated_settings` and :func:`run_trials_valid` (syntax trees
+    without docstrings) and the values of ``data/pham1979/insertion_validity.toml``, so the
+    per-trial cache of first attempts (keyed by :func:`model_hash`) survives a change of
+    the ladder while the tables made with another ladder become stale.
+    """
+    import ast
+    import hashlib
+    import inspect
+
+    digest = hashlib.sha256(model_hash().encode())
+    for func in (escalated_settings, run_trials_valid):
+        tree = ast.parse(inspect.getsource(func))
+        tree.body[0].body = tree.body[0].body[1:]  # the docstring
+        digest.update(ast.dump(tree).encode())
+    digest.update(repr(sorted(fdata.load(VALIDITY_FILE).items())).encode())
+    return digest.hexdigest()[:16]
+
+
 def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True,
           trials_per_cell: int | None = None, complete_cells_only: bool = False, cells: list[Cell] | None = None,
-          settings: SimSettings | None = None):
+          settings: SimSettings | None = None, escalate: bool = True):
     """Run every cell of ``cells`` (default :func:`sweep_cells`); returns ``(per-trial, per-cell)`` DataFrames.
 
-    ``complete_cells_only`` runs nothing: it tabulates the cells whose every trial is in
-    the result cache (an interrupted sweep's finished part) and skips the others.
+    With ``escalate`` a run over the penetration bound is redone at :func:`escalated_settings`
+    (:func:`run_trials_valid`); the ``escalated`` column marks those rows and the cell
+    table counts them. ``complete_cells_only`` runs nothing: it tabulates the cells whose
+    every trial (and redo) is in the result cache (an interrupted sweep's finished part)
+    and skips the others.
     """
     import pandas as pd
 
@@ -1302,21 +1385,26 @@ def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True,
     settings = settings_from_data() if settings is None else settings
     per_cell = [cell_trials(c, full=full, trials_per_cell=trials_per_cell) for c in cells]
     if complete_cells_only:
-        done = [all(_cache_path(t, settings, False).is_file() for t in trials) for trials in per_cell]
+        done = [_is_complete(trials, settings) if escalate else
+                all(_cache_path(t, settings, False).is_file() for t in trials) for trials in per_cell]
         cells = [c for c, ok in zip(cells, done) if ok]
         per_cell = [trials for trials, ok in zip(per_cell, done) if ok]
     flat = [t for trials in per_cell for t in trials]
-    runner = run_trials_cached if cached else run_trials
-    results = runner(flat, settings, executor=executor)
+    if escalate:
+        results, escalated = run_trials_valid(flat, settings, executor=executor, cached=cached)
+    else:
+        results = (run_trials_cached if cached else run_trials)(flat, settings, executor=executor)
+        escalated = [False] * len(results)
     rows, summary, start = [], [], 0
     for cell, trials in zip(cells, per_cell):
-        mine = results[start:start + len(trials)]
+        mine, redone = results[start:start + len(trials)], escalated[start:start + len(trials)]
         start += len(trials)
-        for r in mine:
-            rows.append({"cell": cell.name, "group": cell.group, **dict(cell.keys), **r.row()})
+        for r, e in zip(mine, redone):
+            rows.append({"cell": cell.name, "group": cell.group, **dict(cell.keys), **r.row(), "escalated": e})
         if trials:
             summary.append({"cell": cell.name, "group": cell.group, **dict(cell.keys), **success_rate(mine),
-                            **{o: sum(r.outcome == o for r in mine if r.valid) for o in OUTCOMES}})
+                            **{o: sum(r.outcome == o for r in mine if r.valid) for o in OUTCOMES},
+                            "escalated": sum(redone)})
     return pd.DataFrame(rows), pd.DataFrame(summary)
 
 

@@ -3,7 +3,7 @@
 The success rates come from the full sweep (``python -m forceasm sweep insertion``),
 too long for ``make reproduce``: its tables are committed under
 ``data/pham1979/results/`` with their provenance, and are used only while the model
-hash they record equals :func:`sims.insertion.model_hash` (otherwise the claims are
+hash they record equals :func:`sims.insertion.sweep_hash` (otherwise the claims are
 ``stale``). The few single trials here (the chamfer reaction, the traces) run in
 ``make reproduce`` and are cached under ``build/sims/insertion/``. The ledger is
 ``claims_insertion.toml``.
@@ -31,16 +31,16 @@ def sweep_tables() -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     """``(trials, cells, provenance)`` of the committed full sweep, if it is current.
 
     Raises :class:`forceasm.ledger.StaleResults` when the tables are missing or were made
-    by another model (their recorded hash differs from :func:`sims.insertion.model_hash`).
+    by another model (their recorded hash differs from :func:`sims.insertion.sweep_hash`).
     """
     try:
         meta, trials = results.read_table(RESULTS / "insertion_trials.csv")
         _, cells = results.read_table(RESULTS / "insertion_cells.csv")
     except FileNotFoundError as exc:
         raise StaleResults(f"{exc}") from exc
-    if not results.is_current(meta, ins.model_hash()):
+    if not results.is_current(meta, ins.sweep_hash()):
         raise StaleResults(f"data/pham1979/results/insertion_*.csv were made by model {meta['model']}; the code is "
-                           f"model {ins.model_hash()}: rerun `python -m forceasm sweep insertion`")
+                           f"model {ins.sweep_hash()}: rerun `python -m forceasm sweep insertion`")
     trials["direction"] = [_direction(row) for row in trials.itertuples()]
     return trials, cells, meta
 
