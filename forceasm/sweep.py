@@ -101,6 +101,19 @@ def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
     print(f"{int(table.agree.sum())}/{len(table)} trials agree; wrote {path}")
 
 
+def _run_insertion_escalation(executor, _trials_per_cell) -> None:
+    from forceasm import results
+    from sims import insertion as ins
+
+    frame = ins.escalation_check(executor=executor)
+    path = results.write_table(ROOT / "data" / "pham1979" / "results" / "escalation_check.csv", frame,
+                               command="python -m forceasm sweep insertion-escalation",
+                               engine=ins.engine_version(), model=ins.sweep_hash())
+    both = frame[frame.valid & frame.escalated_valid]
+    print(f"same outcome on {int((both.outcome == both.escalated_outcome).sum())} of {len(both)} trials valid "
+          f"at both settings; wrote {path}")
+
+
 def _run_insertion_landed(executor, _trials_per_cell) -> None:
     from forceasm import results
     from sims import insertion as ins
@@ -176,6 +189,9 @@ SWEEPS = {s.name: s for s in (
           _mujoco_size, _run_insertion_mujoco, uses_executor=True, takes_trials_per_cell=True),
     Sweep("insertion-engines", "Drake and MuJoCo on the same headline trials, trial by trial -> data/pham1979/results/",
           lambda n: _mujoco_size(n).replace("MuJoCo trials", "trials in Drake and in MuJoCo"), _run_insertion_engines, uses_executor=True, takes_trials_per_cell=True),
+    Sweep("insertion-escalation", "Pham §6.4: the first trial of each insertion cell at the sweep's and the "
+          "escalated (stiffer) contact -> data/pham1979/results/", lambda _: "55 trial pairs",
+          _run_insertion_escalation, uses_executor=True),
     Sweep("insertion-landed", "issue 14: the landed model's 52 cells at the fast configuration (its speed check)",
           lambda _: "750 Drake trials", _run_insertion_landed, uses_executor=True),
     Sweep("fast-contact", "issue 14: landed vs fast Drake configuration on one trial of each landed cell",

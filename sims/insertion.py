@@ -1346,6 +1346,29 @@ def _is_complete(trials: list[Trial], settings: SimSettings) -> bool:
     return True
 
 
+def escalation_check(*, executor: Executor | None = None):
+    """The first trial of every sweep cell at the sweep's settings and at :func:`escalated_settings`.
+
+    The evidence that redoing only the runs over the bound does not bias a cell: where
+    both runs of a trial are valid, the stiffer contact should give the same outcome.
+    One row per trial: its cell and label, and outcome, validity and decided penetration
+    (µm) of each run.
+    """
+    import pandas as pd
+
+    cells = sweep_cells()
+    trials = [cell_trials(cell, full=True, trials_per_cell=1)[0] for cell in cells]
+    base = run_trials_cached(trials, executor=executor)
+    stiff = run_trials_cached(trials, escalated_settings(), executor=executor)
+    rows = []
+    for cell, trial, first, second in zip(cells, trials, base, stiff):
+        rows.append(dict(cell=cell.name, group=cell.group, trial=trial.label, outcome=first.outcome,
+                         valid=first.valid, penetration_um=1e6 * first.max_penetration_decided_m,
+                         escalated_outcome=second.outcome, escalated_valid=second.valid,
+                         escalated_penetration_um=1e6 * second.max_penetration_decided_m))
+    return pd.DataFrame(rows)
+
+
 @lru_cache(maxsize=1)
 def sweep_hash() -> str:
     """:func:`model_hash` extended by the validity ladder: what the sweep tables depend on.
