@@ -9,7 +9,7 @@ VENV    := .venv
 PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
 PAPERS  := schimmels1992 schimmels1994 simunovic1979 pham1979
-LIB     := $(shell find forceasm sims -name '*.py' -o -name '*.mplstyle')
+LIB     := $(shell find forceasm -name '*.py' -o -name '*.mplstyle')
 
 .PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-unimate sweep-worktable sweep-fixture-drake sweep-fixture-321 sweep-fast-contact unimate-experiment
 .DELETE_ON_ERROR:
@@ -76,7 +76,7 @@ sweep-fast-contact: $(STAMP)
 	$(PY) -m forceasm sweep insertion-landed
 
 unimate-experiment: $(STAMP)
-	$(PY) -m sims.unimate
+	$(PY) -m forceasm.sims.unimate
 
 lock:
 	rm -rf build/lockvenv && $(PYTHON3) -m venv build/lockvenv

@@ -23,10 +23,10 @@ def bench_spatial_monte_carlo() -> float:
     return len(poses) / best
 
 
-@benchmark("sims.fixture_321: one Drake 6-DOF trial, simulated s per wall s (μ = 0.16, 1994 design)",
+@benchmark("forceasm.sims.fixture_321: one Drake 6-DOF trial, simulated s per wall s (μ = 0.16, 1994 design)",
            unit="x real time", target=1.0, better="higher")
 def bench_drake_321_trial() -> float:
-    from sims import fixture_321 as sim
+    from forceasm.sims import fixture_321 as sim
 
     trials, _ = sim.sweep_trials(1, "1994")
     trial = next(t for t in trials if t.friction == 0.16)

@@ -11,7 +11,7 @@ import time
 from functools import lru_cache
 
 from forceasm.registry import benchmark
-from sims import insertion as ins
+from forceasm.sims import insertion as ins
 
 
 def bench_trial() -> ins.Trial:

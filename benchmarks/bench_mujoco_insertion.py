@@ -1,4 +1,4 @@
-"""Benchmarks of the MuJoCo insertion (the second engine, :mod:`sims.mujoco_insertion`).
+"""Benchmarks of the MuJoCo insertion (the second engine, :mod:`forceasm.sims.mujoco_insertion`).
 
 The same 12 mm bench trial and Plate 6.1 peg as the Drake rows (:mod:`benchmarks.bench_insertion`),
 at the MuJoCo settings of ``data/pham1979/insertion_mujoco.toml``. CPU time, best of two runs
@@ -12,7 +12,7 @@ from functools import lru_cache
 
 from benchmarks.bench_insertion import bench_trial, plate_trial
 from forceasm.registry import benchmark
-from sims import mujoco_insertion as mi
+from forceasm.sims import mujoco_insertion as mi
 
 
 @lru_cache(maxsize=None)

@@ -7,11 +7,11 @@ import time
 from forceasm.registry import benchmark
 
 
-@benchmark("sims.fixture: golden §VII insertion in Drake (wall time)", unit="s", target=1.0)
+@benchmark("forceasm.sims.fixture: golden §VII insertion in Drake (wall time)", unit="s", target=1.0)
 def bench_golden_insertion() -> float:
     from forceasm import quasistatic
     from papers.schimmels1992 import recipes_drake as rd
-    from sims import fixture as sim
+    from forceasm.sims import fixture as sim
 
     trial = sim.Trial(quasistatic.example_fixture(), tuple(rd.golden_pose()))
     settings = sim.settings_from_data(sim.DATA_1992)

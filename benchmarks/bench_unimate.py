@@ -49,12 +49,12 @@ def bench_measurement_covariance():
 
 @lru_cache(maxsize=1)
 def _experiment_run():
-    from sims import unimate as su
+    from forceasm.sims import unimate as su
 
     return su.run_experiment(progress=False)
 
 
-@benchmark("sims.unimate.run_experiment (simulated s per wall s)", unit="sim s / wall s", target=0.3,
+@benchmark("forceasm.sims.unimate.run_experiment (simulated s per wall s)", unit="sim s / wall s", target=0.3,
            better="higher")
 def bench_experiment_rate():
     """The whole Drake re-simulation of the experiment (17.5 simulated seconds), once."""
@@ -62,7 +62,7 @@ def bench_experiment_rate():
     return run.simulated_seconds / run.wall_seconds
 
 
-@benchmark("sims.unimate.run_experiment (simulated s per CPU s)", unit="sim s / CPU s", target=0.3,
+@benchmark("forceasm.sims.unimate.run_experiment (simulated s per CPU s)", unit="sim s / CPU s", target=0.3,
            better="higher")
 def bench_experiment_cpu_rate():
     """The same run in process CPU time, which other load on a shared machine does not inflate."""

@@ -1,4 +1,4 @@
-"""Benchmarks of the work-table multibody model (Pham 1979, Ch. 5; ``sims/worktable.py``).
+"""Benchmarks of the work-table multibody model (Pham 1979, Ch. 5; ``forceasm/sims/worktable.py``).
 
 CPU time (``time.process_time``): steadier than wall time on shared cores; Drake and
 Pinocchio run single-threaded here, so CPU time is what a run costs.
@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from forceasm.registry import benchmark
-from sims import worktable as sim
+from forceasm.sims import worktable as sim
 
 
 @benchmark("worktable sim: Drake path simulation, N = 10 micro-movements (16 s simulated, dt = 1 ms)", unit="s",

@@ -27,7 +27,8 @@ from pathlib import Path
 
 __version__ = "0.1.0"
 
-#: Repository root (the package is installed in editable mode from it).
+#: Repository root of a checkout (the package is installed in editable mode from it); for a
+#: wheel installed elsewhere, the folder that holds the package.
 ROOT = Path(__file__).resolve().parents[1]
-#: Where every generated artefact goes.
-BUILD = ROOT / "build"
+#: Where every generated artefact goes: ``build/`` of the checkout, else of the working directory.
+BUILD = ROOT / "build" if (ROOT / "pyproject.toml").is_file() else Path.cwd() / "build"

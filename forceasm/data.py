@@ -20,11 +20,21 @@ from __future__ import annotations
 
 import tomllib
 from functools import lru_cache
+from importlib import resources
 from pathlib import Path
 
 from forceasm import ROOT
 
-DATA = ROOT / "data"
+
+def _data_folder() -> Path:
+    """``data/`` of a checkout, else the copy an installed wheel carries as ``forceasm/_data``."""
+    if (ROOT / "pyproject.toml").is_file() and (ROOT / "data").is_dir():
+        return ROOT / "data"
+    return Path(str(resources.files("forceasm") / "_data"))
+
+
+#: Where the data files are read from.
+DATA = _data_folder()
 
 
 def _path(relpath: str) -> Path:

@@ -33,7 +33,7 @@ class Sweep:
 
 
 def _insertion_size(trials_per_cell: int | None) -> str:
-    from sims import insertion as ins
+    from forceasm.sims import insertion as ins
 
     cells = ins.sweep_cells()
     n = sum(trials_per_cell if trials_per_cell is not None else c.n_full for c in cells)
@@ -42,7 +42,7 @@ def _insertion_size(trials_per_cell: int | None) -> str:
 
 def _run_insertion(executor, trials_per_cell: int | None, complete_cells_only: bool = False) -> None:
     from forceasm import results
-    from sims import insertion as ins
+    from forceasm.sims import insertion as ins
 
     trials, cells = ins.sweep(full=True, executor=executor, trials_per_cell=trials_per_cell,
                               complete_cells_only=complete_cells_only)
@@ -60,7 +60,7 @@ def _run_insertion(executor, trials_per_cell: int | None, complete_cells_only: b
 
 
 def _mujoco_size(trials_per_cell: int | None) -> str:
-    from sims import mujoco_insertion as mi
+    from forceasm.sims import mujoco_insertion as mi
 
     n = sum(len(t) for t in mi.headline_trials(trials_per_cell).values())
     return f"{n} MuJoCo trials in {len(mi.HEADLINE_CELLS)} cells"
@@ -73,7 +73,7 @@ def _mujoco_command(name: str, trials_per_cell: int | None) -> str:
 
 def _run_insertion_mujoco(executor, trials_per_cell: int | None) -> None:
     from forceasm import results
-    from sims import mujoco_insertion as mi
+    from forceasm.sims import mujoco_insertion as mi
 
     trials, cells = mi.sweep(executor=executor, trials_per_cell=trials_per_cell)
     out = ROOT / "data" / "pham1979" / "results"
@@ -86,8 +86,8 @@ def _run_insertion_mujoco(executor, trials_per_cell: int | None) -> None:
 
 def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
     from forceasm import results
-    from sims import insertion as ins
-    from sims import mujoco_insertion as mi
+    from forceasm.sims import insertion as ins
+    from forceasm.sims import mujoco_insertion as mi
 
     flat = [t for trials in mi.headline_trials(trials_per_cell).values() for t in trials]
     drake, _ = ins.run_trials_valid(flat, executor=executor)  # the outcomes the Drake sweep reports
@@ -103,7 +103,7 @@ def _run_insertion_engines(executor, trials_per_cell: int | None) -> None:
 
 def _run_insertion_escalation(executor, _trials_per_cell) -> None:
     from forceasm import results
-    from sims import insertion as ins
+    from forceasm.sims import insertion as ins
 
     frame = ins.escalation_check(executor=executor)
     path = results.write_table(ROOT / "data" / "pham1979" / "results" / "escalation_check.csv", frame,
@@ -116,7 +116,7 @@ def _run_insertion_escalation(executor, _trials_per_cell) -> None:
 
 def _run_insertion_landed(executor, _trials_per_cell) -> None:
     from forceasm import results
-    from sims import insertion as ins
+    from forceasm.sims import insertion as ins
 
     settings = ins.comparison_configurations()["fast"]
     _, cells = ins.sweep(full=True, executor=executor, cells=ins.landed_cells(), settings=settings, escalate=False)
@@ -129,7 +129,7 @@ def _run_insertion_landed(executor, _trials_per_cell) -> None:
 
 def _run_fast_contact(executor, _trials_per_cell) -> None:
     from forceasm import results
-    from sims import insertion as ins
+    from forceasm.sims import insertion as ins
 
     frame = ins.configuration_comparison(ins.comparison_configurations(), executor=executor)
     frame = frame.drop(columns=["cpu_s"])  # tables hold no machine-dependent numbers; `make bench` times trials
@@ -141,13 +141,13 @@ def _run_fast_contact(executor, _trials_per_cell) -> None:
 
 
 def _run_fixture_drake(executor, _trials_per_cell) -> None:
-    from sims import fixture
+    from forceasm.sims import fixture
 
     fixture.main(["--sweep"], executor=executor)
 
 
 def _run_fixture_321(_executor, _trials_per_cell) -> None:
-    from sims import fixture_321
+    from forceasm.sims import fixture_321
 
     fixture_321.main(["--sweep"])
 
@@ -244,7 +244,7 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
 
 
 def run(args: argparse.Namespace) -> int:
-    from sims import sweeps
+    from forceasm.sims import sweeps
 
     sweep = SWEEPS[args.name]
     if args.trials_per_cell is not None:

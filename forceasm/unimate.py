@@ -15,7 +15,7 @@ relative-pose measurement and its covariance:
 
 From SB07 follows a product-of-exponentials model (joints P-R-R-P-R-R-R):
 :func:`poe_screws`, :func:`poe_forward_kinematics`, :func:`body_jacobian`. The
-Drake and Pinocchio models in :mod:`sims.unimate` are built from it.
+Drake and Pinocchio models in :mod:`forceasm.sims.unimate` are built from it.
 
 Units and orders: lengths in mm, angles in rad; joint vectors ``q`` hold
 ``(q1, …, q7)`` in the listing's order (q1 and q4 prismatic, in mm); encoder vectors
@@ -461,7 +461,7 @@ def joint_points(*, s6_mm: float = S6_SB07_MM) -> np.ndarray:
     """A point on each joint axis at q = 0 (mm, shoulder coordinates); for the prismatic joints, the previous one's.
 
     Consecutive differences are the link-frame offsets of a model whose link frames
-    all line up with the shoulder frame at q = 0 (:mod:`sims.unimate` builds Drake and
+    all line up with the shoulder frame at q = 0 (:mod:`forceasm.sims.unimate` builds Drake and
     Pinocchio models from them).
     """
     return np.array([[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0],

@@ -9,9 +9,9 @@ import pandas as pd
 import pytest
 
 from forceasm import data as fdata
-from sims import insertion as ins
-from sims import mujoco_insertion as mi
-from sims.wrist import stiffness_matrix_si
+from forceasm.sims import insertion as ins
+from forceasm.sims import mujoco_insertion as mi
+from forceasm.sims.wrist import stiffness_matrix_si
 
 SETTINGS = mi.settings_from_data()
 WRIST = ins.wrist_from_data()

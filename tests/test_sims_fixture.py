@@ -1,4 +1,4 @@
-"""Tests of sims.fixture: the Schimmels & Peshkin damper law in Drake (EXTENSION).
+"""Tests of forceasm.sims.fixture: the Schimmels & Peshkin damper law in Drake (EXTENSION).
 
 The controller mapping (D = A⁻¹ at the world origin → PlanarJoint generalized force)
 is checked against Drake's own spatial-force machinery; one golden insertion of the
@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from forceasm import fixtures, friction, quasistatic
-from sims import fixture as sim
+from forceasm.sims import fixture as sim
 
 finite = st.floats(-3.0, 3.0, allow_nan=False)
 states = st.tuples(*[finite] * 6)

@@ -1,4 +1,4 @@
-"""Tests of sims.fixture_321: the 3-2-1 designs on a free 6-DOF body in Drake (EXTENSION).
+"""Tests of forceasm.sims.fixture_321: the 3-2-1 designs on a free 6-DOF body in Drake (EXTENSION).
 
 The controller mapping (world-origin damper wrench → floating-joint generalized force)
 is checked by power and by Drake's own free-body dynamics; the golden insertion against
@@ -14,7 +14,7 @@ import pytest
 from scipy.linalg import eigh
 
 from forceasm import quasistatic, spatial
-from sims import fixture_321 as sim
+from forceasm.sims import fixture_321 as sim
 
 
 @pytest.fixture(scope="module")

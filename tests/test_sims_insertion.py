@@ -8,8 +8,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from sims import insertion as ins
-from sims.wrist import WristDesign, measured_stiffness_matrix, stiffness_matrix_si
+from forceasm.sims import insertion as ins
+from forceasm.sims.wrist import WristDesign, measured_stiffness_matrix, stiffness_matrix_si
 
 SETTINGS = ins.settings_from_data()
 WRIST = ins.wrist_from_data()

@@ -1,6 +1,6 @@
 """Drake is installed and a trivial MultibodyPlant builds and steps."""
 
-from sims.common import falling_box
+from forceasm.sims.common import falling_box
 
 
 def test_falling_box_matches_free_fall():

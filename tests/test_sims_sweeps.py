@@ -2,7 +2,7 @@
 
 from concurrent.futures import ThreadPoolExecutor
 
-from sims import sweeps
+from forceasm.sims import sweeps
 
 
 def _square(x):
@@ -49,7 +49,7 @@ def test_insertion_trials_on_a_dask_local_cluster_equal_the_local_pool():
     """Eight Drake trials (inserted, jammed and missed) give identical results on Dask and on a process pool."""
     from dataclasses import replace
 
-    from sims import insertion as ins
+    from forceasm.sims import insertion as ins
 
     wrist = ins.wrist_from_data()
     base = ins.Trial(0.012, 0.025, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.1, 0.006, wrist, label="dask")

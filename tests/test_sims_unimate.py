@@ -8,7 +8,7 @@ from forceasm import unimate as um
 pytest.importorskip("pydrake")
 pytest.importorskip("pinocchio")
 
-from sims import unimate as su  # noqa: E402
+from forceasm.sims import unimate as su  # noqa: E402
 
 
 @pytest.fixture(scope="module")

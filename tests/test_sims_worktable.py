@@ -1,4 +1,4 @@
-"""The work table as a multibody model (sims/worktable.py): Pinocchio closures, Drake plant, statics, quantisation."""
+"""The work table as a multibody model (forceasm/sims/worktable.py): Pinocchio closures, Drake plant, statics, quantisation."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from forceasm import data, worktable
 from forceasm.conventions import rodrigues_to_matrix
-from sims import worktable as sim
+from forceasm.sims import worktable as sim
 
 pytest.importorskip("pinocchio")
 

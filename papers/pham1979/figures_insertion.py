@@ -84,7 +84,7 @@ def quasi_static_prediction(trials: pd.DataFrame, wedge_rule: str) -> str:
     A map cell's trials share everything but the lateral error's azimuth, which the
     planar model does not have; the device is the cell's, the stuck threshold the Drake one.
     """
-    from sims import insertion as ins
+    from forceasm.sims import insertion as ins
 
     row = trials.iloc[0]
     design = ins.WristDesign(row["wrist_b_m"], row["wrist_h_m"], row["wrist_k_N_per_m"])
@@ -257,7 +257,7 @@ def ins_traces():
 
 @figure("ins-7", title="Drake against MuJoCo on the same trials of the headline cells",
         caption="Success (k/n of valid runs, 95 % Wilson interval) of the two engines on the identical 30 trials of "
-                "each headline cell (sims.insertion.HEADLINE_CELLS): MuJoCo 4.1 at 2·10⁻⁵ s, discrete integrator, "
+                "each headline cell (forceasm.sims.insertion.HEADLINE_CELLS): MuJoCo 4.1 at 2·10⁻⁵ s, discrete integrator, "
                 "solref 2·dt, elliptic cone (data/pham1979/insertion_mujoco.toml). Bars: Drake (green), MuJoCo (blue). "
                 "The engines agree on every untilted trial; on tilted ones MuJoCo, whose contact is about 100× "
                 "stiffer, wedges where Drake inserts (README). From data/pham1979/results/mujoco_cells.csv and the "
@@ -266,7 +266,7 @@ def ins_traces():
         data=DATA + ["pham1979/insertion_mujoco.toml"])
 def ins_engines():
     from forceasm import results
-    from sims import mujoco_insertion as mj
+    from forceasm.sims import mujoco_insertion as mj
 
     try:
         meta, mujoco = results.read_table(ri.RESULTS / "mujoco_cells.csv")

@@ -1,4 +1,4 @@
-"""Figures of the work-table multibody model (Pham 1979, Ch. 5; ``sims/worktable.py``)."""
+"""Figures of the work-table multibody model (Pham 1979, Ch. 5; ``forceasm/sims/worktable.py``)."""
 
 from __future__ import annotations
 
@@ -9,14 +9,14 @@ import pandas as pd
 from forceasm import data, worktable
 from forceasm.registry import figure
 from papers.pham1979 import recipes_worktable_sim as rws
-from sims import worktable as sim
+from forceasm.sims import worktable as sim
 
 DATA = [sim.SIM_DATA, worktable.DATA_FILE]
 PAIR_COLOURS = ("#0072B2", "#D55E00", "#009E73")
 
 
 def _draw(ax, points, alpha=1.0, labels=False):
-    """One table from :func:`sims.worktable._points` (3, 6, 3): jacks, links CD/DE, platform, base."""
+    """One table from :func:`forceasm.sims.worktable._points` (3, 6, 3): jacks, links CD/DE, platform, base."""
     base = np.vstack([points[:, 0], points[:, 1]])[[0, 3, 1, 4, 2, 5, 0]]
     ax.plot(*base.T, color="#999999", lw=0.8, alpha=alpha)
     for k in range(3):

@@ -3,7 +3,7 @@
 The success rates come from the full sweep (``python -m forceasm sweep insertion``),
 too long for ``make reproduce``: its tables are committed under
 ``data/pham1979/results/`` with their provenance, and are used only while the model
-hash they record equals :func:`sims.insertion.sweep_hash` (otherwise the claims are
+hash they record equals :func:`forceasm.sims.insertion.sweep_hash` (otherwise the claims are
 ``stale``). The few single trials here (the chamfer reaction, the traces) run in
 ``make reproduce`` and are cached under ``build/sims/insertion/``. The ledger is
 ``claims_insertion.toml``.
@@ -20,8 +20,8 @@ import pandas as pd
 from forceasm import ROOT, pegs, results
 from forceasm import data as fdata
 from forceasm.ledger import MIN_TRIALS, StaleResults, SuccessRate
-from sims import insertion as ins
-from sims.wrist import measured_stiffness_matrix, stiffness_matrix_si
+from forceasm.sims import insertion as ins
+from forceasm.sims.wrist import measured_stiffness_matrix, stiffness_matrix_si
 
 RESULTS = ROOT / "data" / "pham1979" / "results"
 
@@ -31,7 +31,7 @@ def sweep_tables() -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     """``(trials, cells, provenance)`` of the committed full sweep, if it is current.
 
     Raises :class:`forceasm.ledger.StaleResults` when the tables are missing or were made
-    by another model (their recorded hash differs from :func:`sims.insertion.sweep_hash`).
+    by another model (their recorded hash differs from :func:`forceasm.sims.insertion.sweep_hash`).
     """
     try:
         meta, trials = results.read_table(RESULTS / "insertion_trials.csv")
@@ -46,7 +46,7 @@ def sweep_tables() -> tuple[pd.DataFrame, pd.DataFrame, dict]:
 
 
 def _direction(row) -> str:
-    """:func:`sims.insertion.direction_of` for a row of the trials table."""
+    """:func:`forceasm.sims.insertion.direction_of` for a row of the trials table."""
     if row.tilt_rad == 0 or (row.lateral_error_x_m == 0 and row.lateral_error_y_m == 0):
         return "none"
     error = math.atan2(row.lateral_error_y_m, row.lateral_error_x_m)
@@ -256,7 +256,7 @@ def quasi_static_trace(trial: ins.Trial):
 def trace_replays() -> dict:
     """Write the Meshcat replays of the traced trials under ``build/replays/``: ``{label: path}``."""
     from forceasm import BUILD
-    from sims.replay import replay_html
+    from forceasm.sims.replay import replay_html
 
     links = {}
     for trial in trace_trials():

@@ -1,6 +1,6 @@
 """Claim callables for the work-table multibody model (``claims_worktable_sim.toml``, ids ``T-sim-…``).
 
-The model is :mod:`sims.worktable` (Pinocchio tree with loop closures; Drake plant with
+The model is :mod:`forceasm.sims.worktable` (Pinocchio tree with loop closures; Drake plant with
 SAP closures and servo jacks), built from DTABL (``data/pham1979/worktable.toml``) and
 the choices of ``data/pham1979/worktable_sim.toml``. The thesis prints none of these
 numbers: they check the thesis' kinematics (§5.2.2–5.2.3, §5.3) and its stiffness
@@ -15,7 +15,7 @@ import numpy as np
 
 from forceasm import data, worktable
 from forceasm.conventions import rodrigues_to_matrix
-from sims import worktable as sim
+from forceasm.sims import worktable as sim
 
 SIM = sim.SIM_DATA
 #: Random poses drawn in INTRA's input box (|x|, |y| < 60 mm, 260 < z < 320 mm, |ρ_i| < 0.2),

@@ -98,7 +98,7 @@ def fixture_321():
                 "edge: less), which enclose Drake's circular cone. Blue: the frictionless 1992 equal-force design; orange: the 1994 design made "
                 "at 0.5 μ*. Dotted: the friction each design provably tolerates (1994 App. A on the pyramid "
                 "edges); dashed: μ* of the circumscribed (0.325) and inscribed (0.503) pyramids, which bracket the "
-                "circular cone's. Table: python -m sims.fixture_321 --sweep (committed, with its provenance). "
+                "circular cone's. Table: python -m forceasm.sims.fixture_321 --sweep (committed, with its provenance). "
                 + _NOTE, data=DATA)
 def success_321():
     t = r.sweep_table()

@@ -1,7 +1,7 @@
-"""EXTENSION figures: the §VII design driving the Fig. 7 workpiece into its fixture in Drake (:mod:`sims.fixture`).
+"""EXTENSION figures: the §VII design driving the Fig. 7 workpiece into its fixture in Drake (:mod:`forceasm.sims.fixture`).
 
 All come from the golden run and the reduced Monte Carlo of ``make reproduce``
-(``python -m sims.fixture --sweep`` runs the long one). Solid lines are Drake, dashed
+(``python -m forceasm.sims.fixture --sweep`` runs the long one). Solid lines are Drake, dashed
 ones the quasi-static model of :mod:`forceasm.quasistatic` from the same poses.
 """
 

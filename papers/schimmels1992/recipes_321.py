@@ -5,7 +5,7 @@ friction pyramid) of a box part in the classic 3-2-1 fixture of
 ``data/schimmels1992/fixture_321.toml``, the spatial quasi-static models
 (:func:`forceasm.quasistatic.simulate_insertion_spatial`,
 :func:`forceasm.spatial.simulate_quasistatic_box`) and the Drake 6-DOF simulation
-(:mod:`sims.fixture_321`, whose Monte Carlo is the committed table
+(:mod:`forceasm.sims.fixture_321`, whose Monte Carlo is the committed table
 ``data/schimmels1992/results/fixture_321_sweep.csv``).
 """
 
@@ -294,7 +294,7 @@ def golden_pose() -> np.ndarray:
 
 @lru_cache(maxsize=None)
 def golden_reference() -> quasistatic.InsertionResult:
-    from sims import fixture_321 as sim
+    from forceasm.sims import fixture_321 as sim
 
     s = sim.settings_from_data()
     return quasistatic.simulate_insertion_spatial(fixture(), *design_1992(), [golden_pose()], dt=s.time_step_s,
@@ -312,7 +312,7 @@ def golden_reference_order() -> list[int]:
 
 @lru_cache(maxsize=None)
 def golden_run():
-    from sims import fixture_321 as sim
+    from forceasm.sims import fixture_321 as sim
 
     return sim.run_trial(sim.golden_trial(), sim.settings_from_data(), keep_trace=True)
 
@@ -342,10 +342,10 @@ def golden_real_time_factor() -> float:
 
 @lru_cache(maxsize=None)
 def sweep_table():
-    """The committed Drake Monte Carlo (``python -m sims.fixture_321 --sweep``), with Wilson intervals added."""
+    """The committed Drake Monte Carlo (``python -m forceasm.sims.fixture_321 --sweep``), with Wilson intervals added."""
     from scipy.stats import binomtest
 
-    from sims import fixture_321 as sim
+    from forceasm.sims import fixture_321 as sim
 
     t = sim.read_results()
     lows, highs = [], []

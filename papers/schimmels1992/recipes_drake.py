@@ -1,4 +1,4 @@
-"""EXTENSION — claim callables for the Drake simulation of the §VII design (:mod:`sims.fixture`).
+"""EXTENSION — claim callables for the Drake simulation of the §VII design (:mod:`forceasm.sims.fixture`).
 
 The paper proves by first-order analysis that its §VII law (ν = [1, 1, 1], α* = I,
 Eqs. 52–61) assembles the Fig. 7 workpiece from any small error in the initial-error
@@ -29,8 +29,8 @@ def golden_pose() -> np.ndarray:
 
 @lru_cache(maxsize=None)
 def golden_run():
-    """The golden Drake insertion (with traces) — a :class:`sims.fixture.TrialResult`."""
-    from sims import fixture as sim
+    """The golden Drake insertion (with traces) — a :class:`forceasm.sims.fixture.TrialResult`."""
+    from forceasm.sims import fixture as sim
 
     trial = sim.Trial(quasistatic.example_fixture(), tuple(float(v) for v in golden_pose()), 0.0, "golden")
     return sim.run_trial(trial, sim.settings_from_data(sim.DATA_1992), keep_trace=True)
@@ -39,7 +39,7 @@ def golden_run():
 @lru_cache(maxsize=None)
 def golden_reference() -> quasistatic.InsertionResult:
     """The quasi-static run (:func:`forceasm.quasistatic.simulate_insertion`) from the golden pose, same time step, recorded."""
-    from sims import fixture as sim
+    from forceasm.sims import fixture as sim
 
     settings = sim.settings_from_data(sim.DATA_1992)
     return quasistatic.simulate_insertion(quasistatic.example_fixture(), golden_pose(), dt=settings.time_step_s,
@@ -48,8 +48,8 @@ def golden_reference() -> quasistatic.InsertionResult:
 
 @lru_cache(maxsize=None)
 def sweep_with_traces():
-    """The reduced misalignment Monte Carlo (:func:`sims.fixture.misalignment_sweep`): (rows, results with traces)."""
-    from sims import fixture as sim
+    """The reduced misalignment Monte Carlo (:func:`forceasm.sims.fixture.misalignment_sweep`): (rows, results with traces)."""
+    from forceasm.sims import fixture as sim
 
     return sim.misalignment_sweep(full=False, keep_trace=True)
 
@@ -60,7 +60,7 @@ def sweep():
 
 
 def success_by_magnitude():
-    from sims import fixture as sim
+    from forceasm.sims import fixture as sim
 
     return sim.success_table(sweep(), "magnitude", "inserted")
 

@@ -22,34 +22,15 @@ from forceasm import data, fixtures
 from forceasm.conventions import rotation_center
 from forceasm import friction as fr
 
-EX1 = "schimmels1994/example1.toml"
-EX2 = "schimmels1994/example2.toml"
-DESIGN = "schimmels1994/design.toml"
+from forceasm.examples import (DESIGN, DESIGN_METHODS, EX1, EX2, example1, example2, example2_design,
+                               example2_planar_fixture, example2_v0)
+
 SIM = "schimmels1994/simulation.toml"
-#: The §3.3 step-3 design methods a data file may name.
-DESIGN_METHODS = {"max_dominance_lp": fr.max_dominance_design, "most_dominant": fr.most_dominant_design}
 
 
 # --------------------------------------------------------------------------- #
 # inputs
 # --------------------------------------------------------------------------- #
-
-
-def example1() -> tuple[np.ndarray, np.ndarray, float]:
-    """``(W, Ŵ, μ)`` of Eqs. (8)–(9)."""
-    d = data.load(EX1)
-    return np.array(d["normal_wrenches"]), np.array(d["tangent_wrenches"]), float(d["friction_coefficient"])
-
-
-def example2() -> tuple[np.ndarray, np.ndarray, float]:
-    """``(W, Ŵ, μ)`` of the reconstructed §4.1 fixture (tangents: normals rotated by ``tangent_rotation``)."""
-    d = data.load(EX2)
-    points, normals = np.array(d["contact_points"]), np.array(d["inward_normals"])
-    angle = math.radians(d["tangent_rotation"])
-    rot = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
-    W = fixtures.wrench_matrix(points, normals)
-    W_hat = fixtures.wrench_matrix(points, normals @ rot.T)
-    return W, W_hat, float(d["friction_coefficient"])
 
 
 def row_index(label: str, n: int) -> int:
@@ -548,19 +529,6 @@ def ex2_power_rows():
     return [(np.flatnonzero(row) + 1).tolist() for row in nonzero]
 
 
-def example2_v0():
-    W, _, _ = example2()
-    return fixtures.nominal_velocity_basis(W) @ np.array(data.value(DESIGN, "nominal_rates"))
-
-
-@lru_cache(maxsize=None)
-def example2_design() -> fr.DominanceDesign:
-    """The dominance-LP design of §3.3 step 3 on the Example 2 basis at the design μ."""
-    W, W_hat, _ = example2()
-    method = DESIGN_METHODS[data.value(DESIGN, "design_method")]
-    return method(W, fr.accommodation_basis_friction(W, W_hat, data.value(DESIGN, "design_friction")))
-
-
 def _design_labels(design: fr.DominanceDesign):
     W, W_hat, _ = example2()
     labels = fr.basis_labels(W, W_hat, data.value(DESIGN, "design_friction"))
@@ -671,15 +639,6 @@ def success_rate_sweep(trials: int | None = None):
         row.update({k: outcomes.count(k) / trials for k in fr.OUTCOMES})
         rows.append(row)
     return pd.DataFrame(rows)
-
-
-def example2_planar_fixture():
-    """The §4.1 fixture on the chosen workpiece, with the μ = 0.25 design, for :mod:`forceasm.quasistatic`."""
-    from forceasm import quasistatic
-
-    d = data.load(EX2)
-    return quasistatic.fixture_from_polygon(d["workpiece_outline"], d["contact_points"], d["inward_normals"],
-                                            example2_v0(), example2_design().A)
 
 
 def finite_motion_sweep(trials: int | None = None):

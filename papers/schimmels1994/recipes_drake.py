@@ -1,4 +1,4 @@
-"""EXTENSION — claim callables for the Drake simulation of the §4.1 example with friction (:mod:`sims.fixture`).
+"""EXTENSION — claim callables for the Drake simulation of the §4.1 example with friction (:mod:`forceasm.sims.fixture`).
 
 The law is the dominance-LP design of §3.3 made at the paper's μ = 0.25
 (``papers.schimmels1994.recipes.example2_design``, ν = [1, 1, 1]); Drake runs it on the
@@ -24,14 +24,14 @@ DRAKE = "schimmels1994/drake_fixture.toml"
 
 @lru_cache(maxsize=None)
 def sweep():
-    """The reduced friction sweep (:func:`sims.fixture.friction_sweep`): one row per (μ, pose)."""
-    from sims import fixture as sim
+    """The reduced friction sweep (:func:`forceasm.sims.fixture.friction_sweep`): one row per (μ, pose)."""
+    from forceasm.sims import fixture as sim
 
     return sim.friction_sweep(full=False)
 
 
 def success_by_mu():
-    from sims import fixture as sim
+    from forceasm.sims import fixture as sim
 
     return sim.success_table(sweep(), "mu", "assembled")
 
@@ -50,7 +50,7 @@ def friction_levels() -> dict:
 def traced_runs() -> dict:
     """The first pose of the sweep at the design μ and at μ = 0.5, with traces: {μ: TrialResult}."""
     from forceasm import data, quasistatic
-    from sims import fixture as sim
+    from forceasm.sims import fixture as sim
 
     fixture = recipes.example2_planar_fixture()
     pose, _ = quasistatic.sample_cone_poses(fixture, 1, data.value(recipes.SIM, "finite_misalignment"),

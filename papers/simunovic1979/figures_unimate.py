@@ -1,8 +1,8 @@
 """Figures II-13 … II-16 of Simunovic (1979) from the re-simulated big-peg experiment, and two new ones.
 
-The thesis' raw data is lost; :func:`sims.unimate.run_experiment` re-creates it in
+The thesis' raw data is lost; :func:`forceasm.sims.unimate.run_experiment` re-creates it in
 Drake (the Unimate 5000 holding the Ø188.2 mm peg in two-point contact with the
-Ø190.5 mm hole under a force loop), :func:`sims.unimate.reduce_experiment` applies
+Ø190.5 mm hole under a force loop), :func:`forceasm.sims.unimate.reduce_experiment` applies
 program LISTING, and the estimators of :mod:`forceasm.bias` process the result as
 STT6D (smooth) and RCSV6 (recursive) did. The simulation runs once per process.
 """
@@ -41,7 +41,7 @@ class Processed:
 @lru_cache(maxsize=1)
 def experiment() -> Processed:
     """Simulate, reduce (writing ``build/data/simunovic1979/``) and estimate, once per process."""
-    from sims import unimate as su
+    from forceasm.sims import unimate as su
 
     run = su.run_experiment()
     reduced = su.reduce_experiment(run)
@@ -329,7 +329,7 @@ def fig_unimate_bias():
                 "fraction of the clearance.",
         data=DATA)
 def fig_unimate_contact():
-    from sims import unimate as su
+    from forceasm.sims import unimate as su
 
     e = experiment()
     run, red = e.run, e.reduced

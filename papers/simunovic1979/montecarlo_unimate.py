@@ -13,7 +13,7 @@ believed kinematics at the last point.
 
 The runs are a *kinematic replay* (exact contact poses of the printed parts, inverse
 kinematics, no dynamics): :func:`validate_against_drake` repeats ``validation_runs`` of
-them on the trajectory of the Drake re-simulation (:func:`sims.unimate.run_experiment`)
+them on the trajectory of the Drake re-simulation (:func:`forceasm.sims.unimate.run_experiment`)
 and compares the estimates.
 
 ``python -m papers.simunovic1979.montecarlo_unimate`` (``make sweep-unimate``) writes
@@ -90,7 +90,7 @@ def draw(seed: int) -> tuple[Calibration, np.ndarray]:
 @lru_cache(maxsize=1)
 def _sweep_poses() -> np.ndarray:
     """``T_H_P(n)`` of the sweep (tilt and azimuth ramps of the experiment, 150 points)."""
-    from sims import unimate as su
+    from forceasm.sims import unimate as su
 
     n = 150
     tilt = np.linspace(*data.value(um.DATA_FILE, "tilt_range"), n)
@@ -100,7 +100,7 @@ def _sweep_poses() -> np.ndarray:
 
 def replay_trajectory(hole_error) -> tuple[np.ndarray, np.ndarray, object]:
     """True joints (150, 7) and true peg poses of the sweep against the hole ``nominal ∘ hole_error``, and the layout."""
-    from sims import unimate as su
+    from forceasm.sims import unimate as su
 
     layout = su.experiment_layout()
     T_0_H = layout.T_0_hole_nominal @ K.transform_from_x(hole_error)
@@ -133,7 +133,7 @@ def reduce_run(counts, T_0_P_true, T_0_H_true, calibration: Calibration, counts_
     estimates are scored against is the hole seen through the believed kinematics at the exact readings, so
     that it carries the calibration errors and their drift but not the rounding noise of one point.
     """
-    from sims import unimate as su
+    from forceasm.sims import unimate as su
 
     n = counts.shape[0]
     fraction = np.linspace(0.0, 1.0, n)
@@ -232,7 +232,7 @@ def validate_against_drake(runs: int) -> list[dict]:
     calibration errors act on the robot's belief only, so each seed is one reduction of the same run.
     Returns per seed and estimator the two final error vectors.
     """
-    from sims import unimate as su
+    from forceasm.sims import unimate as su
 
     drake = su.run_experiment(progress=False)
     kept = um.contact_samples(drake.force)
@@ -329,7 +329,7 @@ def entry_count(estimator: str) -> tuple[int, int]:
     into the chamferless hole only if its tip lies inside the mouth's clearance circle. Failed estimates count
     as misses (the robot knows them: see :data:`LOST`). Returns ``(k, n)``.
     """
-    from sims import unimate as su
+    from forceasm.sims import unimate as su
 
     radius, c = su.hole_geometry()
     part = runs_table()[runs_table().estimator == estimator]

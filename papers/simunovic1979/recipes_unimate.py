@@ -115,12 +115,12 @@ def kinematic_measurements(seed: int = 0, n_points: int = 150, *, radius: float 
                            clearance: float | None = None):
     """The experiment's sweep replayed kinematically: ``(z, R, model, b_true, b_nominal, x_hp)``.
 
-    The peg poses of ``sims.unimate.contact_pose_in_hole`` over ``tilt_range`` × ``azimuth_range``
+    The peg poses of ``forceasm.sims.unimate.contact_pose_in_hole`` over ``tilt_range`` × ``azimuth_range``
     (exact two-point contact of the printed parts), the reference frame R at the 20th pose of the
     nominal hole, the true hole off by ``true_bias``, Gaussian noise ``REPLAY_SIGMA`` (seeded). The
     model uses ``radius``/``clearance`` (default: the printed parts).
     """
-    from sims import unimate as su
+    from forceasm.sims import unimate as su
 
     tilt = np.linspace(*data.value(um.DATA_FILE, "tilt_range"), n_points)
     azimuth = np.linspace(*data.value(um.DATA_FILE, "azimuth_range"), n_points)

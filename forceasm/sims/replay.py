@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from forceasm.validation import positive
-from sims import insertion as ins
+from forceasm.sims import insertion as ins
 
 
 def replay_html(trial: ins.Trial, path: Path, settings: ins.SimSettings | None = None, *,

@@ -1,7 +1,7 @@
 """Peg-in-hole insertion through Pham's compliant wrist, simulated in Drake (Pham 1979, §6.4).
 
 The experiment of Plates 6.1–6.2: a robot flange (the Unimate 2000B, or the drill-press
-quill) carries the compliant device of Fig. 6.5 (:mod:`sims.wrist`); a cylindrical peg is
+quill) carries the compliant device of Fig. 6.5 (:mod:`forceasm.sims.wrist`); a cylindrical peg is
 welded to the platform with its tip a distance ``compliance_offset_m`` below the
 platform centroid O (the compliance centre, §6.3); the flange moves down the nominal
 hole axis at a constant speed with a pose error drawn per trial; the hole is a rigid
@@ -29,8 +29,8 @@ the contact force reaches ``force_limit`` or the stroke ends). Every run records
 maximum penetration; a run whose penetration exceeds ``penetration_fraction`` of
 the radial clearance is flagged ``valid = False`` and is not counted.
 
-Run the reduced sweep with ``python -m sims.insertion`` and the full one with
-``python -m sims.insertion --sweep`` (writes ``data/pham1979/insertion_sweep_trials.csv``
+Run the reduced sweep with ``python -m forceasm.sims.insertion`` and the full one with
+``python -m forceasm.sims.insertion --sweep`` (writes ``data/pham1979/insertion_sweep_trials.csv``
 and ``insertion_sweep_cells.csv``).
 """
 
@@ -50,8 +50,8 @@ import numpy as np
 from forceasm import data as fdata
 from forceasm.conventions import rotvec_to_matrix
 from forceasm.validation import as_array, nonnegative, positive
-from sims.wrist import WristDesign, add_joint_wrist, add_wrist, stiffness_matrix_si
-from sims import sweeps
+from forceasm.sims.wrist import WristDesign, add_joint_wrist, add_wrist, stiffness_matrix_si
+from forceasm.sims import sweeps
 
 DATA_FILE = "pham1979/insertion.toml"
 LANDED_FILE = "pham1979/insertion_landed.toml"
@@ -59,7 +59,7 @@ LANDED_FILE = "pham1979/insertion_landed.toml"
 TILT_DIRECTIONS = ("towards", "away", "uniform")
 OUTCOMES = ("inserted", "jammed", "wedged", "missed")
 #: "rams": six explicit LinearSpringDamper rams (Eq. 6.2); "joints": the device linearised
-#: about O on six implicitly integrated PD joints (Eq. 6.3), see :func:`sims.wrist.add_joint_wrist`.
+#: about O on six implicitly integrated PD joints (Eq. 6.3), see :func:`forceasm.sims.wrist.add_joint_wrist`.
 WRIST_MODELS = ("rams", "joints")
 #: Device frame (i, j, k) of Fig. 6.5 in the flange/platform body frames: k points from
 #: the base (robot side) to the platform, i.e. down, so it is a half-turn about i.
@@ -298,7 +298,7 @@ def target_depth_m(trial: Trial, settings: SimSettings) -> float:
 
 def plant_config(settings: SimSettings):
     """``MultibodyPlantConfig`` with every field set (point contact, ``lagged``)."""
-    from sims.common import plant_config as explicit_config
+    from forceasm.sims.common import plant_config as explicit_config
 
     return explicit_config(
         time_step=settings.time_step_s,
@@ -312,7 +312,7 @@ def plant_config(settings: SimSettings):
 
 
 def _contact_properties(settings: SimSettings, friction: float):
-    from sims.common import point_contact_properties
+    from forceasm.sims.common import point_contact_properties
 
     return point_contact_properties(stiffness_N_per_m=settings.contact_stiffness_N_per_m,
                                     dissipation_s_per_m=settings.hunt_crossley_dissipation_s_per_m,
@@ -917,7 +917,7 @@ def run_trials(trials: list[Trial], settings: SimSettings | None = None, *,
 
     ``executor`` is any ``concurrent.futures.Executor`` (a trial and its result are
     plain picklable dataclasses; the Drake model is built inside the worker); by
-    default a local process pool (:func:`sims.sweeps.default_executor`) is created and
+    default a local process pool (:func:`forceasm.sims.sweeps.default_executor`) is created and
     shut down. ``on_result(index, result)`` is called as each trial finishes.
     """
     settings = settings_from_data() if settings is None else settings
@@ -1063,7 +1063,7 @@ def landed_cells() -> list[Cell]:
 #: few stay over the penetration bound after the validity ladder (:func:`run_trials_valid`); the
 #: first trials of a cell do not change with its count. The untilted Unimate cells had three already.
 SPARE_TRIALS = 3
-#: Cells that the second engine (MuJoCo, :mod:`sims.mujoco_insertion`) also runs.
+#: Cells that the second engine (MuJoCo, :mod:`forceasm.sims.mujoco_insertion`) also runs.
 HEADLINE_CELLS = ("unimate_1.0mm", "unimate_1.0mm_tilted", "drill_12mm_12um_1.5deg_1mm", "twin_pegs")
 
 
@@ -1233,31 +1233,20 @@ def model_hash() -> str:
     """Hash of what a trial's result depends on besides the trial and settings.
 
     The code that simulates a trial — this module down to the sweep section (which
-    opens with :class:`TrialSpace`) and :mod:`sims.wrist` — as syntax trees without
+    opens with :class:`TrialSpace`) and :mod:`forceasm.sims.wrist` — as syntax trees without
     docstrings, so that editing prose, comments or the sweep cells changes nothing; the
     values of the data files (not their reasons); the Drake version; and the numbers
     this model takes from :mod:`forceasm.wrist` (ram geometry and stiffness of a unit design).
     """
-    import ast
     import hashlib
+    from pathlib import Path
 
-    from forceasm import ROOT, wrist
-
-    def code(rel: str, stop_at: str | None = None) -> str:
-        tree = ast.parse((ROOT / rel).read_text(encoding="utf-8"))
-        names = [getattr(node, "name", None) for node in tree.body]
-        if stop_at is not None:
-            tree.body = tree.body[:names.index(stop_at)]
-        for node in ast.walk(tree):
-            body = getattr(node, "body", None)
-            if isinstance(body, list) and body and isinstance(body[0], ast.Expr) and isinstance(
-                    getattr(body[0], "value", None), ast.Constant) and isinstance(body[0].value.value, str):
-                node.body = body[1:] or [ast.Pass()]
-        return ast.dump(tree)
+    from forceasm import wrist
 
     digest = hashlib.sha256(engine_version().encode())
-    digest.update(code("sims/insertion.py", stop_at="TrialSpace").encode())
-    digest.update(code("sims/wrist.py").encode())
+    here = Path(__file__).parent
+    digest.update(sweeps.code_digest((here / "insertion.py").read_text(encoding="utf-8"), stop_at="TrialSpace").encode())
+    digest.update(sweeps.code_digest((here / "wrist.py").read_text(encoding="utf-8")).encode())
     for rel in (DATA_FILE, LANDED_FILE):
         digest.update(repr(sorted(fdata.load(rel).items())).encode())
     for array in (*wrist.ram_endpoints(1.0, 2.0), wrist.stiffness_matrix(1.0, 2.0, 3.0)):
@@ -1268,10 +1257,10 @@ def model_hash() -> str:
 def _cache_path(trial: Trial, settings: SimSettings, keep_trace: bool):
     import hashlib
 
-    from forceasm import ROOT
+    from forceasm import BUILD
 
     key = hashlib.sha256(repr((trial, settings, keep_trace, model_hash())).encode()).hexdigest()[:24]
-    return ROOT / "build" / "sims" / "insertion" / f"{key}.pkl"
+    return BUILD / "sims" / "insertion" / f"{key}.pkl"
 
 
 def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, *,
@@ -1378,15 +1367,12 @@ def sweep_hash() -> str:
     per-trial cache of first attempts (keyed by :func:`model_hash`) survives a change of
     the ladder while the tables made with another ladder become stale.
     """
-    import ast
     import hashlib
     import inspect
 
     digest = hashlib.sha256(model_hash().encode())
     for func in (escalated_settings, run_trials_valid):
-        tree = ast.parse(inspect.getsource(func))
-        tree.body[0].body = tree.body[0].body[1:]  # the docstring
-        digest.update(ast.dump(tree).encode())
+        digest.update(sweeps.code_digest(inspect.getsource(func)).encode())
     digest.update(repr(sorted(fdata.load(VALIDITY_FILE).items())).encode())
     return digest.hexdigest()[:16]
 
@@ -1432,8 +1418,8 @@ def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True,
 
 
 def main(argv=None) -> int:
-    """``python -m sims.insertion``: run the reduced sweep (the one ``make reproduce`` uses) and print its cells."""
-    parser = argparse.ArgumentParser(prog="python -m sims.insertion", description=main.__doc__ + (
+    """``python -m forceasm.sims.insertion``: run the reduced sweep (the one ``make reproduce`` uses) and print its cells."""
+    parser = argparse.ArgumentParser(prog="python -m forceasm.sims.insertion", description=main.__doc__ + (
         " The full sweep is `python -m forceasm sweep insertion`."))
     parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     args = parser.parse_args(argv)
@@ -1446,6 +1432,6 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    from sims.insertion import main as _main  # pickled trials must name sims.insertion, not __main__
+    from forceasm.sims.insertion import main as _main  # pickled trials must name forceasm.sims.insertion, not __main__
 
     sys.exit(_main())

@@ -38,8 +38,8 @@ Every run records its largest contact penetration; a run deeper than
 ``penetration_bound_m`` is flagged ``valid = False`` and not counted.
 
 Sweeps run through any ``concurrent.futures.Executor`` (:func:`run_trials`, the same
-interface as :func:`sims.insertion.run_trials`, both on :mod:`sims.sweeps`). ``python -m sims.fixture`` runs the
-reduced Monte Carlo of ``make reproduce``; ``python -m sims.fixture --sweep`` the long
+interface as :func:`forceasm.sims.insertion.run_trials`, both on :mod:`forceasm.sims.sweeps`). ``python -m forceasm.sims.fixture`` runs the
+reduced Monte Carlo of ``make reproduce``; ``python -m forceasm.sims.fixture --sweep`` the long
 one (writes CSV files under ``build/sims/fixture/``).
 """
 
@@ -60,7 +60,7 @@ from forceasm.conventions import planar_twist_at, planar_wrench_at
 from forceasm.quasistatic import PlanarFixture
 from forceasm.validation import as_array, nonnegative, positive
 
-from sims import sweeps
+from forceasm.sims import sweeps
 
 OUTCOMES = ("inserted", "jammed", "slid_off", "timeout")
 DATA_1992 = "schimmels1992/drake_fixture.toml"
@@ -273,7 +273,7 @@ def face_parameters(fixture: PlanarFixture, poses) -> np.ndarray:
 
 
 def _contact_properties(settings: DrakeSettings, friction: float):
-    from sims.common import point_contact_properties
+    from forceasm.sims.common import point_contact_properties
 
     return point_contact_properties(stiffness_N_per_m=settings.contact_stiffness_N_per_m,
                                     dissipation_s_per_m=settings.hunt_crossley_dissipation_s_per_m,
@@ -318,7 +318,7 @@ def build_model(trial: Trial, settings: DrakeSettings) -> _Model:
     from pydrake.multibody.tree import PlanarJoint, RotationalInertia, SpatialInertia
     from pydrake.systems.framework import DiagramBuilder
 
-    from sims.common import plant_config
+    from forceasm.sims.common import plant_config
 
     fixture = trial.fixture
     D = np.linalg.inv(fixture.A)
@@ -474,14 +474,14 @@ def run_trials(trials: list[Trial], settings: DrakeSettings, *, executor: Execut
 
     ``executor`` is any ``concurrent.futures.Executor`` (trials and results are picklable;
     the Drake model is built in the worker); by default a local process pool
-    (:func:`sims.sweeps.default_executor`) is created and shut down.
+    (:func:`forceasm.sims.sweeps.default_executor`) is created and shut down.
     """
     jobs = [(trial, settings, keep_trace) for trial in trials]
     return sweeps.run_ordered(_run_one, jobs, executor=executor, on_result=on_result)
 
 
 def _cache_path(trial: Trial, settings: DrakeSettings, keep_trace: bool):
-    """Result file keyed by the trial, the settings and the model's code (this module, sims.common, Drake)."""
+    """Result file keyed by the trial, the settings and the model's code (this module, forceasm.sims.common, Drake)."""
     import dataclasses
     import hashlib
     import importlib
@@ -494,7 +494,7 @@ def _cache_path(trial: Trial, settings: DrakeSettings, keep_trace: bool):
     f = trial.fixture
     arrays = [np.ascontiguousarray(a, dtype=float).tobytes()
               for a in (f.fixel_points, f.face_normals, f.face_segments, f.v0, f.A)]
-    code = [open(importlib.import_module(m).__file__, "rb").read() for m in (__name__, "sims.common")]
+    code = [open(importlib.import_module(m).__file__, "rb").read() for m in (__name__, "forceasm.sims.common")]
     digest = hashlib.sha256(pickle.dumps((arrays, tuple(map(float, trial.initial_pose)), float(trial.friction),
                                           trial.label, dataclasses.astuple(settings), keep_trace, code,
                                           getattr(pydrake, "__version__", "")))).hexdigest()[:24]
@@ -506,7 +506,7 @@ def run_trials_cached(trials: list[Trial], settings: DrakeSettings, *, executor:
     """:func:`run_trials` with a result cache under ``build/sims/fixture/cache/``.
 
     A result is reused only when the trial, the settings and the source of this module
-    and of :mod:`sims.common` (and the Drake version) are unchanged — the key hashes all
+    and of :mod:`forceasm.sims.common` (and the Drake version) are unchanged — the key hashes all
     of them — so a cached result is what the code would compute now; ``make test`` and
     ``make reproduce`` then share one run of each sweep.
     """
@@ -595,13 +595,12 @@ def friction_sweep(*, full: bool = False, executor: Executor | None = None, cach
     """
     import pandas as pd
 
-    from forceasm import friction
-    from papers.schimmels1994 import recipes as r94
+    from forceasm import examples, friction
 
     d = fdata.load(DATA_1994)
     sim = fdata.load("schimmels1994/simulation.toml")
     settings = settings_from_data(DATA_1994)
-    fixture = r94.example2_planar_fixture()
+    fixture = examples.example2_planar_fixture()
     n = int(d["sweep_trials"] if full else d["trials"])
     poses, _ = quasistatic.sample_cone_poses(fixture, n, sim["finite_misalignment"], int(sim["seed"]))
     trials = [Trial(fixture, tuple(float(v) for v in pose), float(mu), f"mu{mu:g}-{j}")
@@ -638,7 +637,7 @@ def success_table(frame, by: str, qs_success: str) -> "pd.DataFrame":
 
 
 def main(argv=None, *, executor: Executor | None = None) -> None:
-    """``python -m sims.fixture [--sweep]``: the Drake fixture sweeps (reduced, or long with ``--sweep``).
+    """``python -m forceasm.sims.fixture [--sweep]``: the Drake fixture sweeps (reduced, or long with ``--sweep``).
 
     ``executor`` runs the trials (default: a local process pool); ``python -m forceasm
     sweep fixture-drake`` passes a Dask one when asked to.
@@ -666,7 +665,7 @@ def main(argv=None, *, executor: Executor | None = None) -> None:
 
 if __name__ == "__main__":
     # Run the importable module's main, so that pickled trials and cached results name
-    # ``sims.fixture`` classes (not ``__main__`` ones other processes cannot load).
-    from sims.fixture import main as _main
+    # ``forceasm.sims.fixture`` classes (not ``__main__`` ones other processes cannot load).
+    from forceasm.sims.fixture import main as _main
 
     _main()

@@ -1,6 +1,6 @@
 """Sweeps through any ``concurrent.futures.Executor``, with a content-keyed result cache and a progress bar.
 
-Every Monte-Carlo sweep of :mod:`sims` (the compliant-wrist insertion, the fixture
+Every Monte-Carlo sweep of :mod:`forceasm.sims` (the compliant-wrist insertion, the fixture
 insertion) runs its trials with :func:`run_ordered` and caches them with
 :func:`run_cached`, so a user can pass a local pool, a thread pool or a cluster's
 executor (e.g. Dask's ``distributed.Client(...).get_executor()``) to any of them.
@@ -14,6 +14,38 @@ import pickle
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Callable, Iterator, Sequence
+
+def code_digest(source: str, stop_at: str | None = None) -> str:
+    """The syntax tree of ``source`` as text, for a results hash: without docstrings, cut before ``stop_at``.
+
+    Editing prose or comments leaves it unchanged; editing code changes it. Imports from
+    this package are written as from ``sims`` (its name in the repository before it moved
+    under :mod:`forceasm`), so the move left the hashes of the committed tables alone.
+
+    >>> code_digest('def f(x):\n    "doc"\n    return x  # why') == code_digest('def f(x):\n    return x')
+    True
+    >>> code_digest("from forceasm.sims import wrist") == code_digest("from sims import wrist")
+    True
+    """
+    import ast
+    import textwrap
+
+    tree = ast.parse(textwrap.dedent(source))
+    if stop_at is not None:
+        names = [getattr(node, "name", None) for node in tree.body]
+        if stop_at not in names:
+            raise ValueError(f"stop_at {stop_at!r} is not a top-level definition of the source")
+        tree.body = tree.body[:names.index(stop_at)]
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module and (
+                node.module == "forceasm.sims" or node.module.startswith("forceasm.sims.")):
+            node.module = node.module.removeprefix("forceasm.")
+    return ast.dump(tree)
+
 
 #: The progress bar that :func:`run_ordered` reports to while :func:`progress_bar` is active.
 _BAR = None

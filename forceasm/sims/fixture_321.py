@@ -1,6 +1,6 @@
 """EXTENSION — a box part force-assembled into a 3-2-1 fixture, as a free 6-DOF body in Drake.
 
-The spatial counterpart of :mod:`sims.fixture` (planar, ``PlanarJoint``). The part of
+The spatial counterpart of :mod:`forceasm.sims.fixture` (planar, ``PlanarJoint``). The part of
 ``data/schimmels1992/fixture_321.toml`` is a free rigid body (Drake's quaternion floating
 joint) driven by the generalized damper of Schimmels & Peshkin 1992 Eq. (13),
 ``t = v0 + A f``, and pushed against six fixels that are spheres on the world body with
@@ -32,7 +32,7 @@ speed), ``jammed`` (a fixel not touching and the part slower than ``jam_speed_fr
 for ``settle_time_s``: stuck by friction, or creeping at the stiction tolerance),
 ``slid_off`` (a fixel's foot left its face) or ``timeout``. A run deeper than ``penetration_bound_m`` is flagged ``valid = False``.
 
-``python -m sims.fixture_321 --sweep`` runs the Monte Carlo against μ and writes the
+``python -m forceasm.sims.fixture_321 --sweep`` runs the Monte Carlo against μ and writes the
 committed table ``data/schimmels1992/results/fixture_321_sweep.csv``.
 """
 
@@ -51,7 +51,7 @@ from forceasm import fixtures, quasistatic, spatial
 from forceasm.conventions import skew
 from forceasm.validation import as_array, nonnegative, positive
 
-from sims import sweeps
+from forceasm.sims import sweeps
 
 OUTCOMES = ("inserted", "jammed", "slid_off", "timeout")
 DATA = "schimmels1992/drake_fixture_321.toml"
@@ -123,7 +123,7 @@ def make_trial(fixture, v0, A, pose, friction: float = 0.0, label: str = "") -> 
 
 @dataclass
 class TrialResult:
-    """Outcome of one :class:`Trial` (SI units, fixel order of the fixture); fields as :class:`sims.fixture.TrialResult`."""
+    """Outcome of one :class:`Trial` (SI units, fixel order of the fixture); fields as :class:`forceasm.sims.fixture.TrialResult`."""
 
     outcome: str
     valid: bool
@@ -217,7 +217,7 @@ def build_model(trial: Trial, settings: Settings):
     from pydrake.multibody.tree import RotationalInertia, SpatialInertia
     from pydrake.systems.framework import DiagramBuilder
 
-    from sims.common import plant_config, point_contact_properties
+    from forceasm.sims.common import plant_config, point_contact_properties
 
     box = trial.fixture
     D = np.linalg.inv(np.array(trial.A))
@@ -375,7 +375,7 @@ def _run_one(job):
 
 
 def run_trials(trials: list[Trial], settings: Settings, *, executor: Executor | None = None) -> list[TrialResult]:
-    """Run ``trials`` through ``executor`` (default: a local process pool, :func:`sims.sweeps.default_executor`)."""
+    """Run ``trials`` through ``executor`` (default: a local process pool, :func:`forceasm.sims.sweeps.default_executor`)."""
     return sweeps.run_ordered(_run_one, [(t, settings) for t in trials], executor=executor)
 
 
@@ -470,9 +470,9 @@ def _order_matches(order: np.ndarray, reference_times: np.ndarray, dt: float) ->
 
 
 #: What a sweep row depends on besides its trial (hashed by :func:`model_hash`).
-MODEL_FILES = ("sims/fixture_321.py", "sims/common.py", "forceasm/spatial.py", "forceasm/quasistatic.py",
+MODEL_FILES = ("forceasm/sims/fixture_321.py", "forceasm/sims/common.py", "forceasm/spatial.py", "forceasm/quasistatic.py",
                "forceasm/fixtures.py", "forceasm/friction.py")
-COMMAND = "python -m sims.fixture_321 --sweep"
+COMMAND = "python -m forceasm.sims.fixture_321 --sweep"
 
 
 def engine_version() -> str:
@@ -515,7 +515,7 @@ def read_results(relpath: str = RESULTS) -> "pd.DataFrame":
 
 
 def main(argv=None) -> None:
-    """``python -m sims.fixture_321 --sweep``: the Drake Monte Carlo against μ, both designs (writes the committed table)."""
+    """``python -m forceasm.sims.fixture_321 --sweep``: the Drake Monte Carlo against μ, both designs (writes the committed table)."""
     import pandas as pd
 
     parser = argparse.ArgumentParser(description=main.__doc__)
@@ -554,6 +554,6 @@ def main(argv=None) -> None:
 
 
 if __name__ == "__main__":
-    from sims.fixture_321 import main as _main   # pickled trials must name sims.fixture_321 classes
+    from forceasm.sims.fixture_321 import main as _main   # pickled trials must name forceasm.sims.fixture_321 classes
 
     _main()

@@ -1,19 +1,19 @@
 """The compliant-wrist insertion of Pham (1979, §6.4) in a second engine, MuJoCo, to cross-check Drake.
 
-The scenario is :mod:`sims.insertion`'s, trial for trial: the same :class:`sims.insertion.Trial`
-and :class:`sims.insertion.SimSettings` (geometry, wrist, speeds, limits), the same hole
-(:func:`sims.insertion.hole_pieces`, static boxes), the same outcome classes and the same
+The scenario is :mod:`forceasm.sims.insertion`'s, trial for trial: the same :class:`forceasm.sims.insertion.Trial`
+and :class:`forceasm.sims.insertion.SimSettings` (geometry, wrist, speeds, limits), the same hole
+(:func:`forceasm.sims.insertion.hole_pieces`, static boxes), the same outcome classes and the same
 validity rule; only the engine and its solver settings (``data/pham1979/insertion_mujoco.toml``)
 differ. Model (world frame: z up, hole axis = z axis, bore top edge at z = 0):
 
-- hole: the ``2 n_segments`` boxes of :func:`sims.insertion.hole_pieces` as static geoms;
+- hole: the ``2 n_segments`` boxes of :func:`forceasm.sims.insertion.hole_pieces` as static geoms;
 - flange: a body on a world z-slide whose position and velocity are imposed after every step
   (the robot follows its path at ``approach_speed`` whatever the load; a large armature keeps
   the step itself on that path);
 - wrist: the device of Fig. 6.5 linearised about O, as in the Drake model
-  (:func:`sims.wrist.add_joint_wrist`): three slide and three hinge joints of the platform
+  (:func:`forceasm.sims.wrist.add_joint_wrist`): three slide and three hinge joints of the platform
   anchored at O, along the axes of the rest pose, with joint ``stiffness`` = the diagonal of
-  Eq. 6.3 (:func:`sims.wrist.stiffness_matrix_si`, diagonal about O) and ``damping`` =
+  Eq. 6.3 (:func:`forceasm.sims.wrist.stiffness_matrix_si`, diagonal about O) and ``damping`` =
   ``(c/k)·stiffness`` (the rams' stiffness-proportional damping). The springs' rest pose is the
   platform's reference orientation (``springref`` = 0), so the tilt does not relax before
   contact; as in Drake it is the misaligned pose (lateral error, tilt towards
@@ -29,7 +29,7 @@ constraint force: the z component of every contact force on the peg) through the
 low-pass filter as Drake, the tip depth and the deepest contact ``dist``; contact positions
 (the missed test) are read once per ``trace_period_s`` and when the trial ends.
 
->>> from sims import insertion as ins
+>>> from forceasm.sims import insertion as ins
 >>> trial = ins.Trial(0.012, 0.025, 20e-6, (1e-3, 0.0), 0.0, 0.0, 0.1, 0.006, ins.wrist_from_data())
 >>> run_trial(trial).outcome  # doctest: +SKIP
 'inserted'
@@ -47,9 +47,9 @@ import numpy as np
 
 from forceasm import data as fdata
 from forceasm.validation import positive
-from sims import insertion as ins
-from sims import sweeps
-from sims.wrist import stiffness_matrix_si
+from forceasm.sims import insertion as ins
+from forceasm.sims import sweeps
+from forceasm.sims.wrist import stiffness_matrix_si
 
 DATA_FILE = "pham1979/insertion_mujoco.toml"
 INTEGRATORS = ("discrete", "implicitfast", "implicit", "Euler", "RK4")
@@ -106,7 +106,7 @@ class MujocoSettings:
 def settings_from_data(scenario: ins.SimSettings | None = None) -> MujocoSettings:
     """The :class:`MujocoSettings` of ``data/pham1979/insertion_mujoco.toml`` around ``scenario``.
 
-    ``scenario`` defaults to :func:`sims.insertion.settings_from_data`.
+    ``scenario`` defaults to :func:`forceasm.sims.insertion.settings_from_data`.
     """
     d = fdata.load(DATA_FILE)
     return MujocoSettings(
@@ -155,12 +155,12 @@ def _vec(values) -> str:
 def wrist_joint_gains(design) -> tuple[np.ndarray, np.ndarray]:
     """Stiffness and damping of the six wrist joints ``[x, y, z, θx, θy, θz]`` about O (SI).
 
-    The diagonal of Eq. 6.3 (:func:`sims.wrist.stiffness_matrix_si`, diagonal about O) and
+    The diagonal of Eq. 6.3 (:func:`forceasm.sims.wrist.stiffness_matrix_si`, diagonal about O) and
     the rams' stiffness-proportional damping ``(c/k)·S_ii``. The device frame is the
     platform frame turned half a turn about i (k points down); that signed permutation
     leaves the diagonal as it is.
 
-    >>> from sims.wrist import WristDesign
+    >>> from forceasm.sims.wrist import WristDesign
     >>> k, c = wrist_joint_gains(WristDesign(0.040, 0.160, 42500.0, 170.0))
     >>> k.round(3).tolist(), (c / k).round(6).tolist()[0]
     ([7500.0, 7500.0, 240000.0, 64.0, 64.0, 8.0], 0.004)
@@ -174,7 +174,7 @@ def start_and_rest_pose(trial: ins.Trial, settings: ins.SimSettings):
 
     The tip's lowest rim point starts ``start_gap_m`` above the chamfer; the platform's
     start pose puts the tip at the lateral error with the axis tilted. ``sag`` is the
-    static displacement about O under gravity (:func:`sims.insertion._static_sag`).
+    static displacement about O under gravity (:func:`forceasm.sims.insertion._static_sag`).
     With ``initial_pose = "hanging"`` the springs' rest pose is the start pose less the
     sag, so the peg starts at the misalignment hanging in the wrist; with ``"rest"`` the
     rest pose is the start pose (and the peg sags from it).
@@ -303,7 +303,7 @@ def _peg_contact_force(model: Model, d) -> np.ndarray:
 
 
 def _record_trace(trace: dict, model: Model, d, t: float, depth: float, axial: float, speed: float) -> None:
-    """Append one sample of :attr:`sims.insertion._Observer.TRACE_KEYS` (the Drake traces' columns)."""
+    """Append one sample of :attr:`forceasm.sims.insertion._Observer.TRACE_KEYS` (the Drake traces' columns)."""
     force = _peg_contact_force(model, d)
     tip = d.site_xpos[0] - [model.peg_offsets_m[0], 0.0, 0.0]  # the first peg's tip about its hole's axis
     tilt = float(np.arccos(np.clip(d.xmat[model.peg_body][8], -1.0, 1.0)))
@@ -313,12 +313,12 @@ def _record_trace(trace: dict, model: Model, d, t: float, depth: float, axial: f
 
 
 def decided_penetration(depths: np.ndarray, penetrations: np.ndarray, outcome: str) -> float:
-    """Deepest penetration until the outcome was decided, the rule of :class:`sims.insertion._Observer`.
+    """Deepest penetration until the outcome was decided, the rule of :class:`forceasm.sims.insertion._Observer`.
 
     ``depths`` and ``penetrations`` are the tip depth and deepest contact of every state
     the run went through. An inserted or missed run is decided at its end; a stuck one
     when the peg stopped advancing in contact — the first state in contact from which
-    the tip goes on less than ``sims.insertion.STUCK_PROGRESS_M`` deeper (pushing a
+    the tip goes on less than ``forceasm.sims.insertion.STUCK_PROGRESS_M`` deeper (pushing a
     wedged peg on to the force limit loads its contacts further without changing the
     outcome). Here depth and contacts of a state are read together, so that state is
     the last counted (Drake reads its contacts one step late and counts one more).
@@ -336,12 +336,12 @@ def decided_penetration(depths: np.ndarray, penetrations: np.ndarray, outcome: s
 
 
 def run_trial(trial: ins.Trial, settings: MujocoSettings | None = None, *, keep_trace: bool = False) -> ins.TrialResult:
-    """Simulate one insertion in MuJoCo and classify it as :func:`sims.insertion.run_trial` does.
+    """Simulate one insertion in MuJoCo and classify it as :func:`forceasm.sims.insertion.run_trial` does.
 
-    ``inserted`` when the (shallower) tip reaches :func:`sims.insertion.target_depth_m`;
+    ``inserted`` when the (shallower) tip reaches :func:`forceasm.sims.insertion.target_depth_m`;
     ``missed`` when a contact lies on a chamfer slant beyond its top edge; when the
     low-passed axial contact force reaches ``force_limit_N`` or the flange's stroke ends,
-    ``wedged`` if the contacts then are a wedge in one hole (:func:`sims.insertion._is_wedge`),
+    ``wedged`` if the contacts then are a wedge in one hole (:func:`forceasm.sims.insertion._is_wedge`),
     else ``jammed``. The penetration is ``-dist`` of the contacts of every step (bore and
     chamfer); a run whose penetration until its outcome was decided
     (:func:`decided_penetration`) exceeds ``penetration_fraction`` of the radial
@@ -454,7 +454,7 @@ def run_trial(trial: ins.Trial, settings: MujocoSettings | None = None, *, keep_
 # many trials, a result cache, the headline sweep
 # --------------------------------------------------------------------------- #
 
-#: The cells both engines run (the lead's list, :data:`sims.insertion.HEADLINE_CELLS`).
+#: The cells both engines run (the lead's list, :data:`forceasm.sims.insertion.HEADLINE_CELLS`).
 HEADLINE_CELLS = ins.HEADLINE_CELLS
 #: Fewest valid trials a reported success rate may rest on (project standard).
 MIN_TRIALS = 30
@@ -467,7 +467,7 @@ def _run_one(args) -> ins.TrialResult:
 
 def run_trials(trials: list[ins.Trial], settings: MujocoSettings | None = None, *,
                executor: Executor | None = None, keep_trace: bool = False, on_result=None) -> list[ins.TrialResult]:
-    """Run ``trials`` in MuJoCo through ``executor.submit`` (:func:`sims.sweeps.run_ordered`), results in order.
+    """Run ``trials`` in MuJoCo through ``executor.submit`` (:func:`forceasm.sims.sweeps.run_ordered`), results in order.
 
     ``executor`` is any ``concurrent.futures.Executor`` (a local process pool by default,
     or a Dask cluster's ``client.get_executor()``); ``on_result(index, result)`` is called
@@ -485,53 +485,33 @@ def engine_version() -> str:
     return f"mujoco {mujoco.__version__}"
 
 
-def _code(source: str, stop_at: str | None = None) -> str:
-    """The syntax tree of ``source`` without docstrings, cut before the definition named ``stop_at``.
-
-    Editing prose or comments leaves it unchanged; editing code changes it.
-    """
-    import ast
-    import textwrap
-
-    tree = ast.parse(textwrap.dedent(source))
-    if stop_at is not None:
-        names = [getattr(node, "name", None) for node in tree.body]
-        tree.body = tree.body[:names.index(stop_at)]
-    for node in ast.walk(tree):
-        body = getattr(node, "body", None)
-        if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
-                and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
-            node.body = body[1:] or [ast.Pass()]
-    return ast.dump(tree)
-
-
 @lru_cache(maxsize=1)
 def model_hash() -> str:
     """Hash of what a MuJoCo trial's result and the headline tables depend on besides trial and settings.
 
     The code of this module that simulates a trial (down to the sweep section), the values
     of both data files (not their reasons), the MuJoCo version, the code of the pieces of
-    :mod:`sims.insertion` the model takes (hole, tilt, target depth, sag, wedge test,
+    :mod:`forceasm.sims.insertion` the model takes (hole, tilt, target depth, sag, wedge test,
     trial and settings), their constants, the headline trials themselves (their full
     ``repr``, wrist included) and Eq. 6.3's numbers for a unit design — code as syntax
     trees without docstrings, so that prose edits, code elsewhere in
-    :mod:`sims.insertion` and a reordering of its cells do not make these results stale.
+    :mod:`forceasm.sims.insertion` and a reordering of its cells do not make these results stale.
     """
     import hashlib
     import inspect
+    from pathlib import Path
 
     import mujoco
 
-    from forceasm import ROOT
-    from sims.wrist import WristDesign
+    from forceasm.sims.wrist import WristDesign
 
     digest = hashlib.sha256(mujoco.__version__.encode())
-    digest.update(_code((ROOT / "sims" / "mujoco_insertion.py").read_text(encoding="utf-8"), stop_at="_run_one").encode())
+    digest.update(sweeps.code_digest(Path(__file__).read_text(encoding="utf-8"), stop_at="_run_one").encode())
     for rel in (DATA_FILE, ins.DATA_FILE, ins.LANDED_FILE):
         digest.update(repr(sorted(fdata.load(rel).items())).encode())
     for func in (ins.hole_pieces, ins.target_depth_m, ins._tilt_rotation, ins._static_sag, ins._is_wedge,
                  ins.Trial, ins.SimSettings, ins.settings_from_data):
-        digest.update(_code(inspect.getsource(func)).encode())
+        digest.update(sweeps.code_digest(inspect.getsource(func)).encode())
     digest.update(repr((ins.MOUTH_EDGE_BAND_M, ins.STUCK_PROGRESS_M, ins.DEVICE_IN_BODY.tolist())).encode())
     digest.update(repr(headline_trials()).encode())  # the trials themselves, however the cells are coded
     digest.update(np.ascontiguousarray(stiffness_matrix_si(WristDesign(1.0, 2.0, 3.0)), dtype=float).tobytes())
@@ -541,10 +521,10 @@ def model_hash() -> str:
 def _cache_path(trial: ins.Trial, settings: MujocoSettings, keep_trace: bool):
     import hashlib
 
-    from forceasm import ROOT
+    from forceasm import BUILD
 
     key = hashlib.sha256(repr((trial, settings, keep_trace, model_hash())).encode()).hexdigest()[:24]
-    return ROOT / "build" / "sims" / "insertion_mujoco" / f"{key}.pkl"
+    return BUILD / "sims" / "insertion_mujoco" / f"{key}.pkl"
 
 
 def run_trials_cached(trials: list[ins.Trial], settings: MujocoSettings | None = None, *,
@@ -573,7 +553,7 @@ def headline_trials(trials_per_cell: int | None = None) -> dict[str, list[ins.Tr
     cells = {cell.name: cell for cell in ins.sweep_cells()}
     missing = [name for name in HEADLINE_CELLS if name not in cells]
     if missing:
-        raise ValueError(f"headline cells {missing} are not in sims.insertion.sweep_cells()")
+        raise ValueError(f"headline cells {missing} are not in forceasm.sims.insertion.sweep_cells()")
     out = {name: ins.cell_trials(cells[name], full=True, trials_per_cell=trials_per_cell) for name in HEADLINE_CELLS}
     short = {name: len(t) for name, t in out.items() if len(t) < MIN_TRIALS}
     if short:
@@ -582,7 +562,7 @@ def headline_trials(trials_per_cell: int | None = None) -> dict[str, list[ins.Tr
 
 
 def result_tables(cell_results: dict[str, list[ins.TrialResult]]):
-    """``(per-trial DataFrame, per-cell DataFrame)`` in the columns of :func:`sims.insertion.sweep`."""
+    """``(per-trial DataFrame, per-cell DataFrame)`` in the columns of :func:`forceasm.sims.insertion.sweep`."""
     import pandas as pd
 
     cells = {cell.name: cell for cell in ins.sweep_cells()}
@@ -619,9 +599,9 @@ def _interval_text(k: int, n: int, low: float, high: float) -> str:
 def engine_comparison(drake_cells_frame, mujoco_cells_frame):
     """Per-cell success rates of both engines: k/n of valid runs and the 95 % Wilson interval.
 
-    Both frames are per-cell tables as :func:`sims.insertion.sweep` and :func:`sweep` write
+    Both frames are per-cell tables as :func:`forceasm.sims.insertion.sweep` and :func:`sweep` write
     them (columns ``cell, n, inserted, invalid, low, high``; rates as
-    :func:`sims.insertion.success_rate`). Returns one row per cell present in both, in the
+    :func:`forceasm.sims.insertion.success_rate`). Returns one row per cell present in both, in the
     MuJoCo table's order: ``cell``, for each engine ``<engine>_k``, ``_n``, ``_invalid``,
     ``_rate``, ``_low``, ``_high`` and ``<engine>`` (the text ``k/n [low, high]``).
 

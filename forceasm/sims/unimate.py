@@ -186,7 +186,7 @@ def drake_kinematics(q_mm_rad, *, s6_mm: float = um.S6_SB07_MM):
 
 def _experiment_plant_config():
     """The plant configuration of every Unimate model: point contact, lagged SAP (see notes on Drake)."""
-    from sims.common import plant_config
+    from forceasm.sims.common import plant_config
 
     return plant_config(time_step=float(data.value(DATA_FILE, "time_step")), contact_model="point",
                         discrete_contact_approximation="lagged", sap_near_rigid_threshold=0.0)
@@ -665,12 +665,12 @@ def write_experiment_data(run: ExperimentRun, reduced: ExperimentData, folder) -
 
 
 def main(argv=None) -> int:
-    """``python -m sims.unimate``: run the experiment, reduce it and write build/data/simunovic1979/."""
+    """``python -m forceasm.sims.unimate``: run the experiment, reduce it and write build/data/simunovic1979/."""
     import argparse
 
     from forceasm import BUILD
 
-    parser = argparse.ArgumentParser(prog="python -m sims.unimate", description=main.__doc__)
+    parser = argparse.ArgumentParser(prog="python -m forceasm.sims.unimate", description=main.__doc__)
     parser.add_argument("--out", default=str(BUILD / "data" / "simunovic1979"))
     args = parser.parse_args(argv)
     run = run_experiment()

@@ -547,8 +547,8 @@ def drake_platform_pose(table: DrakeTable, context) -> tuple[np.ndarray, np.ndar
 
 
 def plant_configuration(time_step_s: float | None = None):
-    """The explicit ``MultibodyPlantConfig`` of the table (``sims.common.plant_config`` with the chosen step)."""
-    from sims.common import plant_config
+    """The explicit ``MultibodyPlantConfig`` of the table (``forceasm.sims.common.plant_config`` with the chosen step)."""
+    from forceasm.sims.common import plant_config
 
     d = data.load(SIM_DATA)
     return plant_config(time_step=d["time_step"] if time_step_s is None else time_step_s,
@@ -842,7 +842,7 @@ __all__ = [
 
 
 def main() -> None:
-    """``python -m sims.worktable``: run the §5.3 path simulation (with progress) and print the validation."""
+    """``python -m forceasm.sims.worktable``: run the §5.3 path simulation (with progress) and print the validation."""
     run = simulate_path()
     nodes = run.node >= 0
     dT, dR = pose_error(run.R[nodes], run.T[nodes], run.node_R[run.node[nodes]], run.node_T[run.node[nodes]])
