@@ -491,8 +491,8 @@ def model_hash() -> str:
     from forceasm import ROOT
 
     h = hashlib.sha256()
-    for rel in MODEL_FILES:
-        h.update((ROOT / rel).read_bytes())
+    for rel in MODEL_FILES:  # code only: docstrings and comments do not make the table stale
+        h.update(sweeps.code_digest((ROOT / rel).read_text(encoding="utf-8")).encode())
     for key in (spatial.DATA_321, DATA):
         h.update(json.dumps(fdata.load(key), sort_keys=True).encode())
     h.update(engine_version().encode())
