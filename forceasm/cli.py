@@ -1,38 +1,53 @@
 """Command line behind the Makefile.
 
-    python -m forceasm reproduce [--paper KEY] [--no-report]   claims + figures (+ report)
+    python -m forceasm reproduce [--paper KEY] [--only IDS] [--no-report]   claims + figures (+ report)
     python -m forceasm report                                 merge papers into claims.csv and report
     python -m forceasm claims [--paper KEY] [--failing] [--check]
     python -m forceasm bench                                  -> build/bench.csv
     python -m forceasm sweep NAME [--scheduler ADDRESS | --workers N] [--trials-per-cell N]
                                                               the long sweeps (``sweep --help`` lists them)
+
+``reproduce``, ``report``, ``claims`` and ``bench`` take ``--build-dir DIR`` (default
+``build/`` in the checkout) for everything they write and read. ``--only`` takes claim or
+figure ids or shell patterns (``--only 'fig02,ins-*'``). An unknown paper, or an ``--only``
+id or pattern that matches no claim or figure, exits with status 2 and lists the valid ids.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import fnmatch
 import io
 import json
 import sys
+import textwrap
 import time
+from pathlib import Path
 
-from forceasm import BUILD, ledger, registry
+import forceasm
+from forceasm import ledger, registry
 
 
 def _progress(i: int, n: int, label: str, seconds: float, status: str) -> None:
     print(f"  [{i:>3}/{n}] {label:<48} {status:<8} {seconds:6.2f} s", flush=True)
 
 
-def reproduce_paper(paper: str, only: str | None = None) -> dict:
+def _selected(item_id: str, only: list[str] | None) -> bool:
+    return only is None or any(fnmatch.fnmatchcase(item_id, pattern) for pattern in only)
+
+
+def reproduce_paper(paper: str, only: list[str] | None = None) -> dict:
     """Evaluate every claim and regenerate every figure of one paper.
 
-    ``only`` keeps the claims and figures whose id contains it (a quick look while
-    developing); the per-paper summary is then not written.
+    ``only`` keeps the claims and figures whose id is one of these ids or matches one of
+    these shell patterns (``"fig02"``, ``"ins-*"``; a quick look while developing); the
+    per-paper summary is then not written.
     """
     from forceasm import report
 
-    claims = [c for c in ledger.load_claims(paper) if only is None or only in c.id]
+    claims = [c for c in ledger.load_claims(paper) if _selected(c.id, only)]
+    recipes = [r for r in registry.load_figures(paper) if _selected(r.id, only)]
     print(f"{paper}: {len(claims)} claims", flush=True)
     results = []
     for i, claim in enumerate(claims, 1):
@@ -41,7 +56,6 @@ def reproduce_paper(paper: str, only: str | None = None) -> dict:
         _progress(i, len(claims), claim.id, result.seconds, result.status)
         if result.error:
             print(f"        {result.error}", flush=True)
-    recipes = [r for r in registry.load_figures(paper) if only is None or only in r.id]
     print(f"{paper}: {len(recipes)} figures", flush=True)
     figures = []
     for i, recipe in enumerate(recipes, 1):
@@ -54,14 +68,14 @@ def reproduce_paper(paper: str, only: str | None = None) -> dict:
     summary = {"paper": paper, "info": ledger.paper_info(paper),
                "claims": ledger.results_to_json(results), "figures": figures}
     if only is None:
-        ledger.write_atomic(BUILD / "papers" / f"{paper}.json", json.dumps(summary, indent=1, ensure_ascii=False))
+        ledger.write_atomic(forceasm.BUILD / "papers" / f"{paper}.json", json.dumps(summary, indent=1, ensure_ascii=False))
     return summary
 
 
 def load_paper_results() -> list[dict]:
     out = []
     for paper in registry.papers():
-        path = BUILD / "papers" / f"{paper}.json"
+        path = forceasm.BUILD / "papers" / f"{paper}.json"
         if not path.is_file():
             raise SystemExit(f"{path} is missing: run `python -m forceasm reproduce --paper {paper}` first")
         out.append(json.loads(path.read_text(encoding="utf-8")))
@@ -78,14 +92,15 @@ def write_report() -> None:
     for p in papers:
         for row in p["claims"]:
             writer.writerow({k: row[k] for k in ledger.CSV_COLUMNS})
-    ledger.write_atomic(BUILD / "claims.csv", buf.getvalue())
+    build = forceasm.BUILD
+    ledger.write_atomic(build / "claims.csv", buf.getvalue())
     report.write(papers)
-    print(f"wrote {BUILD / 'claims.csv'}, {BUILD / 'report.md'}, {BUILD / 'report.html'}")
+    print(f"wrote {build / 'claims.csv'}, {build / 'report.md'}, {build / 'report.html'}")
     print(report.summary_line(papers))
 
 
 def cmd_claims(args) -> int:
-    path = BUILD / "claims.csv"
+    path = forceasm.BUILD / "claims.csv"
     if not path.is_file():
         print(f"{path} is missing: run `make reproduce`", file=sys.stderr)
         return 2
@@ -118,25 +133,44 @@ def cmd_bench(_args) -> int:
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]) if rows else ["benchmark"], lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)
-    ledger.write_atomic(BUILD / "bench.csv", buf.getvalue())
+    ledger.write_atomic(forceasm.BUILD / "bench.csv", buf.getvalue())
     print(buf.getvalue())
     return 0
+
+
+def check_only(parser: argparse.ArgumentParser, papers: list[str], only: list[str]) -> list[str]:
+    """The papers with a claim or figure selected by ``only``; an id or pattern that
+    selects nothing is a usage error (exit status 2) that lists the valid ids."""
+    ids = {(p, "figures"): [r.id for r in registry.load_figures(p)] for p in papers}
+    ids |= {(p, "claims"): [c.id for c in ledger.load_claims(p)] for p in papers}
+    unknown = [pattern for pattern in only if not any(fnmatch.fnmatchcase(i, pattern) for v in ids.values() for i in v)]
+    if unknown:
+        listing = "\n".join(textwrap.fill(f"{p} {what}: " + ", ".join(ids[p, what]), width=100, subsequent_indent="    ",
+                                          break_on_hyphens=False, break_long_words=False)
+                            for p in papers for what in ("figures", "claims"))
+        parser.error(f"--only: no claim or figure id {', '.join(map(repr, unknown))}; the valid ids are\n{listing}")
+    return [p for p in papers if any(_selected(i, only) for what in ("figures", "claims") for i in ids[p, what])]
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m forceasm", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
+    build = argparse.ArgumentParser(add_help=False)
+    build.add_argument("--build-dir", metavar="DIR", type=Path, default=forceasm.BUILD,
+                       help=f"folder of everything generated (default: {forceasm.BUILD})")
     sub = parser.add_subparsers(dest="command", required=True)
-    rep = sub.add_parser("reproduce", help="evaluate claims and regenerate figures")
+    rep = sub.add_parser("reproduce", parents=[build], help="evaluate claims and regenerate figures")
     rep.add_argument("--paper", choices=registry.papers())
     rep.add_argument("--no-report", action="store_true", help="skip the merged report")
-    rep.add_argument("--only", metavar="TEXT", help="only claims and figures whose id contains TEXT (no summary written)")
-    sub.add_parser("report", help="merge per-paper results into build/claims.csv and the report")
-    cl = sub.add_parser("claims", help="list claims from build/claims.csv")
-    cl.add_argument("--paper")
+    rep.add_argument("--only", metavar="IDS", type=lambda text: [s.strip() for s in text.split(",") if s.strip()],
+                     help="only these comma-separated claim or figure ids or shell patterns, e.g. 'fig02,ins-*' "
+                          "(no summary written)")
+    sub.add_parser("report", parents=[build], help="merge per-paper results into claims.csv and the report")
+    cl = sub.add_parser("claims", parents=[build], help="list claims from claims.csv")
+    cl.add_argument("--paper", choices=registry.papers())
     cl.add_argument("--failing", action="store_true", help="only failing claims")
     cl.add_argument("--check", action="store_true", help="exit 1 if any claim fails")
-    sub.add_parser("bench", help="run benchmarks, write build/bench.csv")
+    sub.add_parser("bench", parents=[build], help="run benchmarks, write bench.csv")
     from forceasm import sweep
 
     sweep.build_parser(sub.add_parser("sweep", help="run one of the long sweeps (Drake, Dask, hours)"))
@@ -144,8 +178,13 @@ def main(argv=None) -> int:
     if args.command == "sweep":
         return sweep.run(args)
 
+    # Every writer reads forceasm.BUILD when it writes, so this one assignment redirects them all.
+    forceasm.BUILD = args.build_dir.resolve()
     if args.command == "reproduce":
-        for paper in [args.paper] if args.paper else registry.papers():
+        papers = [args.paper] if args.paper else registry.papers()
+        if args.only is not None:
+            papers = check_only(rep, papers, args.only)
+        for paper in papers:
             reproduce_paper(paper, args.only)
         if not (args.no_report or args.only):
             write_report()

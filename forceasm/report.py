@@ -10,7 +10,8 @@ import html
 import io
 from pathlib import Path
 
-from forceasm import BUILD, ROOT, data, ledger
+import forceasm
+from forceasm import ROOT, data, ledger
 from forceasm.registry import FigureRecipe
 
 STYLE = Path(__file__).with_name("style.mplstyle")
@@ -54,21 +55,21 @@ def render_figure(recipe: FigureRecipe) -> dict:
     np.random.seed(0)  # recipes must seed their own generators; this guards the global one
     fig, tables, *extra = recipe.func()
     # An optional third item, {label: path under build/}, lists files the figure links to (replays).
-    links = {label: str(Path(path).resolve().relative_to(BUILD.resolve())) for label, path in (extra[0] if extra else {}).items()}
+    links = {label: str(Path(path).resolve().relative_to(forceasm.BUILD.resolve())) for label, path in (extra[0] if extra else {}).items()}
     if hasattr(tables, "to_csv"):
         tables = {"": tables}
-    fig_dir = BUILD / "figures" / recipe.paper
+    fig_dir = forceasm.BUILD / "figures" / recipe.paper
     _save_figure(fig, fig_dir / f"{recipe.id}.png", "png")
     _save_figure(fig, fig_dir / f"{recipe.id}.svg", "svg")
     plt.close(fig)
     csvs = []
     for name, frame in tables.items():
-        path = BUILD / "data" / recipe.paper / (f"{recipe.id}_{name}.csv" if name else f"{recipe.id}.csv")
+        path = forceasm.BUILD / "data" / recipe.paper / (f"{recipe.id}_{name}.csv" if name else f"{recipe.id}.csv")
         ledger.write_atomic(path, frame.to_csv(index=False, float_format="%.10g"))
-        csvs.append(str(path.relative_to(BUILD)))
+        csvs.append(str(path.relative_to(forceasm.BUILD)))
     return {"id": recipe.id, "title": recipe.title, "caption": recipe.caption,
-            "png": str((fig_dir / f"{recipe.id}.png").relative_to(BUILD)),
-            "svg": str((fig_dir / f"{recipe.id}.svg").relative_to(BUILD)),
+            "png": str((fig_dir / f"{recipe.id}.png").relative_to(forceasm.BUILD)),
+            "svg": str((fig_dir / f"{recipe.id}.svg").relative_to(forceasm.BUILD)),
             "csv": csvs, "chosen": chosen_parameters(recipe.data), "links": links}
 
 
@@ -171,7 +172,7 @@ def write(papers: list[dict]) -> None:
         md.append("")
         for f in p["figures"]:
             md += [f"### {f['title']}", "", f"![{f['id']}]({f['png']})", "", f["caption"], ""]
-            png = (BUILD / f["png"]).read_bytes()
+            png = (forceasm.BUILD / f["png"]).read_bytes()
             uri = "data:image/png;base64," + base64.b64encode(png).decode("ascii")
             body += [f"<figure id='{p['paper']}-{f['id']}'><img src='{uri}' alt='{html.escape(f['title'])}'>",
                      f"<figcaption><b>{html.escape(f['title'])}.</b> {html.escape(f['caption'])}"]
@@ -191,7 +192,7 @@ def write(papers: list[dict]) -> None:
                                       for c in f["chosen"]) + "</table>")
             body.append("</figcaption></figure>")
             md.append("")
-    ledger.write_atomic(BUILD / "report.md", "\n".join(md) + "\n")
+    ledger.write_atomic(forceasm.BUILD / "report.md", "\n".join(md) + "\n")
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>forceasm — reproduction report</title>
 <style>
@@ -209,7 +210,7 @@ figcaption {{ font-size: 0.9em; }}
 {chr(10).join(body)}
 </body></html>
 """
-    ledger.write_atomic(BUILD / "report.html", page)
+    ledger.write_atomic(forceasm.BUILD / "report.html", page)
 
 
 def _short(text: str, limit: int = 160) -> str:

@@ -841,8 +841,11 @@ __all__ = [
 ]
 
 
-def main() -> None:
+def main(argv=None) -> None:
     """``python -m sims.worktable``: run the §5.3 path simulation (with progress) and print the validation."""
+    import argparse
+
+    argparse.ArgumentParser(prog="python -m sims.worktable", description=main.__doc__).parse_args(argv)
     run = simulate_path()
     nodes = run.node >= 0
     dT, dR = pose_error(run.R[nodes], run.T[nodes], run.node_R[run.node[nodes]], run.node_T[run.node[nodes]])

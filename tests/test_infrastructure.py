@@ -9,6 +9,7 @@ import textwrap
 import numpy as np
 import pytest
 
+import forceasm
 from forceasm import ROOT, data, ledger, registry
 
 
@@ -189,7 +190,7 @@ def test_report_shows_outcomes_and_counts_them(tmp_path, monkeypatch):
     assert report.summary_line(papers) == (
         "2 of 4 claims reproduced (1 confirmations, 1 consistency checks), 1 not reproduced, "
         "3 errata documented (1 source errors, 1 OCR repairs, 1 consequences), 1 FAILING")
-    monkeypatch.setattr(report, "BUILD", tmp_path)
+    monkeypatch.setattr(forceasm, "BUILD", tmp_path)
     report.write(papers)
     md = (tmp_path / "report.md").read_text()
     assert "| 27/30 = 0.9 [0.7438, 0.9654] |" in md

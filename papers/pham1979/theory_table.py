@@ -1,5 +1,5 @@
 """Quasi-static predictions (forceasm.compliant_insertion) for the §6.4 drill-press
-ranges: the tables quoted in THEORY_NOTES.md. Run ``python -m papers.pham1979.theory_table``
+ranges: the tables quoted in THEORY_NOTES.md. Run ``python -m papers.pham1979.theory_table
 [sliding|whitney]`` (about 10 s of CPU); prints a Markdown table of outcomes per cell.
 
 Every value below is a choice for the theory, the same as the Drake trials where those
@@ -46,6 +46,7 @@ def outcomes(direction: str, centre: str, wedge_rule: str = "sliding"):
 
 
 def main(wedge_rule: str = "sliding"):
+    """Print the Markdown table of quasi-static outcomes per cell under ``wedge_rule``."""
     rows = []
     for centre, direction in itertools.product(("root", "half_d"), ("towards", "away")):
         grid = outcomes(direction, centre, wedge_rule)
@@ -63,6 +64,9 @@ def main(wedge_rule: str = "sliding"):
 
 
 if __name__ == "__main__":
-    import sys
+    import argparse
 
-    main(*sys.argv[1:])
+    parser = argparse.ArgumentParser(prog="python -m papers.pham1979.theory_table", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("wedge_rule", nargs="?", default="sliding", choices=("sliding", "whitney"))
+    main(parser.parse_args().wedge_rule)

@@ -714,7 +714,7 @@ def run_sweeps() -> None:
 
 
 def _main() -> None:
-    parser = argparse.ArgumentParser(description="Schimmels & Peshkin (1994) extension sweeps")
+    parser = argparse.ArgumentParser(prog="python -m papers.schimmels1994.recipes", description="Schimmels & Peshkin (1994) extension sweeps")
     parser.add_argument("--sweep", action="store_true", help="success rate with sweep_trials misalignments per μ")
     if parser.parse_args().sweep:
         run_sweeps()

@@ -16,7 +16,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from forceasm import BUILD, bias, data
+import forceasm
+from forceasm import bias, data
 from forceasm import kinematics as kin
 from forceasm import unimate as um
 from forceasm.registry import figure
@@ -45,7 +46,7 @@ def experiment() -> Processed:
 
     run = su.run_experiment()
     reduced = su.reduce_experiment(run)
-    su.write_experiment_data(run, reduced, BUILD / "data" / "simunovic1979")
+    su.write_experiment_data(run, reduced, forceasm.BUILD / "data" / "simunovic1979")
     model = bias.TwoPointContactModel(reduced.radius, reduced.c)
     b0 = reduced.bias_nominal
     smooth = bias.smooth_estimator(reduced.z, reduced.R, model, b0=b0, cost="thesis")

@@ -412,7 +412,7 @@ smooth_ml_efficiency_b2 = partial(efficiency_ratio, "smooth-ml", "b2")
 
 
 if __name__ == "__main__":  # pragma: no cover
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m papers.simunovic1979.recipes", description=__doc__.splitlines()[0])
     parser.add_argument("--sweep", action="store_true", help="efficiency vs N and noise, many runs")
     parser.add_argument("--runs", type=int, default=SWEEP_RUNS)
     args = parser.parse_args()
