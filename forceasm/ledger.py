@@ -59,6 +59,13 @@ within half a digit can never be called an erratum.
 
 Statuses: ``pass``/``fail`` for printed and derived claims; ``erratum`` when the
 reproduced value matches ``corrected`` and not the printed ``value``, else ``fail``.
+An erratum's ``abs_error`` is measured against ``corrected`` (the value it must match).
+
+Malformed ledgers. A TOML syntax error, or an entry with a wrong kind, missing or
+unknown keys, raises :class:`LedgerError` naming the file and line. A claim whose
+``value``, ``corrected``, ``atol`` or ``rtol`` cannot be used (a string, a negative
+tolerance) loads with that problem recorded, and evaluating it gives ``fail`` with the
+message, like a claim whose callable raises: one bad claim never stops a reproduce.
 
 Success rates. A compute callable may return a :class:`SuccessRate` (``k`` successes
 in ``n`` valid trials). A ``derived`` claim then compares the rate ``k/n`` with
@@ -203,6 +210,30 @@ def printed_tolerance(value) -> Any:
     raise TypeError(f"a printed value must be a number, bool or list, got {type(value).__name__}")
 
 
+def typed_formats(value) -> Any:
+    """A format spec for each number as typed in the ledger, with the same nesting: the
+    printed precision, for showing our value beside it (at most 7 significant digits).
+
+    >>> from decimal import Decimal as D
+    >>> typed_formats([D("0.470"), D("-12.5"), 3, D("4.06e35"), True, D("0.7071067811865476")])
+    ['.3f', '.1f', 'd', '.2e', 'b', '.7g']
+    """
+    if isinstance(value, list):
+        return [typed_formats(v) for v in value]
+    if isinstance(value, bool):
+        return "b"
+    if isinstance(value, int):
+        return "d"
+    if isinstance(value, Decimal):
+        digits = len(value.as_tuple().digits)
+        if digits > 7:
+            return ".7g"
+        if "E" in str(value):
+            return f".{digits - 1}e"
+        return f".{max(0, -value.as_tuple().exponent)}f"
+    raise TypeError(f"a ledger value must be a number, bool or list, got {type(value).__name__}")
+
+
 def _floats(value):
     """Decimals (from parsing) to floats, keeping ints, bools and nesting."""
     if isinstance(value, list):
@@ -233,6 +264,15 @@ class Claim:
     follows: str | None = None
     tolerance_why: str = ""
     printed_tol: Any = None  # half a unit of each printed digit (printed and erratum claims)
+    line: int = 0            # line of the entry's [[claim]] header in ``file``
+    formats: Any = None      # format spec of each typed number of ``value`` (see :func:`typed_formats`)
+    corrected_formats: Any = None
+    problem: str = ""        # why the entry's values cannot be compared; evaluating it fails with this
+
+    @property
+    def where(self) -> str:
+        """``papers/<key>/<file>:<line>``, for messages."""
+        return f"papers/{self.paper}/{self.file}:{self.line}"
 
     @property
     def uses_rule(self) -> bool:
@@ -240,6 +280,8 @@ class Claim:
         return self.kind == "printed" and not self.tolerance_why
 
     def tolerance_text(self) -> str:
+        if self.problem:
+            return "-"
         if self.kind == "outcome":
             return f"Wilson low >= {OUTCOME_LOWER_BOUND:g}"
         if self.uses_rule:
@@ -279,9 +321,46 @@ class Result:
         }
 
 
+def _parse(path: Path) -> dict:
+    """A ledger file parsed with decimals kept as typed; a syntax error names the file."""
+    try:
+        with path.open("rb") as fh:
+            return tomllib.load(fh, parse_float=Decimal)
+    except tomllib.TOMLDecodeError as exc:  # its message carries the line and column
+        raise LedgerError(f"{path.relative_to(ROOT)}: TOML syntax error: {exc}") from exc
+
+
+def _claim_lines(path: Path) -> list[int]:
+    """Line numbers of the ``[[claim]]`` headers, in order: the n-th entry starts at the n-th."""
+    import re
+
+    lines = path.read_text(encoding="utf-8").splitlines()
+    return [i for i, line in enumerate(lines, 1) if re.match(r"\s*\[\[\s*claim\s*\]\]", line)]
+
+
 def paper_info(paper: str) -> dict:
-    with (ROOT / "papers" / paper / "claims.toml").open("rb") as fh:
-        return tomllib.load(fh).get("paper", {})
+    return _floats(_parse(ROOT / "papers" / paper / "claims.toml").get("paper", {}))
+
+
+def _value_problem(entry: dict) -> str:
+    """Why the entry's values or tolerances cannot be compared ('' if they can)."""
+    for key in ("atol", "rtol"):
+        if key in entry:
+            tol = entry[key]
+            if isinstance(tol, bool) or not isinstance(tol, (int, Decimal)) or not 0 <= tol < math.inf:
+                return f"{key} must be a finite number >= 0, got {tol!r}"
+    for key in ("value", "corrected"):
+        if key in entry:
+            try:
+                typed_formats(entry[key])
+            except TypeError as exc:
+                return f"{key}: {exc}, in {_floats(entry[key])!r}"
+            if isinstance(entry[key], list):
+                try:
+                    np.asarray(_floats(entry[key]), dtype=float)
+                except ValueError:
+                    return f"{key} must be a number or a rectangular array, got {_floats(entry[key])!r}"
+    return ""
 
 
 def _check_entry(entry: dict, where: str) -> None:
@@ -319,20 +398,29 @@ def load_claims(paper: str) -> list[Claim]:
     claims: list[Claim] = []
     seen: dict[str, str] = {}
     for path in files:
-        with path.open("rb") as fh:
-            raw = tomllib.load(fh, parse_float=Decimal)
-        for entry in raw.get("claim", []):
-            where = f"{path.relative_to(ROOT)} claim {entry.get('id', '?')!r}"
+        raw = _parse(path)
+        entries = raw.get("claim", [])
+        if not isinstance(entries, list):
+            raise LedgerError(f"{path.relative_to(ROOT)}: 'claim' must be an array of tables ([[claim]])")
+        lines = _claim_lines(path)
+        for n, entry in enumerate(entries):
+            line = lines[n] if len(lines) == len(entries) else 0
+            where = f"{path.relative_to(ROOT)}:{line} claim {entry.get('id', '?')!r}" if line else \
+                f"{path.relative_to(ROOT)} claim {entry.get('id', '?')!r}"
             _check_entry(entry, where)
             if entry["id"] in seen:
                 raise LedgerError(f"{where}: id already used in {seen[entry['id']]}")
             seen[entry["id"]] = str(path.name)
-            printed_tol = printed_tolerance(entry["value"]) if entry["kind"] in ("printed", "erratum") else None
-            claims.append(Claim(paper=paper, file=path.name, printed_tol=printed_tol, **_floats(entry)))
+            problem = _value_problem(entry)
+            extra = {"problem": f"{where}: {problem}"} if problem else {
+                "printed_tol": printed_tolerance(entry["value"]) if entry["kind"] in ("printed", "erratum") else None,
+                "formats": typed_formats(entry["value"]) if "value" in entry else None,
+                "corrected_formats": typed_formats(entry["corrected"]) if "corrected" in entry else None}
+            claims.append(Claim(paper=paper, file=path.name, line=line, **extra, **_floats(entry)))
     errata = {c.id for c in claims if c.kind == "erratum"}
     for c in claims:
         if c.follows is not None and (c.follows not in errata or c.follows == c.id):
-            raise LedgerError(f"papers/{paper}/{c.file} claim {c.id!r}: follows {c.follows!r}, "
+            raise LedgerError(f"{c.where} claim {c.id!r}: follows {c.follows!r}, "
                               "which is not another erratum of this paper")
     return claims
 
@@ -388,47 +476,51 @@ def matches_printed(claim: Claim, reproduced) -> bool:
 
 
 def evaluate(claim: Claim) -> Result:
-    """Compute one claim and compare it with the source."""
+    """Compute one claim and compare it with the source.
+
+    Whatever raises — the callable, an unusable ledger value, the comparison — makes the
+    claim ``fail`` with the message in ``error`` (a :class:`StaleResults` makes it ``stale``).
+    """
     import time
 
     result = Result(claim)
     start = time.perf_counter()
     try:
+        if claim.problem:
+            raise LedgerError(claim.problem)
         value = resolve(claim.compute)()
+        result.seconds = time.perf_counter() - start
+        _compare(claim, value, result)
     except StaleResults as exc:
         result.status, result.error = STALE, str(exc)
-        result.seconds = time.perf_counter() - start
-        return result
     except Exception as exc:  # a crashing claim is a failing claim, with its reason shown
-        result.error = f"{type(exc).__name__}: {exc}"
-        result.seconds = time.perf_counter() - start
-        return result
-    try:
-        if isinstance(value, SuccessRate):
-            result.rate, value = value, value.rate
-        elif claim.kind == "outcome":
-            raise TypeError(f"an outcome claim's callable must return a SuccessRate, got {type(value).__name__}")
-        result.reproduced = np.asarray(value).tolist() if not isinstance(value, (bool, int, float)) else value
-    except Exception as exc:  # a crashing claim is a failing claim, with its reason shown
-        result.error = f"{type(exc).__name__}: {exc}"
-        result.seconds = time.perf_counter() - start
-        return result
+        result.status, result.error = "fail", f"{type(exc).__name__}: {exc}"
     result.seconds = time.perf_counter() - start
+    return result
+
+
+def _compare(claim: Claim, value, result: Result) -> None:
+    """Fill ``result`` (reproduced value, error, status) from the callable's ``value``."""
+    if isinstance(value, SuccessRate):
+        result.rate, value = value, value.rate
+    elif claim.kind == "outcome":
+        raise TypeError(f"an outcome claim's callable must return a SuccessRate, got {type(value).__name__}")
+    result.reproduced = np.asarray(value).tolist() if not isinstance(value, (bool, int, float)) else value
     if result.rate is not None and result.rate.n < MIN_TRIALS:
-        result.error = f"a success rate needs >= {MIN_TRIALS} valid trials, got {result.rate}"
-        return result
+        raise ValueError(f"a success rate needs >= {MIN_TRIALS} valid trials, got {result.rate}")
     if claim.kind == "outcome":
         result.status = "pass" if result.rate.wilson()[0] >= OUTCOME_LOWER_BOUND else NOT_REPRODUCED
-        return result
-    result.abs_error = max_abs_error(result.reproduced, claim.value)
+        return
     if claim.kind == "erratum":
+        result.abs_error = max_abs_error(result.reproduced, claim.corrected)
         matches_corrected = within(result.reproduced, claim.corrected, claim.atol, claim.rtol)
         result.status = "erratum" if matches_corrected and not matches_printed(claim, result.reproduced) else "fail"
-    elif claim.kind == "printed":
+        return
+    result.abs_error = max_abs_error(result.reproduced, claim.value)
+    if claim.kind == "printed":
         result.status = "pass" if matches_printed(claim, result.reproduced) else "fail"
     else:
         result.status = "pass" if within(result.reproduced, claim.value, claim.atol, claim.rtol) else "fail"
-    return result
 
 
 def format_value(value, digits: int = 7) -> str:

@@ -286,3 +286,54 @@ def test_printed_tolerance_rule():
 def test_claim_ids_are_unique_across_the_ledgers():
     claims = ledger.load_all()
     assert len({c.id for c in claims}) == len(claims)
+
+
+def test_ledger_syntax_error_names_file_and_line(tmp_path, monkeypatch):
+    message = _ledger_error(tmp_path, monkeypatch, PRINTED.format(evidence="confirmation", extra="").replace('"q"', "q"))
+    assert message == "papers/demo/claims.toml: TOML syntax error: Invalid value (at line 6, column 12)"
+
+
+def test_ledger_names_the_line_of_a_malformed_entry(tmp_path, monkeypatch):
+    second = PRINTED.format(evidence="confirmation", extra="").replace('id = "x"', 'id = "y"').replace('kind = "printed"', 'kind = "typo"')
+    message = _ledger_error(tmp_path, monkeypatch, PRINTED.format(evidence="confirmation", extra="") + second)
+    assert message.startswith("papers/demo/claims.toml:13 claim 'y': kind must be one of")
+
+
+def test_a_bad_value_or_tolerance_fails_its_claim_and_the_reproduce_goes_on(tmp_path, monkeypatch):
+    from forceasm import cli
+
+    good = PRINTED.format(evidence="confirmation", extra="").replace("value = 1.0", "value = 3.1416")
+    bad_value = good.replace('id = "x"', 'id = "bad-value"').replace("value = 3.1416", 'value = "3.14"')
+    bad_atol = ERRATUM.format(origin='origin = "ocr"').split("[[claim]]")[1].replace('id = "e1"', 'id = "bad-atol"') \
+        .replace("atol = 0.01", 'atol = "0.01"')
+    ragged = good.replace('id = "x"', 'id = "ragged"').replace("value = 3.1416", "value = [[1.0, 2.0], [3.0]]")
+    paper = tmp_path / "papers" / "demo"
+    paper.mkdir(parents=True)
+    (paper / "claims.toml").write_text(textwrap.dedent(good + bad_value) + "[[claim]]" + textwrap.dedent(bad_atol + ragged))
+    monkeypatch.setattr(ledger, "ROOT", tmp_path)
+    monkeypatch.setattr(registry, "ROOT", tmp_path)
+    monkeypatch.setattr(forceasm, "BUILD", tmp_path / "build")
+    monkeypatch.setattr(ledger, "resolve", lambda dotted: (lambda: math.pi))
+    summary = cli.reproduce_paper("demo")
+    status = {row["claim_id"]: (row["status"], row["reproduced_value"]) for row in summary["claims"]}
+    assert status["x"] == ("pass", "3.141593")
+    assert status["bad-value"][0] == "fail" and "claims.toml:13 claim 'bad-value': value: a ledger value must be a number" in status["bad-value"][1]
+    assert status["bad-atol"][0] == "fail" and "claims.toml:23 claim 'bad-atol': atol must be a finite number >= 0, got '0.01'" in status["bad-atol"][1]
+    assert status["ragged"][0] == "fail" and "claims.toml:38 claim 'ragged': value must be a number or a rectangular array, got [[1.0, 2.0], [3.0]]" in status["ragged"][1]
+    assert (tmp_path / "build" / "papers" / "demo.json").is_file()
+
+
+def test_a_comparison_that_raises_fails_its_claim(monkeypatch):
+    monkeypatch.setattr(ledger, "resolve", lambda dotted: (lambda: [[1.0, 2.0], [3.0]]))
+    claim = ledger.Claim(paper="p", id="i", kind="derived", quantity="q", source="s", value=[[1.0, 2.0], [3.0, 4.0]],
+                         atol=1e-3, compute="m:f")
+    result = ledger.evaluate(claim)
+    assert result.status == "fail" and result.error.startswith("ValueError")
+
+
+def test_an_erratum_error_is_measured_against_the_corrected_value(monkeypatch):
+    monkeypatch.setattr(ledger, "resolve", lambda dotted: (lambda: 4.0001))
+    claim = ledger.Claim(paper="p", id="i", kind="erratum", quantity="q", source="s", value=-4.0, corrected=4.0,
+                         atol=1e-3, compute="m:f", origin="source", test="t::t", printed_tol=0.05)
+    result = ledger.evaluate(claim)
+    assert result.status == "erratum" and result.abs_error == pytest.approx(1e-4)
