@@ -65,7 +65,7 @@ def reproduce_paper(paper: str, only: list[str] | None = None) -> dict:
     failing = [r.claim.id for r in results if r.status == "fail"]
     if failing:
         print(f"{paper}: FAILING claims: {', '.join(failing)}", flush=True)
-    summary = {"paper": paper, "info": ledger.paper_info(paper),
+    summary = {"paper": paper, "info": ledger.paper_info(paper), "source": report.source_state(),
                "claims": ledger.results_to_json(results), "figures": figures}
     if only is None:
         ledger.write_atomic(forceasm.BUILD / "papers" / f"{paper}.json", json.dumps(summary, indent=1, ensure_ascii=False))

@@ -524,7 +524,11 @@ def _compare(claim: Claim, value, result: Result) -> None:
 
 
 def format_value(value, digits: int = 7) -> str:
-    """Compact, deterministic text for a scalar or nested list."""
+    """Compact, deterministic text for a scalar or nested list; integers stay integers.
+
+    >>> format_value([[1 / 3, 2.0], [3, 1992]])
+    '[[0.3333333,2.0],[3,1992]]'
+    """
     if value is None:
         return ""
     if isinstance(value, (bool, np.bool_)):
@@ -535,7 +539,9 @@ def format_value(value, digits: int = 7) -> str:
             return [rounded(v) for v in x]
         if isinstance(x, (bool, np.bool_)):
             return bool(x)
-        if isinstance(x, (int, float, np.floating, np.integer)):
+        if isinstance(x, (int, np.integer)):
+            return int(x)
+        if isinstance(x, (float, np.floating)):
             x = float(x)
             if not math.isfinite(x):
                 return str(x)
@@ -546,15 +552,51 @@ def format_value(value, digits: int = 7) -> str:
                       separators=(",", ":"), ensure_ascii=False)
 
 
+def code_location(dotted: str) -> str:
+    """``path:line`` (relative to the repository) of the function behind a ``module:function``
+    callable, looking through ``functools.partial`` and decorators; '' if it has none.
+
+    >>> code_location("forceasm.ledger:code_location")  # doctest: +ELLIPSIS
+    'forceasm/ledger.py:...'
+    """
+    import functools
+    import inspect
+
+    try:
+        obj = resolve(dotted)
+        while isinstance(obj, functools.partial):
+            obj = obj.func
+        obj = inspect.unwrap(obj)
+        path = Path(inspect.getsourcefile(obj)).resolve()
+        line = inspect.getsourcelines(obj)[1]
+    except (ImportError, AttributeError, TypeError, OSError):
+        return ""
+    try:
+        return f"{path.relative_to(ROOT)}:{line}"
+    except ValueError:
+        return f"{path}:{line}"
+
+
+def _plain(value):
+    """A reproduced or ledger value as JSON-ready numbers (NaN stays NaN)."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return np.asarray(value).tolist() if not isinstance(value, (list, dict)) else value
+
+
 def results_to_json(results: list[Result]) -> list[dict]:
+    """The rows of :meth:`Result.row` plus what the report shows: note, test, the claim's
+    ledger entry and compute callable with their locations, and the raw values with the
+    typed formats (so matrices are shown at the printed precision)."""
     out = []
     for r in results:
+        c = r.claim
         row = r.row()
-        row["unit"] = r.claim.unit
-        row["corrected"] = format_value(r.claim.corrected)
-        row["note"] = r.claim.note
-        row["test"] = r.claim.test or ""
-        row["follows"] = r.claim.follows or ""
+        row |= {"unit": c.unit, "corrected": format_value(c.corrected), "note": c.note, "test": c.test or "",
+                "follows": c.follows or "", "compute": c.compute, "code": code_location(c.compute),
+                "ledger": c.where, "value_raw": _plain(c.value), "corrected_raw": _plain(c.corrected),
+                "reproduced_raw": None if r.error else _plain(r.reproduced),
+                "formats": c.formats, "corrected_formats": c.corrected_formats}
         out.append(row)
     return out
 

@@ -6,14 +6,20 @@ zero-argument function decorated with :func:`figure` that returns
 ``pandas.DataFrame`` (the data behind the figure; may be empty)::
 
     @figure("fig07", title="Fig. 7 — detaching cone of the §VII fixture",
-            caption="Hatched: clockwise ...", data=["schimmels1992/fixture.toml"])
+            caption="Hatched: clockwise ...",
+            data={"schimmels1992/fixture.toml": ["workpiece_vertices", "fixels"]})
     def fig07():
         fig, ax = plt.subplots()
         ...
         return fig, {"regions": frame}
 
-``data`` names the data files whose *chosen* parameters the report shows beside
-the figure. Benchmarks (``benchmarks/bench_*.py``) use :func:`benchmark`.
+``data`` says which data the figure uses, so that the report shows the *chosen*
+parameters among them beside it: ``{file: [entry names]}``, or a list of files when the
+figure uses (nearly) all of each. ``claims`` lists ids or shell patterns of the claims the
+figure supports, shown next to it; claims whose ``source`` cites the figure number of the
+title (``Fig. 7``, ``Fig. II-12``) join it without being listed. The report orders a
+paper's figures by the source's figure number; figures without one (extensions) follow.
+Benchmarks (``benchmarks/bench_*.py``) use :func:`benchmark`.
 """
 
 from __future__ import annotations
@@ -33,7 +39,9 @@ class FigureRecipe:
     title: str
     caption: str
     func: Callable
-    data: tuple[str, ...] = field(default_factory=tuple)
+    data: tuple[str, ...] = field(default_factory=tuple)   # the data files used
+    uses: tuple[tuple[str, tuple[str, ...] | None], ...] = field(default_factory=tuple)  # (file, names or None = all)
+    claims: tuple[str, ...] = field(default_factory=tuple)  # ids or patterns of the claims it supports
 
 
 @dataclass(frozen=True)
@@ -56,15 +64,23 @@ def _paper_of(module_name: str) -> str:
     return parts[1]
 
 
-def figure(fig_id: str, *, title: str, caption: str, data: list[str] | tuple[str, ...] = ()):
+def figure(fig_id: str, *, title: str, caption: str,
+           data: dict[str, list[str]] | list[str] | tuple[str, ...] = (), claims: list[str] | tuple[str, ...] = ()):
     """Register a figure recipe of the paper whose package defines it."""
+    if isinstance(data, dict):
+        uses = tuple((file, tuple(names)) for file, names in data.items())
+    elif isinstance(data, (list, tuple)):
+        uses = tuple((file, None) for file in data)
+    else:
+        raise TypeError(f"figure {fig_id!r}: data must be a dict {{file: [names]}} or a list of files, "
+                        f"got {type(data).__name__}")
 
     def register(func):
         paper = _paper_of(func.__module__)
         key = (paper, fig_id)
         if key in FIGURES and FIGURES[key].func.__qualname__ != func.__qualname__:
             raise ValueError(f"figure {fig_id!r} of {paper} is registered twice")
-        FIGURES[key] = FigureRecipe(paper, fig_id, title, caption, func, tuple(data))
+        FIGURES[key] = FigureRecipe(paper, fig_id, title, caption, func, tuple(f for f, _ in uses), uses, tuple(claims))
         return func
 
     return register

@@ -195,7 +195,7 @@ def test_report_shows_outcomes_and_counts_them(tmp_path, monkeypatch):
     md = (tmp_path / "report.md").read_text()
     assert "| 27/30 = 0.9 [0.7438, 0.9654] |" in md
     assert "| erratum (consequence of E-x) |" in md and "| derived · consistency |" in md
-    assert "<tr class='not-reproduced'>" in (tmp_path / "report.html").read_text()
+    assert "class='not-reproduced'><td>" in (tmp_path / "report.html").read_text()
 
 
 def _ledger_error(tmp_path, monkeypatch, text):
