@@ -2,6 +2,7 @@
 figures in the source's order beside their claims, only the parameters a figure uses."""
 
 import base64
+import fnmatch
 from decimal import Decimal
 
 import pytest
@@ -114,3 +115,12 @@ def test_report_has_provenance_summaries_and_links(tmp_path, monkeypatch):
     assert page.index("id='demo-fig02'") < page.index("id='fig2-B'") < page.index("id='seed'")
     md = (tmp_path / "report.md").read_text()
     assert "| fig2-B |" in md and "[[1.414, -2.0]]" in md
+
+
+@pytest.mark.parametrize("paper", registry.papers())
+def test_figure_declarations_name_real_entries_and_claims(paper):
+    ids = [c.id for c in ledger.load_claims(paper)]
+    for recipe in registry.load_figures(paper):
+        report.chosen_parameters(recipe.uses)  # raises on a name its file lacks
+        for pattern in recipe.claims:
+            assert any(fnmatch.fnmatchcase(i, pattern) for i in ids), f"{recipe.id}: no claim {pattern!r}"

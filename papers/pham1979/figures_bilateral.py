@@ -94,7 +94,8 @@ def _error_text(R_est, t_est, R, t):
                 "one frictionless contact per datum plane, its force along the plane's normal (§3.3.2.3). "
                 "(d) touch–touch, strategy 3: 3 + 3 + 1 contacts (§3.3.2.4). Grey: the wand from the hand origin to "
                 "each contact.",
-        data=DATA)
+        data={"pham1979/bilateral.toml": ["figure_layout"]},
+        claims=["bil-force-force-round-trip", "bil-touch-force-round-trip", "bil-force-touch-round-trip"])
 def bil_geometry():
     R, t, rng = _layout()
     fig = plt.figure(figsize=(8.0, 7.6))
@@ -184,7 +185,8 @@ def bil_geometry():
                 "contact on its plane, on the free side — the thesis' 'unique solution' is not. (d) Labelled "
                 "extension: over 2000 random layouts, the share in which the sign rule alone, and the sign rule plus "
                 "the inside-corner rule (each contact on its own face), leave only the true pose.",
-        data=DATA)
+        data={"pham1979/bilateral.toml": ["corner", "strategy1_ambiguous_layout", "strategy1_survey", "figure_layout"]},
+        claims=["bil-strategy1-*", "bil-touch-touch-*"])
 def bil_touch_touch():
     fig = plt.figure(figsize=(8.0, 7.6))
     contacts, R, t = rb.strategy_1_layout("strategy1_ambiguous_layout")
@@ -247,7 +249,7 @@ def bil_touch_touch():
                 "triad spun about f1 — Eqs. 4.35–4.37 hold for each; (b) the frame slid along the line l — Eq. 4.2 "
                 "holds for each (the table records the residuals). A second, independent reading removes both "
                 "(Fig. 4.6b: Kutzbach F = −2; rank of the constraint wrenches: mobility 0).",
-        data=DATA)
+        data={"pham1979/bilateral.toml": ["figure_layout"]})
 def bil_one_pair():
     R, t, _ = _layout()
     t = t / 2  # bring the table nearer the hand for the drawing
@@ -291,7 +293,7 @@ def bil_one_pair():
                 "grow linearly with η; touch–touch is the most sensitive because its plane normals come from "
                 "contacts a few tens of mm apart. Draws on which the noise makes an estimator refuse the data "
                 "(nearly collinear touch–touch contacts) are left out; the table counts the trials kept.",
-        data=DATA)
+        data={"pham1979/bilateral.toml": ["corner", "noise"]})
 def bil_noise():
     study = rb.noise_study()
     fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.8), sharex=True)

@@ -17,7 +17,6 @@ from forceasm import data, worktable
 from forceasm.registry import figure
 from papers.pham1979 import recipes_worktable as rw
 
-DATA = [worktable.DATA_FILE]
 JACK, LINK, PLATFORM, BASE = "#0072B2", "#D55E00", "#009E73", "#555555"
 
 
@@ -58,7 +57,7 @@ def _frame(build, R, T, pose: str) -> pd.DataFrame:
                 "u = 5 mm, v = 15 mm) and the platform E1E2E3 (green) with its normal (dashed). (a) home: all legs "
                 "300 mm, T = (0, 0, 276.85) mm, R = I, as the forward kinematics finds it from CORD4's guess. "
                 "(b) the chosen tilted pose; its six leg lengths are in the table. Axes in mm.",
-        data=DATA)
+        data={worktable.DATA_FILE: ["tilted_pose"]})
 def table_poses():
     R0, T0, _ = worktable.forward_kinematics([300.0] * 6)
     R1, T1 = rw.chosen_pose("tilted_pose")
@@ -90,7 +89,8 @@ def table_poses():
                 "90° bound but lies far outside the platform locations the program accepts (claim T-feasible-root); crosses: the roots found from CORD4's guess π/2 by Brown's "
                 "method with Brown–Gearhart deflation (all legs 300 mm). The thesis says 'up to nine roots … only "
                 "one feasible'; we find 64 real roots (128 for 350×6) and at most one allowable root for every set.",
-        data=DATA)
+        data={worktable.DATA_FILE: ["census_leg_sets", "census_max_rotation", "census_starts", "census_seed"]},
+        claims=["T-real-roots", "T-half-turn-roots", "T-up-to-nine-roots", "T-feasible-root"])
 def fk_roots():
     fig, ax = plt.subplots(figsize=(9.0, 4.4))
     rows = []
@@ -128,7 +128,7 @@ def fk_roots():
                 "(x orange, y green, z blue; 30 mm) at k = 0…N on equal axes: the centroid runs along the straight "
                 "segment T_i T_j (dotted) in equal steps while the platform turns uniformly about a fixed axis. "
                 "(c) the six leg lengths along the N = 10 path, all inside 300–350 mm.",
-        data=DATA)
+        data={worktable.DATA_FILE: ["path_start_pose", "path_end_pose"]})
 def path_synthesis():
     fig = plt.figure(figsize=(12.0, 3.9))
     rows = []
@@ -171,7 +171,7 @@ def path_synthesis():
                 "part that also keeps every motor position number within OPER1's 0…3000 (dark); 1 mm grid. "
                 "Dashed square: INTRA's input box |x|, |y| < 60 mm. The pure-z range is [276.845807, 333.798901] "
                 "mm; the 3000-step register cuts it at 320.48 mm (legs 338.11 mm).",
-        data=DATA)
+        data={worktable.DATA_FILE: ["workspace_slice_heights", "workspace_grid_step"]})
 def workspace_xy():
     heights = data.value(worktable.DATA_FILE, "workspace_slice_heights")
     step = data.value(worktable.DATA_FILE, "workspace_grid_step")
@@ -206,7 +206,7 @@ def workspace_xy():
                 "is its own mirror image in the plane x = 0 (which swaps each A_k, B_k pair and turns a rotation "
                 "about y into its opposite); the limits about x are not: tilting one way is limited at low z, the "
                 "other way at high z.",
-        data=DATA)
+        data={worktable.DATA_FILE: []})
 def workspace_tilt():
     lo_z, hi_z = worktable.pure_z_range()
     heights = np.linspace(lo_z + 0.05, hi_z - 0.05, 40)

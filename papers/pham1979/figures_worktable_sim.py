@@ -11,7 +11,6 @@ from forceasm.registry import figure
 from papers.pham1979 import recipes_worktable_sim as rws
 from sims import worktable as sim
 
-DATA = [sim.SIM_DATA, worktable.DATA_FILE]
 PAIR_COLOURS = ("#0072B2", "#D55E00", "#009E73")
 
 
@@ -38,7 +37,12 @@ def _draw(ax, points, alpha=1.0, labels=False):
                 "micro-movements between the chosen start and end poses; drawn from the simulated poses of the base "
                 "joints, pins C, D and corners E (jacks coloured by pair, links CD/DE orange, platform green). "
                 "The centroid path (black) is the straight segment of §5.3. Axes in mm.",
-        data=DATA)
+        data={sim.SIM_DATA: ["platform_mass", "platform_thickness", "screw_mass", "nut_mass", "link_mass",
+                             "jack_radius", "leg_stiffness", "leg_damping_ratio", "time_step",
+                             "sap_near_rigid_threshold", "jack_speed", "path_micro_movements", "settle_time",
+                             "node_dwell"],
+              worktable.DATA_FILE: ["path_start_pose", "path_end_pose"]},
+        claims=["T-sim-closure", "T-sim-tree-pose", "T-sim-pinocchio-fk", "T-sim-drive-closure", "T-sim-motor-steps"])
 def sim_snapshots():
     run = sim.simulate_path()
     nodes = [0, 5, 10]
@@ -73,7 +77,12 @@ def sim_snapshots():
                 "lengths at every sample (line), and against the commanded pose at the nodes (dots). (c) the same "
                 "for the rotation (µrad). The dashed lines are the stated tolerances (1 µm = a tenth of a motor "
                 "step; 10 µrad); the residual is SAP's closure compliance and the servo sag under gravity.",
-        data=DATA)
+        data={sim.SIM_DATA: ["platform_mass", "platform_thickness", "screw_mass", "nut_mass", "link_mass",
+                             "jack_radius", "leg_stiffness", "leg_damping_ratio", "time_step",
+                             "sap_near_rigid_threshold", "jack_speed", "path_micro_movements", "settle_time",
+                             "pose_tolerance", "node_dwell"],
+              worktable.DATA_FILE: ["path_start_pose", "path_end_pose"]},
+        claims=["T-sim-node-*", "T-sim-fk-*"])
 def sim_pose_error():
     run = sim.simulate_path()
     R_fk, T_fk = sim.forward_kinematics_of(run.legs)
@@ -116,7 +125,9 @@ def sim_pose_error():
                 "Grey: outside the workspace. The error jumps from point to point (each jack's rounding residual "
                 "changes sign every 6 µm of its length) with the table's three-fold symmetry; it is of the order of "
                 "the '.01 mm' of §5.1 and reaches about 1.3 times it where the jacks' rounding errors add up.",
-        data=DATA)
+        data={sim.SIM_DATA: ["reference_height", "quantisation_grid_step", "quantisation_tilt"],
+              worktable.DATA_FILE: []},
+        claims=["T-sim-accuracy-order"])
 def sim_quantisation():
     X, Y, ok, position, rotation = rws.quantisation_slice()
     fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.4))
@@ -143,7 +154,11 @@ def sim_quantisation():
                 "deflection (dots) falls towards the rigid-pin value of K = Jᵀ k J (dashed); the Richardson "
                 "extrapolation of the two finest steps (cross) meets it. The jack stiffness the thesis' 10 kN/mm "
                 "(100 N -> 10 µm) implies follows by proportion (claim T-sim-implied-leg-stiffness).",
-        data=DATA)
+        data={sim.SIM_DATA: ["platform_mass", "platform_thickness", "screw_mass", "nut_mass", "link_mass",
+                             "jack_radius", "leg_stiffness", "leg_damping_ratio", "sap_near_rigid_threshold",
+                             "assembly_force", "reference_height", "statics_time_steps", "statics_duration"],
+              worktable.DATA_FILE: []},
+        claims=["T-sim-statics", "T-sim-implied-leg-stiffness"])
 def sim_statics():
     R, T = sim.reference_pose()
     force = data.value(sim.SIM_DATA, "assembly_force")

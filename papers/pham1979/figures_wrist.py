@@ -10,7 +10,6 @@ from forceasm import data, wrist
 from forceasm.registry import figure
 from papers.pham1979.recipes_wrist import WRIST
 
-DATA = [WRIST]
 
 
 @figure("fig6.5-wrist", title="The compliant wrist's simplified geometry (after Fig. 6.5), reference design",
@@ -18,7 +17,8 @@ DATA = [WRIST]
                 "b = 30 mm, h = 20 mm; rams 1–6 (AD, BD, BE, CE, CF, AF, the row order of Eq. 6.1) all of length "
                 "ℓ0 = √(b² + h²) = 36.06 mm. The axes (i, j, k) have their origin at the platform centroid O, the "
                 "centre of compliance: [S] is diagonal about it. Left: 3-D view; right: plan view.",
-        data=DATA)
+        data={WRIST: ["reference_design"]},
+        claims=["W-mobility", "W-Eq6.1", "W-row1", "W-linearisation"])
 def wrist_geometry():
     b, h, _ = data.value(WRIST, "reference_design")
     points = wrist.wrist_points(b, h)
@@ -73,7 +73,8 @@ def _ellipse(C2: np.ndarray, n: int = 181) -> np.ndarray:
                 "only rotates the platform (no coupling, any b, h); the response is along the load only where "
                 "the curve is a circle: translation at b/h = √2 (3b² = 6h²), rotation at b/h = 1/√2 (b²h² = 2b⁴), "
                 "never both. Dashed: the 45° load direction of claim W-summary-direction.",
-        data=DATA)
+        data={WRIST: ["reference_design", "ellipsoid_ratios"]},
+        claims=["W-Eq6.3", "W-C", "W-D14", "W-no-coupling", "W-lateral-isotropy", "W-isotropy-ratios"])
 def wrist_compliance():
     h = 20.0
     k = data.value(WRIST, "reference_design")[2]

@@ -303,7 +303,8 @@ def _region_figure(kind: str, hatch_sense: str, title: str, workpiece: bool, ver
                 "of the plain region, is repelling or reciprocal to every fixel (Wᵀt ≥ 0, Eq. 5). Drawn for the "
                 "§VII fixture (our choice; the paper's Fig. 4 fixture is not given). The compass shows the "
                 "detaching translations (centres at infinity).",
-        data=[FIXTURE, REGIONS])
+        data={FIXTURE: ["fixel_points", "fixel_normals"],
+              REGIONS: ["plot_window", "grid_points"]})
 def fig04():
     return _region_figure("D", "CW", "detaching motions D", workpiece=False, vertices=True)
 
@@ -312,7 +313,8 @@ def fig04():
         caption="Counterclockwise rotation about a point of the hatched region, or clockwise rotation about a point "
                 "of the plain region, is contrary to all three fixels (Wᵀt < 0, Eq. 12 with C = ∅). Drawn for the "
                 "§VII fixture; the set equals V_o (Fig. 8) and −int D.",
-        data=[FIXTURE, REGIONS])
+        data={FIXTURE: ["fixel_points", "fixel_normals"],
+              REGIONS: ["plot_window", "grid_points"]})
 def fig05():
     return _region_figure("E", "CCW", "error-reducing motions, no contact", workpiece=False, vertices=False)
 
@@ -321,7 +323,8 @@ def fig05():
         caption="The workpiece and fixels of §VII (outline and contact points chosen to reproduce the printed W), "
                 "with D: clockwise rotation about the hatched region, counterclockwise about the plain region. "
                 "Vertices: the extreme rays of D, CW about (2, 1) and (3, 1), CCW about (2, 2).",
-        data=[FIXTURE, REGIONS])
+        data={FIXTURE: ["workpiece_vertices", "fixel_points", "fixel_normals"],
+              REGIONS: ["plot_window", "grid_points"]})
 def fig07():
     return _region_figure("D", "CW", "§VII fixture: D", workpiece=True, vertices=True)
 
@@ -330,7 +333,8 @@ def fig07():
         caption="Clockwise rotation about the hatched region or counterclockwise rotation about the plain region "
                 "satisfies Wᵀv0 < 0 (Eq. 46); boundaries are excluded. The vertices are the rotation centres of the "
                 "basis vectors b_v1 (2, 1) CCW, b_v2 (2, 2) CW and b_v3 (3, 1) CCW (Eq. 52).",
-        data=[FIXTURE, REGIONS])
+        data={FIXTURE: ["fixel_points", "fixel_normals"],
+              REGIONS: ["plot_window", "grid_points"]})
 def fig08():
     return _region_figure("E", "CW", "nominal velocities V_o", workpiece=False, vertices=True)
 
@@ -345,7 +349,8 @@ def fig08():
                 "those also contrary to fixels 2 and 3 (Eqs. 11–12 with C = {1}): counterclockwise about the ray "
                 "from (3, 1) (hatched in the paper), clockwise about the ray from (2, 2). The compass shows the "
                 "one such translation. Drawn for the §VII fixture.",
-        data=[FIXTURE, REGIONS])
+        data={FIXTURE: ["fixel_points", "fixel_normals"],
+              REGIONS: ["plot_window"]})
 def fig06():
     _, W = _example()
     p1, f1 = _line_of_action(W[:, 0])
@@ -382,7 +387,8 @@ def fig06():
         caption="v0 = b_v1 + b_v2 + b_v3 = [0.414, −3.828, 1.414] is a counterclockwise rotation about "
                 "P = (2 + √2/2, 1 − √2/2) = (2.707, 0.293), computed with the rotation centre of footnote 8; it "
                 "approaches every fixel at the same rate (Wᵀv0 = [−1, −1, −1]). Shaded: V_o.",
-        data=[FIXTURE, REGIONS])
+        data={FIXTURE: ["workpiece_vertices", "fixel_points", "fixel_normals"],
+              REGIONS: ["plot_window", "grid_points"]})
 def fig09():
     geometry, W = _example()
     v0, _ = recipes.example_design()
@@ -449,7 +455,8 @@ SIMULATION = "schimmels1992/simulation.toml"
                 "exactly 1 once all three fixels touch (Eq. 61). (b) Contact time of each fixel against its initial "
                 "gap over the Monte Carlo trials, log scales (the first-order prediction is the diagonal). "
                 "(c) Success rate against misalignment size.",
-        data=[SIMULATION, FIXTURE])
+        data=[SIMULATION, FIXTURE],
+        claims=["EXT-sim-*"])
 def sim_insertion():
     sim = data.load(SIMULATION)
     fixture = quasistatic.example_fixture()

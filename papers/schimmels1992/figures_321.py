@@ -48,7 +48,10 @@ def _box_edges(size):
                 "screw axes of the basis twists b_v1 … b_v5 (pitch 0 rotations, each approaching one fixel and "
                 "reciprocal to the other five); b_v6 is a translation along −x. Star: the accommodation centre of A "
                 "(the 3-D Eq. 62 point, where its force–rotation coupling is symmetric; no point decouples it). "
-                + _NOTE, data=DATA)
+                + _NOTE, data={"schimmels1992/fixture_321.toml": ["box_size", "fixel_points", "fixel_normals",
+                                                                  "fixel_tangents", "approach_rates", "contact_force"],
+                               "schimmels1992/drake_fixture_321.toml": []},
+        claims=["F321-W-*", "F321-accessible", "F321-D-rays", "F321-v0", "F321-basis-*", "F321-center", "F321-no-decoupling"])
 def fixture_321():
     f = r.fixture()
     fig = plt.figure(figsize=(8.5, 7.0))
@@ -99,7 +102,8 @@ def fixture_321():
                 "at 0.5 μ*. Dotted: the friction each design provably tolerates (1994 App. A on the pyramid "
                 "edges); dashed: μ* of the circumscribed (0.325) and inscribed (0.503) pyramids, which bracket the "
                 "circular cone's. Table: python -m sims.fixture_321 --sweep (committed, with its provenance). "
-                + _NOTE, data=DATA)
+                + _NOTE, data=DATA,
+        claims=["F321-drake-*", "F321-qs-*", "F321-1994-*", "F321-provable-friction"])
 def success_321():
     t = r.sweep_table()
     provable = r.provable_friction()
@@ -133,7 +137,11 @@ def success_321():
 @figure("F321-study", title="EXTENSION: μ* of the 3-2-1 fixture against its layout (1994 Eq. 4)",
         caption="μ* (circumscribed pyramid) when (a) the three primary fixels are shrunk toward the face centre "
                 "(1 = the chosen triangle), (b) the tertiary fixel moves up the end face x = 0, (c) it moves across "
-                "it (away from the secondary face y = 0). Open circle: the chosen layout. " + _NOTE, data=DATA)
+                "it (away from the secondary face y = 0). Open circle: the chosen layout. " + _NOTE, data={"schimmels1992/fixture_321.toml": ["box_size", "fixel_points", "fixel_normals",
+                                                                                                                                              "fixel_tangents", "primary_spread_study",
+                                                                                                                                              "tertiary_height_study", "tertiary_offset_study"],
+                                                                                                           "schimmels1992/drake_fixture_321.toml": []},
+        claims=["F321-mu-star*", "F321-study-*", "F321-G-shape"])
 def study_321():
     d = data.load(r.FIXTURE)
     study = r.layout_study()

@@ -63,7 +63,8 @@ def _draw_fixture(ax, fixture, pose=(0.0, 0.0, 0.0), **style):
                 "sweep: Drake solid, quasi-static dashed. (c) The workpiece's instantaneous rotation centre during "
                 "the golden run: Drake (dots coloured by time) against the quasi-static model (line), which moves "
                 "from the centre of v0 in free motion to the centres of the states {2} and {2, 3}; at full contact "
-                "the part stops. " + _NOTE, data=DATA)
+                "the part stops. " + _NOTE, data=DATA,
+        claims=["EXT-drake-golden-inserted", "EXT-drake-golden-order", "EXT-drake-golden-times"])
 def drake_rotation_centres():
     fixture = quasistatic.example_fixture()
     run, ref = rd.golden_run(), rd.golden_reference()
@@ -133,7 +134,8 @@ def drake_rotation_centres():
                 "λ_i ~ Exp(1)) scaled to ‖d‖ = 0.03 … 0.6 length units; 6 trials per size in `make reproduce`. "
                 "(b) Largest difference of a first contact time between Drake and the quasi-static model for "
                 "each trial (dots) against the stated tolerance (line, 3 lag times), and the fraction of trials "
-                "that agree in outcome, contact order, contact times and final forces. " + _NOTE, data=DATA)
+                "that agree in outcome, contact order, contact times and final forces. " + _NOTE, data=DATA,
+        claims=["EXT-drake-sweep-*"])
 def drake_success_vs_misalignment():
     frame = rd.sweep()
     table = rd.success_by_magnitude()
@@ -175,7 +177,15 @@ def drake_success_vs_misalignment():
                 "contact state; at this finite error (θ ≈ −0.05 rad) W(q) differs from W and both models give "
                 "0.7–1.03 in the states {2} and {2, 3}, reaching 1 at q*. Drake adds impact transients (the "
                 "part's small mass meeting a stiff contact; sampled every 1 ms) and settles to the same forces "
-                "(b). " + _NOTE, data=DATA)
+                "(b). " + _NOTE, data={"schimmels1992/drake_fixture.toml": ["time_step", "lag_time", "contact_stiffness",
+                                                                            "hunt_crossley_dissipation", "stiction_tolerance",
+                                                                            "fixel_radius", "face_thickness", "face_height",
+                                                                            "contact_force_threshold", "rest_speed_fraction",
+                                                                            "max_time", "penetration_bound", "trace_period",
+                                                                            "golden_initial_gaps", "settle_time"],
+                                       "schimmels1992/fixture.toml": ["workpiece_vertices", "fixel_points",
+                                                                      "fixel_normals"]},
+        claims=["EXT-drake-golden-forces*"])
 def drake_force_traces():
     run, ref = rd.golden_run(), rd.golden_reference()
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.6), gridspec_kw={"width_ratios": [2, 1]})

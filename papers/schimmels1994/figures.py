@@ -94,7 +94,8 @@ def _subcone_figure(i: int):
                 "§4.1 fixture (reconstructed). Blue, upper right: a₃ = +1 (CCW); orange, lower left: a₃ = −1 (CW), "
                 "unbounded. Solid lines: fixel-1 friction-edge lines of action; dashed: fixels 2 and 3. Dots: the "
                 "edges of Eq. (27); {1}b_a4 is a translation and is not drawn.",
-        data=EX2_FILES)
+        data=EX2_FILES,
+        claims=["Ex2-Ba1"])
 def fig1():
     return _subcone_figure(0)
 
@@ -103,7 +104,8 @@ def fig1():
         caption="As Fig. 1 for the cone of {2}a: only the a₃ = −1 (CW) plane meets it, in the small triangle "
                 "spanned by the edges of Eq. (28). It shrinks to a point at μ* = 0.4718, where the three "
                 "limiting friction-edge lines become concurrent.",
-        data=EX2_FILES)
+        data=EX2_FILES,
+        claims=["Ex2-Ba2"])
 def fig2():
     return _subcone_figure(1)
 
@@ -111,7 +113,8 @@ def fig2():
 @figure("fig3", title="Fig. 3 — planar representation of the cone of {3}a (μ = 0.25)",
         caption="As Fig. 1 for the cone of {3}a: only the a₃ = +1 (CCW) plane meets it, in the pentagon spanned "
                 "by the edges of Eq. (29). Solid lines: fixel-3 friction edges.",
-        data=EX2_FILES)
+        data=EX2_FILES,
+        claims=["Ex2-Ba3"])
 def fig3():
     return _subcone_figure(2)
 
@@ -124,7 +127,9 @@ def fig3():
                 "dominance recipe cannot design a law in μ_dom ≤ μ < μ*. Green (extension): the largest smallest "
                 "eigenvalue of sym(P), which stays positive up to μ*: a PD combination exists there (result 2 "
                 "of §4).",
-        data=EX2_FILES + ["schimmels1994/design.toml"])
+        data={"schimmels1994/example2.toml": ["contact_points", "inward_normals", "tangent_rotation"],
+              "schimmels1994/design.toml": ["design_friction", "sweep_mu"]},
+        claims=["Ex2-edge-counts", "Ex2-counts-*", "Ex2-mu-star", "Ex2-limiting-edges", "Ex2-mu-dom"])
 def fig_mu_sweep():
     W, W_hat, _ = recipes.example2()
     start, stop, points = data.value("schimmels1994/design.toml", "sweep_mu")
@@ -178,7 +183,12 @@ def fig_mu_sweep():
                 "contact states with no consistent Coulomb motion (wedging). Diamonds: assembled fraction of the "
                 "finite-motion time-stepping model of the 1992 simulation (forceasm.quasistatic) with Coulomb "
                 "friction added, from detaching misalignments of size 0.03 on the chosen rectangular workpiece.",
-        data=EX2_FILES + ["schimmels1994/design.toml", "schimmels1994/simulation.toml"])
+        data={"schimmels1994/example2.toml": ["contact_points", "inward_normals", "tangent_rotation",
+                                              "workpiece_outline"],
+              "schimmels1994/design.toml": ["nominal_rates", "design_friction", "design_method"],
+              "schimmels1994/simulation.toml": ["trials", "test_mu", "initial_gap_scale",
+                                                "initial_contact_probability", "seed", "finite_trials", "finite_mu",
+                                                "finite_misalignment", "finite_dt", "finite_max_time"]})
 def fig_success():
     frame = recipes.success_rate_sweep()
     limit = recipes.ns_limit_of_design()

@@ -13,8 +13,6 @@ import pandas as pd
 from forceasm.registry import figure
 from papers.schimmels1994 import recipes_drake as rd
 
-DATA = ["schimmels1994/drake_fixture.toml", "schimmels1994/simulation.toml", "schimmels1994/design.toml",
-        "schimmels1994/example2.toml"]
 FIXEL_COLOURS = ["#009E73", "#CC79A7", "#E69F00"]
 _NOTE = ("EXTENSION (the paper has no simulation). The workpiece outline, mass, contact stiffness and time step "
          "are our choices (data files below); lengths in the fixture's unit (= 1 m in Drake), forces in N.")
@@ -28,7 +26,19 @@ _LEVELS = (("design", "design μ", ":", "0.4"), ("app_a_limit", "App. A limit", 
                 "assembles the Example 2 part, in Drake (valid runs; jammed and timed-out runs are failures) and in "
                 "the quasi-static friction model. Vertical lines: the design μ, the largest μ at which the design "
                 "still meets the App. A conditions, μ_dom (largest μ with a strictly dominant design, §3.3) and μ* "
-                "(characteristic friction, Eq. 4). " + _NOTE, data=DATA)
+                "(characteristic friction, Eq. 4). " + _NOTE, data={"schimmels1994/drake_fixture.toml": ["time_step", "lag_time", "contact_stiffness",
+                                                                                                         "hunt_crossley_dissipation", "stiction_tolerance",
+                                                                                                         "fixel_radius", "face_thickness", "face_height",
+                                                                                                         "contact_force_threshold", "rest_speed_fraction",
+                                                                                                         "max_time", "penetration_bound", "trace_period",
+                                                                                                         "mu", "trials", "settle_time"],
+                                                                    "schimmels1994/simulation.toml": ["seed", "finite_misalignment", "finite_dt",
+                                                                                                      "finite_max_time"],
+                                                                    "schimmels1994/design.toml": ["nominal_rates", "design_friction",
+                                                                                                  "design_method"],
+                                                                    "schimmels1994/example2.toml": ["contact_points", "inward_normals",
+                                                                                                    "tangent_rotation", "workpiece_outline"]},
+        claims=["EXT-drake-mu-valid", "EXT-drake-mu-success", "EXT-drake-mu-agreement"])
 def drake_success_vs_mu():
     table = rd.success_by_mu()
     levels = rd.friction_levels()
@@ -57,7 +67,18 @@ def drake_success_vs_mu():
         caption="Normal (solid) and friction (dotted) force of each fixel on the workpiece for the first pose of "
                 "the sweep, (a) at the design μ = 0.25: all three fixels make contact and the part is held with "
                 "every friction force inside its cone |λ| ≤ μφ; (b) at μ = 0.5 > μ*: friction holds the part "
-                "before the last fixel is reached (jammed). " + _NOTE, data=DATA)
+                "before the last fixel is reached (jammed). " + _NOTE, data={"schimmels1994/drake_fixture.toml": ["time_step", "lag_time", "contact_stiffness",
+                                                                                                                  "hunt_crossley_dissipation", "stiction_tolerance",
+                                                                                                                  "fixel_radius", "face_thickness", "face_height",
+                                                                                                                  "contact_force_threshold", "rest_speed_fraction",
+                                                                                                                  "max_time", "penetration_bound", "trace_period",
+                                                                                                                  "settle_time"],
+                                                                             "schimmels1994/simulation.toml": ["seed", "finite_misalignment"],
+                                                                             "schimmels1994/design.toml": ["nominal_rates", "design_friction",
+                                                                                                           "design_method"],
+                                                                             "schimmels1994/example2.toml": ["contact_points", "inward_normals",
+                                                                                                             "tangent_rotation", "workpiece_outline"]},
+        claims=["EXT-drake-mu-coulomb"])
 def drake_friction_traces():
     runs = rd.traced_runs()
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), sharey=True)

@@ -39,7 +39,7 @@ def _p(name):
                  "the hole mouth, against the axial position x1 (C-3 solved for x2; the Fig. II-1 and C-1 forms "
                  "give the same curves). Black: the simulated poses of Fig. II-5 — the peg turning about a fixed "
                  "mouth point (C-26) — which cross the curves at their own tilt. Lengths in hole radii."),
-        data=[SIM])
+        data={SIM: ["clearance_ratio", "pivot_distance", "tilt_range", "n_points"]})
 def fig_ii1():
     c = _p("clearance_ratio")
     x1 = np.linspace(0.0, 0.7, 200)
@@ -63,7 +63,7 @@ def fig_ii1():
                  "Lines: closed form √(12(ρ²+1)/N)/Δφ·(1 − ρ²Δφ²/120); markers: the exact Cramér–Rao bound "
                  "from the Fisher information (C-28…C-33). ε ∝ 1/√N and ∝ 1/Δφ, as Ch. II §3 states; the closed "
                  "form is within 0.5 % once N ≥ 20."),
-        data=[CRB])
+        data={CRB: ["fig_rho", "fig_sweeps", "fig_n_points"]})
 def fig_ii2():
     rho = data.value(CRB, "fig_rho")
     n_lo, n_hi = data.value(CRB, "fig_n_points")
@@ -88,7 +88,7 @@ def fig_ii2():
         caption=("The pipeline of Ch. II §4 for one run: actual poses x(n) on the contact model (C-26, peg turning "
                  "about a mouth point), plus the constant bias b gives y(n) (perfect sensors), plus white Gaussian "
                  "noise v(n) gives the measurements z(n); shown at the middle noise level of Fig. II-10."),
-        data=[SIM])
+        data={SIM: ["clearance_ratio", "pivot_distance", "tilt_range", "n_points", "bias", "noise_levels", "seed"]})
 def fig_ii5():
     noise = _p("noise_levels")[1]
     x, y, z = rc.simulated_measurements(noise)
@@ -115,7 +115,8 @@ def _history(noise: float):
         caption=("Recursive estimator on one simulated run (middle noise level): the measured lateral position "
                  "z2(n) (which carries the bias b2), the actual x2(n) and the estimate x̂2(n|n) on the contact "
                  "model. The estimate joins the actual position within a few points and then tracks it."),
-        data=[SIM])
+        data={SIM: ["clearance_ratio", "pivot_distance", "tilt_range", "n_points", "bias", "noise_levels",
+                    "prior_std", "seed"]})
 def fig_ii9():
     noise = _p("noise_levels")[1]
     x, _, z = rc.simulated_measurements(noise)
@@ -140,7 +141,8 @@ def fig_ii9():
                  "wrong minima, the recursive one stays near its prior, below a bound that ignores the prior); at "
                  "√r/R ≥ 0.1 (dotted, the threshold Ch. II §5 reports) the recursive estimate is barely better "
                  "than its prior (labels, if any: fraction of runs whose estimator raised)."),
-        data=[SIM])
+        data=[SIM],
+        claims=["II-5-degradation"])
 def fig_ii10():
     b2 = _p("bias")[1]
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.0))
@@ -194,7 +196,8 @@ def _noise_sweep() -> pd.DataFrame:
                  "run (middle noise level), in units of √r. (b) Its sample autocorrelation with the ±2/√N band of "
                  "a white sequence: after the first points the residues are white, as a good model requires "
                  "(Ch. II §5)."),
-        data=[SIM])
+        data={SIM: ["clearance_ratio", "pivot_distance", "tilt_range", "n_points", "bias", "noise_levels",
+                    "prior_std", "seed"]})
 def fig_ii11():
     noise = _p("noise_levels")[1]
     est = _history(noise)
@@ -220,7 +223,8 @@ def fig_ii11():
                  "lost) for the three noise levels, one run each (the same normal draws, scaled, so the curves "
                  "nearly coincide: the statistic does not depend on √r). It converges to the number of "
                  "constraint dimensions, k_h = 1, as Ch. II §5 requires."),
-        data=[SIM])
+        data={SIM: ["clearance_ratio", "pivot_distance", "tilt_range", "n_points", "bias", "noise_levels",
+                    "prior_std", "seed"]})
 def fig_ii12():
     fig, ax = plt.subplots(figsize=(6.0, 3.8))
     rows = []
@@ -250,7 +254,8 @@ def fig_ii12():
                  "few noise σ and fails or locks in errors; the smooth cost as coded (L″) is biased. Above "
                  "√r/R ≈ 0.01 ratios below 1 only mean the bound (for unbiased estimators) no longer applies: the "
                  "recursive estimates are held by their prior."),
-        data=[SIM])
+        data={SIM: ["noise_levels"]},
+        claims=["bias-efficiency-*"])
 def fig_efficiency():
     table = rc.efficiency_table()
     noise0 = _p("noise_levels")[0]

@@ -27,7 +27,10 @@ LABELS = ("centre 1", "centre 2", "centre 3", "axis 2", "axis 3")
                 "re-simulation: the thesis EKF's final errors on the Drake run's trajectory and on the replay of "
                 "the same hole, with the same calibration errors (20 seeds), in CRB σ. Tables: "
                 "data/simunovic1979/results/unimate_montecarlo.csv, unimate_replay_validation.csv.",
-        data=[mu.MC])
+        data={mu.MC: ["seed", "joint_zero_sigma", "link_sigma", "drift_sigma", "hole_sigma", "encoder_variance"],
+              "simunovic1979/unimate5000.toml": ["approach_gap", "pivot_distance", "tilt_range", "azimuth_range",
+                                                 "true_bias", "experiment_joints"]},
+        claims=["unimate-mc-*", "unimate-mating-*"])
 def fig_unimate_montecarlo():
     summary, sigma = mu.summary()
     table = mu.runs_table()

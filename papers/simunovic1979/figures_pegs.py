@@ -44,7 +44,8 @@ def _sliding_lines(ax, lam, mu, *, printed):
                  "±λ); dashed orange: as printed (|f2/f1| = μ, slope −λ/((λ+1)μ)). The LP boundary follows the "
                  "corrected lines. For λ < 1 (left) the LP holds every wrench: wedging is possible, so the "
                  "sliding region is necessary but not sufficient (Ch. III §3)."),
-        data=[DATA])
+        data={DATA: ["unit_radius", "diagram_lams", "diagram_mus", "diagram_grid"]},
+        claims=["III-pure-push", "III-margin", "B-9-point-I"])
 def fig_b7():
     lams, mus, n = _p("diagram_lams"), _p("diagram_mus"), int(_p("diagram_grid"))
     r = _p("unit_radius")
@@ -97,7 +98,8 @@ def fig_b7():
                  "tilt θ, for an exaggerated clearance ratio; lines: exact conditions (B-5 with the missing ½ "
                  "restored at A, the cone about the tilted peg side at B), dashed: as printed; markers: LP "
                  "bisection in the exact geometry, with the other contact made frictionally unlimited."),
-        data=[DATA])
+        data={DATA: ["unit_radius", "wedge_clearance_ratio"]},
+        claims=["B-5-line*", "B-7-wedging", "III-wedged-push"])
 def fig_b5():
     r = _p("unit_radius")
     fig, (left, right) = plt.subplots(1, 2, figsize=(9.5, 4.0), constrained_layout=True)
@@ -149,7 +151,8 @@ def fig_b5():
                  "the general second-order terms B-22 with the compliance of B-24 loaded to produce the same "
                  "deflection. Only a centre at the tip (h1 = 0) with c1 = c2 adds nothing (Ch. III §4). The "
                  "lateral term df2/f1 = −δω3 does not depend on the design."),
-        data=[DATA])
+        data={DATA: ["b11_radius", "second_order_principal", "response_c1_over_c2", "response_deflection"]},
+        claims=["B-23-terms", "B-24-centre", "B-26-direct", "B-27-passive", "III-compliance-centre"])
 def fig_b27():
     dr2, dw3 = _p("response_deflection")
     r = _p("b11_radius")
@@ -195,7 +198,7 @@ def fig_b27():
                  "B-9), which a centre at the tip rules out. Here all three enter two-point contact at "
                  "λ < 1, where B-7 also allows a wedge (InsertionProfile.summary()); the model follows the "
                  "sliding branch."),
-        data=[DATA])
+        data={DATA: ["mu", "insertion_example", "insertion_centre_distances"]})
 def fig_insertion():
     params = dict(_p("insertion_example"))
     mu = _p("mu")

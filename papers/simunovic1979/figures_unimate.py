@@ -328,7 +328,8 @@ def fig_unimate_bias():
                 "contact = 2) and the deepest penetration against the radial clearance; shaded, the 150 points "
                 "LISTING keeps. The run fails loudly if the contact is lost or penetrates more than the stated "
                 "fraction of the clearance.",
-        data=DATA)
+        data=DATA,
+        claims=["LISTING-contact-detection"])
 def fig_unimate_contact():
     from sims import unimate as su
 
