@@ -652,7 +652,7 @@ def main(argv=None) -> None:
     """``python -m forceasm.quasistatic [--sweep]``: Monte Carlo summary of the §VII design (EXTENSION)."""
     import argparse
 
-    parser = argparse.ArgumentParser(prog="python -m forceasm.quasistatic", description=main.__doc__)
+    parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("--sweep", action="store_true", help="10 000 trials per magnitude over a wide range")
     args = parser.parse_args(argv)
     fixture = example_fixture()

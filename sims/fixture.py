@@ -645,7 +645,7 @@ def main(argv=None, *, executor: Executor | None = None) -> None:
     """
     from forceasm import BUILD
 
-    parser = argparse.ArgumentParser(prog="python -m sims.fixture", description=main.__doc__)
+    parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("--sweep", action="store_true", help="sweep_trials poses per cell (long)")
     parser.add_argument("--only", choices=("1992", "1994"), help="run one of the two sweeps")
     args = parser.parse_args(argv)

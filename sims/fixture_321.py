@@ -518,7 +518,7 @@ def main(argv=None) -> None:
     """``python -m sims.fixture_321 --sweep``: the Drake Monte Carlo against μ, both designs (writes the committed table)."""
     import pandas as pd
 
-    parser = argparse.ArgumentParser(prog="python -m sims.fixture_321", description=main.__doc__)
+    parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("--sweep", action="store_true", help="sweep_trials misalignments per μ (long)")
     parser.add_argument("--trials", type=int, help="override the number of misalignments per μ")
     args = parser.parse_args(argv)
