@@ -260,11 +260,10 @@ def value_text(raw, formats, fallback: str) -> str:
     return _short(text(raw, fmts))
 
 
-def _reproduced_formats(row: dict):
-    """A printed value's precision for ours; a derived claim's reference was not printed."""
-    if row["kind"] == "erratum":
-        return row.get("corrected_formats")
-    return row.get("formats") if row["kind"] == "printed" else None
+def _printed_formats(row: dict, key: str = "formats"):
+    """A printed value's precision (for it and ours); a derived claim's reference was not
+    printed, so both sides take the defaults of :func:`format_number`."""
+    return row.get(key) if row["kind"] in ("printed", "erratum") else None
 
 
 def _cells(row: dict, render) -> tuple[str, str]:
@@ -275,12 +274,13 @@ def _cells(row: dict, render) -> tuple[str, str]:
     if row["kind"] == "outcome":
         paper = render(None, None, "success")
     else:
-        paper = render(row["value_raw"], row.get("formats"), row["paper_value"])
+        paper = render(row["value_raw"], _printed_formats(row), row["paper_value"])
     if row["kind"] == "erratum":
         paper += " → " + render(row["corrected_raw"], row.get("corrected_formats"), row["corrected"])
     if row.get("n") or row["reproduced_value"].startswith("ERROR"):
         return paper, render(None, None, _reproduced_value(row))
-    return paper, render(row["reproduced_raw"], _reproduced_formats(row), row["reproduced_value"])
+    ours = _printed_formats(row, "corrected_formats" if row["kind"] == "erratum" else "formats")
+    return paper, render(row["reproduced_raw"], ours, row["reproduced_value"])
 
 
 def _reproduced_value(row: dict) -> str:
@@ -447,6 +447,14 @@ def _table_md(header: list[str], rows: list[list]) -> list[str]:
             + ["| " + " | ".join(_md_escape(x) for x in row) + " |" for row in rows] + [""])
 
 
+def _figure_label(f: dict) -> str:
+    """``Fig. 7`` for a figure of the source, ``id (after Fig. 5.8)`` for our rendering of one, else the id."""
+    number = figure_number(f["title"])
+    if number is None:
+        return f["id"]
+    return f"Fig. {number}" if f["title"].lstrip().startswith("Fig") else f"{f['id']} (after Fig. {number})"
+
+
 def _figure_html(p: dict, f: dict) -> list[str]:
     png = (forceasm.BUILD / f["png"]).read_bytes()
     uri = "data:image/png;base64," + base64.b64encode(png).decode("ascii")
@@ -502,9 +510,13 @@ def write(papers: list[dict]) -> None:
             body.append(_table_html(origin_header, [[f"{o} ({ORIGIN_TEXT[o]})", *rest] for o, *rest in by_origin], "summary"))
         body.append("</div>")
         groups, rest = group_claims(p["figures"], p["claims"])
-        body.append("<p class='toc'>Figures: " + ", ".join(
-            f"<a href='#{p['paper']}-{html.escape(f['id'])}'>{html.escape(f['title'].split(' — ')[0][:40])}</a>"
-            for f, _ in groups) + (f" · <a href='#{p['paper']}-other'>other claims</a>" if rest else "") + "</p>")
+        links = {kind: ", ".join(f"<a href='#{p['paper']}-{html.escape(f['id'])}'>{html.escape(_figure_label(f))}</a>"
+                                 for f, _ in groups if bool(figure_number(f["title"])) == (kind == "source"))
+                 for kind in ("source", "ours")}
+        body.append("<p class='toc'>" + " · ".join(
+            text for text in (f"Figures of the source: {links['source']}" if links["source"] else "",
+                              f"ours: {links['ours']}" if links["ours"] else "",
+                              f"<a href='#{p['paper']}-other'>other claims</a>" if rest else "") if text) + "</p>")
         for f, mine in groups:
             body += _figure_html(p, f)
             md += _figure_md(f)
