@@ -29,6 +29,10 @@ import forceasm
 from forceasm import ledger, registry
 
 
+#: Largest report.html (MB, figures embedded) the project accepts.
+REPORT_LIMIT_MB = 10
+
+
 def _progress(i: int, n: int, label: str, seconds: float, status: str) -> None:
     print(f"  [{i:>3}/{n}] {label:<48} {status:<8} {seconds:6.2f} s", flush=True)
 
@@ -95,7 +99,10 @@ def write_report() -> None:
     build = forceasm.BUILD
     ledger.write_atomic(build / "claims.csv", buf.getvalue())
     report.write(papers)
-    print(f"wrote {build / 'claims.csv'}, {build / 'report.md'}, {build / 'report.html'}")
+    size = (build / "report.html").stat().st_size / 1e6
+    print(f"wrote {build / 'claims.csv'}, {build / 'report.md'}, {build / 'report.html'} ({size:.1f} MB, offline)")
+    if size > REPORT_LIMIT_MB:
+        print(f"warning: report.html is {size:.1f} MB, over the {REPORT_LIMIT_MB} MB a report may take", file=sys.stderr)
     print(report.summary_line(papers))
 
 

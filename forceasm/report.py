@@ -447,6 +447,17 @@ def _table_md(header: list[str], rows: list[list]) -> list[str]:
             + ["| " + " | ".join(_md_escape(x) for x in row) + " |" for row in rows] + [""])
 
 
+def _chosen_value(chosen: dict, render) -> str:
+    """A chosen parameter's value (JSON text from :func:`forceasm.ledger.format_value`) through ``render``."""
+    import json
+
+    try:
+        raw = json.loads(chosen["value"])
+    except ValueError:
+        raw = None
+    return render(raw if not isinstance(raw, str) else None, None, chosen["value"])
+
+
 def _figure_label(f: dict) -> str:
     """``Fig. 7`` for a figure of the source, ``id (after Fig. 5.8)`` for our rendering of one, else the id."""
     number = figure_number(f["title"])
@@ -466,8 +477,10 @@ def _figure_html(p: dict, f: dict) -> list[str]:
     if f["csv"]:
         body.append("<br><small>Data: " + ", ".join(html.escape(c) for c in f["csv"]) + "</small>")
     if f["chosen"]:
-        body.append(_table_html(["chosen parameter", "value", "unit", "why"],
-                                [[c["name"], c["value"], c["unit"], c["reason"]] for c in f["chosen"]], "params"))
+        body.append("<table class='params'><tr><th>chosen parameter</th><th>value</th><th>unit</th><th>why</th></tr>"
+                    + "".join(f"<tr><td>{html.escape(c['name'])}</td><td class='v'>{_chosen_value(c, value_html)}</td>"
+                              f"<td>{html.escape(c['unit'])}</td><td>{html.escape(c['reason'])}</td></tr>"
+                              for c in f["chosen"]) + "</table>")
     body.append("</figcaption></figure>")
     return body
 
@@ -479,8 +492,9 @@ def _figure_md(f: dict) -> list[str]:
     if f["csv"]:
         md += ["Data: " + ", ".join(f"`{c}`" for c in f["csv"]), ""]
     if f["chosen"]:
-        md += ["Chosen parameters:", ""] + _table_md(["parameter", "value", "unit", "why"],
-                                                     [[c["name"], c["value"], c["unit"], c["reason"]] for c in f["chosen"]])
+        md += ["Chosen parameters:", ""] + _table_md(
+            ["parameter", "value", "unit", "why"],
+            [[c["name"], _chosen_value(c, value_text), c["unit"], c["reason"]] for c in f["chosen"]])
     return md
 
 
