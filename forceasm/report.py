@@ -209,7 +209,7 @@ def format_number(x, spec: str | None = None) -> str:
     if not math.isfinite(x):
         return str(x)
     if spec == "d" or spec is None:
-        return str(int(x)) if x.is_integer() and abs(x) < 1e15 else f"{x:.4g}"
+        return str(int(x)) if x.is_integer() and abs(x) < 1e6 else f"{x:.4g}"
     return format(x, spec)
 
 
@@ -466,7 +466,17 @@ def _figure_label(f: dict) -> str:
     return f"Fig. {number}" if f["title"].lstrip().startswith("Fig") else f"{f['id']} (after Fig. {number})"
 
 
-def _figure_html(p: dict, f: dict) -> list[str]:
+def _same_parameters(p: dict, f: dict, shown: dict) -> tuple[str, str] | None:
+    """(anchor, label) of an earlier figure of the paper with exactly these chosen parameters,
+    else None (and ``f`` becomes that figure for the later ones)."""
+    key = tuple((c["file"], c["name"]) for c in f["chosen"])
+    if key in shown:
+        return shown[key]
+    shown[key] = (f"{p['paper']}-{f['id']}", _figure_label(f))
+    return None
+
+
+def _figure_html(p: dict, f: dict, same: tuple[str, str] | None = None) -> list[str]:
     png = (forceasm.BUILD / f["png"]).read_bytes()
     uri = "data:image/png;base64," + base64.b64encode(png).decode("ascii")
     body = [f"<figure id='{p['paper']}-{f['id']}'><img src='{uri}' alt='{html.escape(f['title'])}'>",
@@ -476,7 +486,10 @@ def _figure_html(p: dict, f: dict) -> list[str]:
                                               for label, path in f["links"].items()))
     if f["csv"]:
         body.append("<br><small>Data: " + ", ".join(html.escape(c) for c in f["csv"]) + "</small>")
-    if f["chosen"]:
+    if same:
+        body.append(f"<br>Chosen parameters: the same {len(f['chosen'])} as "
+                    f"<a href='#{html.escape(same[0])}'>{html.escape(same[1])}</a>.")
+    elif f["chosen"]:
         body.append("<table class='params'><tr><th>chosen parameter</th><th>value</th><th>unit</th><th>why</th></tr>"
                     + "".join(f"<tr><td>{html.escape(c['name'])}</td><td class='v'>{_chosen_value(c, value_html)}</td>"
                               f"<td>{html.escape(c['unit'])}</td><td>{html.escape(c['reason'])}</td></tr>"
@@ -485,13 +498,15 @@ def _figure_html(p: dict, f: dict) -> list[str]:
     return body
 
 
-def _figure_md(f: dict) -> list[str]:
+def _figure_md(f: dict, same: tuple[str, str] | None = None) -> list[str]:
     md = [f"### {f['title']}", "", f"![{f['id']}]({f['png']})", "", f["caption"], ""]
     if f.get("links"):
         md += ["Linked: " + ", ".join(f"[{label}]({path})" for label, path in f["links"].items()), ""]
     if f["csv"]:
         md += ["Data: " + ", ".join(f"`{c}`" for c in f["csv"]), ""]
-    if f["chosen"]:
+    if same:
+        md += [f"Chosen parameters: the same {len(f['chosen'])} as {same[1]}.", ""]
+    elif f["chosen"]:
         md += ["Chosen parameters:", ""] + _table_md(
             ["parameter", "value", "unit", "why"],
             [[c["name"], _chosen_value(c, value_text), c["unit"], c["reason"]] for c in f["chosen"]])
@@ -531,9 +546,11 @@ def write(papers: list[dict]) -> None:
             text for text in (f"Figures of the source: {links['source']}" if links["source"] else "",
                               f"ours: {links['ours']}" if links["ours"] else "",
                               f"<a href='#{p['paper']}-other'>other claims</a>" if rest else "") if text) + "</p>")
+        shown: dict = {}
         for f, mine in groups:
-            body += _figure_html(p, f)
-            md += _figure_md(f)
+            same = _same_parameters(p, f, shown) if f["chosen"] else None
+            body += _figure_html(p, f, same)
+            md += _figure_md(f, same)
             if mine:
                 body.append(f"<p class='supports'>Claims this figure supports ({len(mine)}):</p>" + _claims_html(mine))
                 md += [f"Claims this figure supports ({len(mine)}):", ""] + _claims_md(mine)

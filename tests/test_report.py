@@ -24,6 +24,7 @@ def test_typed_formats_keep_the_printed_precision():
 def test_numbers_print_at_their_precision_and_integers_as_integers():
     assert report.format_number(1.41421, ".3f") == "1.414"
     assert report.format_number(1992.0) == "1992" and report.format_number(3.0, "d") == "3"
+    assert report.format_number(1e8) == "1e+08" and report.format_number(10**8) == "100000000"
     assert report.format_number(4.0601e35, ".2e") == "4.06e+35"
     assert report.format_number(float("nan"), ".3f") == "nan" and report.format_number(True, "b") == "true"
     assert ledger.format_value([3, 1992, 2.5]) == "[3,1992,2.5]"
@@ -100,9 +101,11 @@ def test_report_has_provenance_summaries_and_links(tmp_path, monkeypatch):
                     "corrected_raw": 4.0, "corrected_formats": ".1f", "reproduced_value": "4.0001",
                     "reproduced_raw": 4.0001, "abs_error": "0.0001", "status": "erratum",
                     "test": "tests/test_demo.py::test_sign"}]
+    chosen = [{"file": "demo/d.toml", "name": "grid", "value": "[[1.0,2.5]]", "unit": "-", "reason": "why"}]
     figure = {"id": "fig02", "title": "Fig. 2 — demo", "caption": "c", "png": "figures/f.png", "csv": [],
-              "chosen": [], "links": {}, "claims": []}
-    report.write([{"paper": "demo", "info": {"title": "Demo"}, "claims": rows, "figures": [figure],
+              "chosen": chosen, "links": {}, "claims": []}
+    ours = figure | {"id": "ours-1", "title": "Extension on the same grid"}
+    report.write([{"paper": "demo", "info": {"title": "Demo"}, "claims": rows, "figures": [ours, figure],
                    "source": {"commit": "0" * 40, "dirty": False}}])
     page = (tmp_path / "report.html").read_text()
     for text in ("requirements.lock sha256", "Drake", "Pinocchio", "MuJoCo", "CPUs", "date (UTC)",
@@ -110,9 +113,11 @@ def test_report_has_provenance_summaries_and_links(tmp_path, monkeypatch):
                  "<td>1.414</td><td>-2.0</td>", "<td class='v'>1992</td>",
                  "code <code>papers.demo.recipes:rank</code> (papers/demo/recipes.py:12)",
                  "test <code>tests/test_demo.py::test_sign</code>", "-4.0 → 4.0", "<td>0.0001</td>",
-                 "Claims this figure supports (1)", "Other claims (2)", "<td>source (errors of the authors)</td><td>1</td>"):
+                 "Claims this figure supports (1)", "Other claims (2)",
+                 "<td>grid</td><td class='v'><table class='m'><tr><td>1</td><td>2.5</td></tr></table>",
+                 "Chosen parameters: the same 1 as <a href='#demo-fig02'>Fig. 2</a>.", "<td>source (errors of the authors)</td><td>1</td>"):
         assert text in page, text
-    assert page.index("id='demo-fig02'") < page.index("id='fig2-B'") < page.index("id='seed'")
+    assert page.index("id='demo-fig02'") < page.index("id='fig2-B'") < page.index("id='demo-ours-1'") < page.index("id='seed'")
     md = (tmp_path / "report.md").read_text()
     assert "| fig2-B |" in md and "[[1.414, -2.0]]" in md
 
