@@ -433,8 +433,8 @@ def load_all() -> list[Claim]:
     for paper in registry.papers():
         for c in load_claims(paper):
             if c.id in seen:
-                raise LedgerError(f"claim id {c.id!r} of {paper} is already used by {seen[c.id]}")
-            seen[c.id] = paper
+                raise LedgerError(f"{c.where} claim {c.id!r}: id already used in {seen[c.id]}")
+            seen[c.id] = c.where
             claims.append(c)
     return claims
 

@@ -35,7 +35,7 @@ def test_unknown_figure_or_claim_id_exits_2_listing_the_ids(capsys, restore_buil
     assert "no claim or figure id 'fig2'" in err
     assert re.search(r"schimmels1992 figures: [^:]*\bfig02\b", err) and "VII-Bv" in err
     # one bad id among good ones is still refused, before anything runs
-    err = _usage_error(capsys, ["reproduce", "--only", "fig02,ERR-eq20-sign,nope-*"])
+    err = _usage_error(capsys, ["reproduce", "--paper", "schimmels1992", "--only", "fig02,ERR-eq20-sign,nope-*"])
     assert "'nope-*'" in err and "fig02" not in err.split("valid ids")[0]
 
 
