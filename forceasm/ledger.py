@@ -271,8 +271,8 @@ class Claim:
 
     @property
     def where(self) -> str:
-        """``papers/<key>/<file>:<line>``, for messages."""
-        return f"papers/{self.paper}/{self.file}:{self.line}"
+        """``papers/<key>/<file>:<line>`` (no line when it is not known), for messages."""
+        return f"papers/{self.paper}/{self.file}" + (f":{self.line}" if self.line else "")
 
     @property
     def uses_rule(self) -> bool:
@@ -387,7 +387,7 @@ def _check_entry(entry: dict, where: str) -> None:
             raise LedgerError(f"{where}: origin must be one of {ORIGINS}, got {entry['origin']!r}")
         if (entry["origin"] == "consequence") != ("follows" in entry):
             raise LedgerError(f"{where}: an erratum of origin 'consequence' (and only one) names the erratum it follows")
-    if ":" not in entry["compute"]:
+    if not isinstance(entry["compute"], str) or ":" not in entry["compute"]:
         raise LedgerError(f"{where}: compute must be 'module:function'")
 
 
@@ -404,9 +404,8 @@ def load_claims(paper: str) -> list[Claim]:
             raise LedgerError(f"{path.relative_to(ROOT)}: 'claim' must be an array of tables ([[claim]])")
         lines = _claim_lines(path)
         for n, entry in enumerate(entries):
-            line = lines[n] if len(lines) == len(entries) else 0
-            where = f"{path.relative_to(ROOT)}:{line} claim {entry.get('id', '?')!r}" if line else \
-                f"{path.relative_to(ROOT)} claim {entry.get('id', '?')!r}"
+            line = lines[n] if len(lines) == len(entries) else 0  # 0: headers not in the plain form
+            where = f"{path.relative_to(ROOT)}{f':{line}' if line else ''} claim {entry.get('id', '?')!r}"
             _check_entry(entry, where)
             if entry["id"] in seen:
                 raise LedgerError(f"{where}: id already used in {seen[entry['id']]}")
