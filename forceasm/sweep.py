@@ -163,6 +163,18 @@ def _run_unimate_mc(_executor, _trials_per_cell) -> None:
     montecarlo_unimate.main([])
 
 
+def _run_simunovic_mating(executor, _trials_per_cell) -> None:
+    from forceasm import results
+    from sims import insertion as ins
+    from sims import mating
+
+    table = mating.sweep(executor=executor)
+    path = results.write_table(ROOT / "data" / mating.TABLE, table, command="python -m forceasm sweep simunovic-mating",
+                               engine=ins.engine_version(), model=mating.sweep_hash())
+    print(table.groupby("belief").outcome.value_counts().unstack(fill_value=0).to_string())
+    print(f"wrote {path}")
+
+
 def _run_worktable(_executor, _trials_per_cell) -> None:
     from forceasm import worktable
 
@@ -194,6 +206,9 @@ SWEEPS = {s.name: s for s in (
           lambda _: "SWEEP_RUNS seeded runs per (N, noise) cell -> data/simunovic1979/results/", _run_bias),
     Sweep("unimate-mc", "Simunovic Ch. II §5: Monte Carlo of the Unimate experiment with calibration drift "
           "-> data/simunovic1979/results/", lambda _: "200 seeded kinematic replays", _run_unimate_mc),
+    Sweep("simunovic-mating", "issue 16: the big peg mated in Drake after the correction, per Monte Carlo seed "
+          "-> data/simunovic1979/results/", lambda _: "4 beliefs x 200 seeds of rigid-mount Drake trials (lost "
+          "estimates are not simulated)", _run_simunovic_mating, uses_executor=True),
     Sweep("worktable", "Pham Ch. 5: census of forward-kinematics roots over extreme leg sets",
           lambda _: "every extreme leg set of the work table", _run_worktable),
 )}
