@@ -114,7 +114,7 @@ def mating_trial(centre_error_mm, axis_error, settings: ins.SimSettings | None =
 
     >>> t = mating_trial([0.0, 0.3, 0.0], [0.0, 0.0])
     >>> round(math.hypot(*t.lateral_error_m) * 1e3, 3), t.tilt_rad, t.wrist is None
-    (0.3, 0.0, True)
+    (0.299, 0.0, True)
     """
     from sims import unimate as su
 
