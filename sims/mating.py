@@ -159,6 +159,16 @@ def _run_one(args) -> ins.TrialResult:
     return run_mating(*args)
 
 
+def _cache_path(trial: ins.Trial, settings: ins.SimSettings):
+    """Where :func:`sweep` keeps a trial's result (``build/sims/mating/``), keyed by trial, settings and model."""
+    import hashlib
+
+    from forceasm import ROOT
+
+    key = hashlib.sha256(repr((trial, settings, ins.model_hash())).encode()).hexdigest()[:24]
+    return ROOT / "build" / "sims" / "mating" / f"{key}.pkl"
+
+
 def belief_errors(belief: str) -> list[tuple[int, np.ndarray, np.ndarray, bool]]:
     """``(seed, centre error, axis error, lost)`` of every Monte Carlo seed for the final ``belief`` of :data:`BELIEFS`.
 
@@ -200,7 +210,8 @@ def sweep_hash() -> str:
 def sweep(*, runs: int | None = None, executor=None):
     """Mate every seed for each belief of :data:`BELIEFS` (lost estimates are not simulated); one row per seed.
 
-    Runs over the penetration bound are flagged ``valid = False`` and not counted.
+    Runs over the penetration bound are flagged ``valid = False`` and not counted. Results are
+    cached under ``build/sims/mating/``, so an interrupted sweep resumes.
     """
     from sims import sweeps
 
@@ -219,7 +230,8 @@ def sweep(*, runs: int | None = None, executor=None):
             else:
                 jobs.append((len(rows), mating_trial(centre, axis, settings, label=f"{belief}#{seed}")))
             rows.append(row)
-    results = sweeps.run_ordered(_run_one, [(t, settings) for _, t in jobs], executor=executor)
+    paths = [_cache_path(t, settings) for _, t in jobs]
+    results = sweeps.run_cached(_run_one, [(t, settings) for _, t in jobs], paths, executor=executor)
     for (i, trial), result in zip(jobs, results):
         rows[i] |= {"end_offset_mm": 1e3 * float(np.hypot(*trial.lateral_error_m)), "outcome": result.outcome,
                     "valid": result.valid, "depth_mm": 1e3 * result.depth_m, "peak_force_N": result.peak_force_N,
