@@ -11,7 +11,7 @@ STAMP   := $(VENV)/.installed
 PAPERS  := schimmels1992 schimmels1994 simunovic1979 pham1979
 LIB     := $(shell find forceasm sims -name '*.py' -o -name '*.mplstyle')
 
-.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-unimate sweep-worktable sweep-fixture-drake sweep-fixture-321 sweep-fast-contact unimate-experiment
+.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-unimate sweep-simunovic-mating sweep-worktable sweep-fixture-drake sweep-fixture-321 sweep-fast-contact unimate-experiment
 .DELETE_ON_ERROR:
 .SECONDEXPANSION:
 
@@ -44,7 +44,7 @@ bench: $(STAMP)
 	$(PY) -m forceasm bench
 
 # Long sweeps, outside `make reproduce` (minutes to hours; progress on the terminal).
-sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-fixture-321 sweep-bias sweep-unimate sweep-worktable sweep-insertion sweep-fast-contact
+sweep: sweep-fixtures sweep-friction sweep-fixture-drake sweep-fixture-321 sweep-bias sweep-unimate sweep-simunovic-mating sweep-worktable sweep-insertion sweep-fast-contact
 
 sweep-fixtures: $(STAMP)
 	$(PY) -m forceasm sweep fixtures
@@ -64,6 +64,10 @@ sweep-bias: $(STAMP)
 
 sweep-unimate: $(STAMP)
 	$(PY) -m forceasm sweep unimate-mc
+
+# The mating after the estimate, one Drake trial per Monte Carlo seed and belief (about 8 min on one core).
+sweep-simunovic-mating: $(STAMP)
+	$(PY) -m forceasm sweep simunovic-mating --workers 1
 
 sweep-worktable: $(STAMP)
 	$(PY) -m forceasm sweep worktable

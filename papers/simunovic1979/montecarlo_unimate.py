@@ -322,35 +322,6 @@ def replay_agreement() -> float:
     return float(np.max(np.sqrt(np.nanmean(diff**2, axis=0)) / sigma))
 
 
-def entry_count(estimator: str) -> tuple[int, int]:
-    """Runs whose final lateral error of the hole-mouth centre (components 2, 3) is below the radial clearance.
-
-    A geometric proxy of the mating (not a simulated insertion): a peg aligned with the believed axis can start
-    into the chamferless hole only if its tip lies inside the mouth's clearance circle. Failed estimates count
-    as misses (the robot knows them: see :data:`LOST`). Returns ``(k, n)``.
-    """
-    from sims import unimate as su
-
-    radius, c = su.hole_geometry()
-    part = runs_table()[runs_table().estimator == estimator]
-    lateral = np.hypot(part.centre_2_mm, part.centre_3_mm).to_numpy()
-    hits = part.valid.to_numpy() & (lateral < radius * c)
-    return int(hits.sum()), int(len(part))
-
-
-def entry_rate(estimator: str) -> float:
-    k, n = entry_count(estimator)
-    return k / n
-
-
-def wilson_interval(k: int, n: int) -> tuple[float, float]:
-    """95 % Wilson interval of a rate k/n."""
-    from scipy.stats import binomtest
-
-    ci = binomtest(k, n).proportion_ci(method="wilson")
-    return float(ci.low), float(ci.high)
-
-
 def rms_ratio(estimator: str, component: str = "centre_2_mm") -> float:
     """RMS final error / CRB σ of one component (summary of the committed runs)."""
     table, _ = summary()
@@ -374,9 +345,6 @@ drift_filter_centre2_ratio = partial(rms_ratio, "thesis EKF + drift (ours)", "ce
 thesis_ekf_innovation_median = partial(nis_median, "thesis EKF")
 drift_filter_innovation_median = partial(nis_median, "thesis EKF + drift (ours)")
 thesis_ekf_lost_rate = partial(lost_rate, "thesis EKF")
-mating_entry_with_estimate = partial(entry_rate, "thesis EKF")
-mating_entry_with_drift_filter = partial(entry_rate, "thesis EKF + drift (ours)")
-mating_entry_without_estimate = partial(entry_rate, NOMINAL)
 
 
 def main(argv=None) -> int:  # pragma: no cover - long command
