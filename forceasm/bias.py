@@ -34,6 +34,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import lapack
 from scipy.optimize import least_squares
 
 from forceasm import kinematics as kin
@@ -337,14 +338,21 @@ def tpc6d_point(x_hp, radius: float, c: float) -> tuple[np.ndarray, np.ndarray, 
     # ∂b/∂r = −A/R, ∂b/∂φ = [p]× J_r/R, ∂a1/∂r = 0, ∂a1/∂φ = [a1]× J_r
     g1 = (d_b[0] * inv, d_b[1] * inv, d_b[2] * inv)
     g2 = (0.0, -a[2] * inv, a[1] * inv)
-    dh = np.empty((2, 6))
-    for k in range(3):
-        dh[0, k] = -(g1[0] * A[0][k] + g1[1] * A[1][k] + g1[2] * A[2][k])
-        dh[1, k] = -(g2[1] * A[1][k] + g2[2] * A[2][k])
-        col_p, col_a = pJ[k], aJ[k]
-        dh[0, 3 + k] = (g1[0] * col_p[0] + g1[1] * col_p[1] + g1[2] * col_p[2]
-                        + d_a[0] * col_a[0] + d_a[1] * col_a[1] + d_a[2] * col_a[2])
-        dh[1, 3 + k] = g2[1] * col_p[1] + g2[2] * col_p[2] + b[2] * col_a[1] - b[1] * col_a[2]
+    (A00, A01, A02), (A10, A11, A12), (A20, A21, A22) = A
+    u0, u1, u2 = g1
+    w1, w2 = g2[1], g2[2]
+    e0, e1, e2 = d_a
+    (p00, p01, p02), (p10, p11, p12), (p20, p21, p22) = pJ
+    (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = aJ
+    dh = np.array([
+        [-(u0 * A00 + u1 * A10 + u2 * A20), -(u0 * A01 + u1 * A11 + u2 * A21), -(u0 * A02 + u1 * A12 + u2 * A22),
+         u0 * p00 + u1 * p01 + u2 * p02 + e0 * a00 + e1 * a01 + e2 * a02,
+         u0 * p10 + u1 * p11 + u2 * p12 + e0 * a10 + e1 * a11 + e2 * a12,
+         u0 * p20 + u1 * p21 + u2 * p22 + e0 * a20 + e1 * a21 + e2 * a22],
+        [-(w1 * A10 + w2 * A20), -(w1 * A11 + w2 * A21), -(w1 * A12 + w2 * A22),
+         w1 * p01 + w2 * p02 + b[2] * a01 - b[1] * a02,
+         w1 * p11 + w2 * p12 + b[2] * a11 - b[1] * a12,
+         w1 * p21 + w2 * p22 + b[2] * a21 - b[1] * a22]])
     return np.array([h1, h2]), dh, branch
 
 
@@ -634,8 +642,9 @@ def _right_jacobian_inv_point(phi) -> np.ndarray:
 
 def _rotvec_point(R: np.ndarray) -> np.ndarray:
     """Rotation vector (|φ| ≤ π) of one rotation matrix; scipy only near π, where the axis needs the symmetric part."""
-    cos_angle = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
-    axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+    cos_angle = 0.5 * (r00 + r11 + r22 - 1.0)
+    axis = np.array([r21 - r12, r02 - r20, r10 - r01])
     if cos_angle > 1.0 - 1e-8:   # |φ| < 1.4e-4: φ ≈ (1 + |φ|²/6) vee(R − Rᵀ)/2
         half = 0.5 * axis
         return half * (1.0 + (half @ half) / 6.0)
@@ -653,6 +662,9 @@ def _compose_point(x12, x23):
     x13[:3] = x23[:3] + R23 @ x12[:3]
     x13[3:] = _rotvec_point(R13)
     return x13, R12, R23, R13
+
+
+_EYE6 = np.eye(6)
 
 
 class TwoPointContactModel(ContactModel):
@@ -720,7 +732,7 @@ class TwoPointContactModel(ContactModel):
         d12 = np.zeros((6, 6))
         d12[:3, :3] = R23
         d12[3:, 3:] = Jinv13 @ np.array(J12)
-        d23 = np.eye(6)
+        d23 = _EYE6.copy()
         r1, r2, r3 = b[:3].tolist()
         d23[:3, 3:] = -R23 @ np.array([[0.0, -r3, r2], [r3, 0.0, -r1], [-r2, r1, 0.0]]) @ J23
         d23[3:, 3:] = Jinv13 @ R12.T @ J23
@@ -821,7 +833,10 @@ def _dependent_candidates(dh: np.ndarray, k_h: int):
             pairs = _PAIRS[(dh.shape[1], k_h)] = np.array(list(itertools.combinations(range(dh.shape[1]), k_h)))
         if k_h == 2:   # 15 minors of TPC6D: plain floats beat numpy's per-call cost here
             r0, r1 = dh.tolist()
-            size = [abs(r0[i] * r1[j] - r0[j] * r1[i]) for i, j in _PAIR_LISTS.setdefault(dh.shape[1], pairs.tolist())]
+            pair_list = _PAIR_LISTS.get(dh.shape[1])
+            if pair_list is None:
+                pair_list = _PAIR_LISTS[dh.shape[1]] = pairs.tolist()
+            size = [abs(r0[i] * r1[j] - r0[j] * r1[i]) for i, j in pair_list]
             first = max(range(len(size)), key=size.__getitem__)
             if size[first] == 0:
                 return
@@ -1108,15 +1123,22 @@ def recursive_estimator(
         dependent=np.empty((n, kh), dtype=int), newton_iterations=np.empty(n, dtype=int),
     )
     off_contact = np.zeros(n, dtype=bool)   # states updated along p only, not yet put back onto h = 0
-    info_history = np.empty((n, kb, kb))     # Λ_b(n|n); the covariances are inverted in one call at the end
+    bias, state, info_history, dependent, newton = [], [], [], [], []   # per point; Λ_b(n|n) inverted at the end
+    # the thesis' EKF carries x̂(n|n) to the next point, which first puts it back onto h = 0: along the same
+    # dependent components that is the projection of x̂(n|n) itself, so it is kept (else done at the end)
+    reuse_projection = linearize == "previous" and iterations == 1 and not relinearize
+    eye_b, eye_p = np.eye(kb), np.eye(kx - kh)
     x = model.state_point(z[0], b)
     for k in range(n):
         if drift is not None and k > 0:
-            info_b = np.linalg.inv(np.linalg.inv(info_b) + drift)
-        b_prior, info_prior = b.copy(), info_b
+            info_b = _solve_small(_solve_small(info_b, eye_b) + drift, eye_b)
+        b_prior, info_prior, Rinv_k = b, info_b, Rinv[k]
         if linearize == "measurement" and k > 0:
             x = model.state_point(z[k], b)
         x, dep, dh, newton_steps = _onto_contact(model, x, newton_tol, newton_max_iter)
+        if reuse_projection and k > 0 and np.array_equal(dep, dependent[-1]):
+            state[-1], off_contact[k - 1] = x.copy(), False
+            newton[-1] += newton_steps
         for it in range(iterations):
             free = _free_components(free_of, dep, kx)
             g, Hb, Jx = model.linearize_point(b, x)
@@ -1124,28 +1146,29 @@ def recursive_estimator(
             if kh == 1:
                 Hp = Jx[:, free] - np.outer(Jx[:, dep[0]], dh[0, free] / dh[0, dep[0]])
             else:
-                Hp = Jx[:, free] - Jx[:, dep] @ _solve_minor(dh, dep, free)
+                Hp = Jx.take(free, axis=1) - Jx.take(dep, axis=1) @ _solve_minor(dh, dep, free)
             # the joint information H^T R^-1 H of [b; p] and H^T R^-1 nu, then p eliminated (F-28 with F-20)
             H = np.concatenate([Hb, Hp], axis=1)
-            RinvH = Rinv[k] @ H
+            RinvH = Rinv_k @ H
             G = H.T @ RinvH
             m = RinvH.T @ nu
-            Ainv = np.linalg.inv(G[kb:, kb:])
-            y = Ainv @ m[kb:]
-            gain_p = G[:kb, kb:] @ Ainv
+            Ainv = _solve_small(G[kb:, kb:], eye_p)
+            m_p, G_bp = m[kb:], G[:kb, kb:]
+            y = Ainv @ m_p
+            gain_p = G_bp @ Ainv
             info_b = info_prior + G[:kb, :kb] - gain_p @ G[kb:, :kb]
-            gradient = m[:kb] - G[:kb, kb:] @ y
-            delta_b = np.linalg.solve(info_b, gradient - info_prior @ (b - b_prior) if it else gradient)
+            gradient = m[:kb] - G_bp @ y
+            delta_b = _solve_small(info_b, gradient - info_prior @ (b - b_prior) if it else gradient)
             if it == 0:
                 # ν (S + H_p Q H_pᵀ)⁻¹ ν for Q → ∞, by Woodbury: νᵀWν − gᵀ Λ_b⁻¹ g, W = R⁻¹ − R⁻¹H_p A⁻¹ H_pᵀR⁻¹
                 out.innovation[k] = nu
-                out.nis[k] = nu @ Rinv[k] @ nu - m[kb:] @ y - gradient @ delta_b
+                out.nis[k] = nu @ Rinv_k @ nu - m_p @ y - gradient @ delta_b
             delta_p = y - gain_p.T @ delta_b
-            if iterations == 1:   # the thesis' EKF: x goes back onto h = 0 after the loop, all points at once
+            if iterations == 1:   # the thesis' EKF: x goes back onto h = 0 at the next point or at the end
                 b = b + delta_b
-                x[free] += delta_p
+                x.put(free, x.take(free) + delta_p)
                 continue
-            step = _damped_point_step(model, z[k], Rinv[k], b_prior, info_prior, b, x, free, delta_b, delta_p,
+            step = _damped_point_step(model, z[k], Rinv_k, b_prior, info_prior, b, x, free, delta_b, delta_p,
                                       newton_tol, newton_max_iter)
             if step is None:
                 break
@@ -1155,10 +1178,14 @@ def recursive_estimator(
             b, info_b, _ = _gauss_newton_step(z[: k + 1], Rn[: k + 1], model, b, b0_mean, info_0)
             x, dep, dh, more = _onto_contact(model, model.state_point(z[k], b), newton_tol, newton_max_iter)
             newton_steps += more
-        out.bias[k], out.state[k], info_history[k] = b, x, info_b
-        out.dependent[k], out.newton_iterations[k] = dep, newton_steps
+        bias.append(b)
+        state.append(x.copy())
+        info_history.append(info_b)
+        dependent.append(dep)
+        newton.append(newton_steps)
         off_contact[k] = iterations == 1 and not relinearize
-    out.bias_cov = np.linalg.inv(info_history)
+    out.bias, out.state, out.dependent = np.array(bias), np.array(state), np.array(dependent)
+    out.newton_iterations, out.bias_cov = np.array(newton), np.linalg.inv(np.array(info_history))
     if off_contact.any():
         out.state[off_contact], steps = _onto_contact_batch(model, out.state[off_contact], out.dependent[off_contact],
                                                              newton_tol, newton_max_iter)
@@ -1167,6 +1194,23 @@ def recursive_estimator(
     if check_fit is not None:
         _check_fit(out.nis, kh, check_fit, "recursive_estimator")
     return out
+
+
+def _solve_small(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.linalg.solve(a, b)`` for one small matrix, by LAPACK's ``dgesv`` (the routine numpy calls) through scipy.
+
+    numpy's argument checks cost four times the 4×4 or 6×6 solve itself, and the
+    recursive estimator does two per point. scipy's LAPACK build rounds like numpy's
+    to the last bit or two. Raises ``LinAlgError`` when ``a`` is singular, as numpy does.
+
+    >>> a = np.array([[4.0, 1.0], [1.0, 3.0]])
+    >>> bool(np.allclose(_solve_small(a, np.eye(2)), np.linalg.inv(a), rtol=1e-15, atol=0))
+    True
+    """
+    _, _, x, info = lapack.dgesv(a, b)
+    if info > 0:
+        raise np.linalg.LinAlgError("Singular matrix")
+    return x
 
 
 def _onto_contact_batch(model: ContactModel, x: np.ndarray, dep: np.ndarray, tol: float, max_iter: int):
@@ -1207,9 +1251,9 @@ def _solve_minor(dh: np.ndarray, dep: np.ndarray, free: np.ndarray) -> np.ndarra
     """``(∂h/∂q)⁻¹ ∂h/∂p`` (F‑30 without its sign); the 2×2 minor of TPC6D inverted in closed form."""
     if dep.size != 2:
         return np.linalg.solve(dh[:, dep], dh[:, free])
-    (a, b), (c, d) = dh[:, dep].tolist()
+    (a, b), (c, d) = dh.take(dep, axis=1).tolist()
     det = a * d - b * c
-    return np.array([[d, -b], [-c, a]]) @ dh[:, free] / det
+    return np.array([[d, -b], [-c, a]]) @ dh.take(free, axis=1) / det
 
 
 def _free_components(cache: dict, dep: np.ndarray, k_x: int) -> np.ndarray:
