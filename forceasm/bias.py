@@ -1136,7 +1136,7 @@ def recursive_estimator(
         if linearize == "measurement" and k > 0:
             x = model.state_point(z[k], b)
         x, dep, dh, newton_steps = _onto_contact(model, x, newton_tol, newton_max_iter)
-        if reuse_projection and k > 0 and np.array_equal(dep, dependent[-1]):
+        if reuse_projection and k > 0 and dep.tolist() == dependent[-1].tolist():
             state[-1], off_contact[k - 1] = x.copy(), False
             newton[-1] += newton_steps
         for it in range(iterations):
