@@ -163,10 +163,10 @@ def _cache_path(trial: ins.Trial, settings: ins.SimSettings):
     """Where :func:`sweep` keeps a trial's result (``build/sims/mating/``), keyed by trial, settings and model."""
     import hashlib
 
-    from forceasm import ROOT
+    from forceasm import BUILD
 
     key = hashlib.sha256(repr((trial, settings, ins.model_hash())).encode()).hexdigest()[:24]
-    return ROOT / "build" / "sims" / "mating" / f"{key}.pkl"
+    return BUILD / "sims" / "mating" / f"{key}.pkl"
 
 
 def belief_errors(belief: str) -> list[tuple[int, np.ndarray, np.ndarray, bool]]:
