@@ -39,7 +39,11 @@ from scipy.optimize import least_squares
 from forceasm import kinematics as kin
 from forceasm.conventions import skew
 from forceasm.solvers import central_difference_jacobian
-from forceasm.validation import as_array, positive
+from forceasm.validation import as_array, count, finite, positive, real
+
+#: The App. C bound is refused when the Fisher information is this ill-conditioned:
+#: beyond it double precision leaves fewer than about four correct digits.
+CRB_MAX_CONDITION = 1e12
 
 
 class ContactModelError(ValueError):
@@ -47,7 +51,7 @@ class ContactModelError(ValueError):
 
 
 def _clearance(c) -> float:
-    c = float(c)
+    c = real(c, "c")
     if not np.isfinite(c) or not 0.0 < c < 1.0:
         raise ValueError(f"c (clearance ratio (R - r)/R) must lie in (0, 1), got {c!r}")
     return c
@@ -355,11 +359,9 @@ def tpc6d_point(x_hp, radius: float, c: float) -> tuple[np.ndarray, np.ndarray, 
 
 def uniform_angles(n_points: int, dphi: float, phi_start: float = 0.0) -> np.ndarray:
     """``φ_i = φ_start + i Δφ/N``, ``i = 0…N−1``: N evenly spaced angles of sweep ``Δφ = Nε`` (C‑41, C‑43)."""
-    n = int(n_points)
-    if n != n_points or n < 1:
-        raise ValueError(f"n_points must be a positive integer, got {n_points!r}")
+    n = count(n_points, "n_points", minimum=1)
     dphi = positive(dphi, "dphi")
-    return float(phi_start) + np.arange(n) * (dphi / n)
+    return finite(phi_start, "phi_start") + np.arange(n) * (dphi / n)
 
 
 def fisher_2d(phi, rho: float, r: float) -> np.ndarray:
@@ -415,6 +417,11 @@ def crb_2d_detail(n_points: int, rho: float, dphi: float, r: float, *, phi_start
     info = bias_information_2d(uniform_angles(n_points, dphi, phi_start), rho, r)
     if n_points < minimum_measurements(1, k_b=3, k_z=3, k_x=3):
         raise ValueError(f"n_points must be at least 3 (II-6 with k_h = 1), got {n_points}")
+    condition = np.linalg.cond(info)
+    if not condition <= CRB_MAX_CONDITION:
+        raise ValueError(f"dphi = {dphi!r} rad is too small a sweep: the Fisher information is singular to "
+                         f"double precision (condition number {condition:.3g} > {CRB_MAX_CONDITION:g}), "
+                         "so the biases cannot be told apart")
     cov = np.linalg.inv(info)
     return CramerRaoBound2D(
         bias=np.sqrt(np.diag(cov)[:3]),
@@ -461,7 +468,8 @@ def crb_2d_closed_form(n_points: int, rho: float, dphi: float, r: float, *, prin
     ``σ(δρ) ≥ √(12(ρ² + 1)r/N)/Δφ`` and ``σ(δb6) ≥ √(12r/N)/(ρΔφ)`` (C‑52 corrected;
     ``printed=True`` gives the printed ``√(12r/(Nρ))/Δφ``, which is wrong).
     """
-    N, rho, dphi, r = float(n_points), positive(rho, "rho"), positive(dphi, "dphi"), positive(r, "r")
+    N = float(count(n_points, "n_points", minimum=1))
+    rho, dphi, r = positive(rho, "rho"), positive(dphi, "dphi"), positive(r, "r")
     lam1 = N * dphi**2 / (12 * r)
     lam2 = N * dphi**2 / (12 * (rho**2 + 1) * r) * (rho**2 * dphi**2 / 60 + 1)
     position = (np.sqrt(12 * r / N) / dphi, np.sqrt(12 * r * (rho**2 + 1) / N) / dphi * (1 - rho**2 * dphi**2 / 120))

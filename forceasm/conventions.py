@@ -102,7 +102,7 @@ def planar_twist_about(center, omega: float) -> np.ndarray:
     array([ 1., -2.,  1.])
     """
     c = as_array(center, "center", (..., 2))
-    w = np.asarray(omega, dtype=float)
+    w = as_array(omega, "omega")
     return np.stack([c[..., 1] * w, -c[..., 0] * w, np.broadcast_to(w, c.shape[:-1])], -1)
 
 

@@ -60,10 +60,12 @@ import numpy as np
 from scipy.optimize import linprog
 
 from forceasm.conventions import rotation_center, transform_accommodation
-from forceasm.validation import as_array
+from forceasm.validation import as_array, count, fraction, nonnegative
 
 #: Relative singular-value threshold below which a wrench matrix counts as rank deficient.
 RANK_RTOL = 1e-9
+#: :func:`random_fixture` gives up after this many draws (the default bound needs a few).
+RANDOM_FIXTURE_MAX_DRAWS = 10_000
 
 
 class NotDeterministicError(ValueError):
@@ -161,9 +163,24 @@ def singular_values(W) -> np.ndarray:
 
 
 def wrench_rank(W, rtol: float = RANK_RTOL) -> int:
-    """Numerical rank of ``W``: singular values above ``rtol`` times the largest."""
+    """Numerical rank of ``W``: singular values above ``rtol`` times the largest.
+
+    The threshold is relative, so the rank does not depend on the units of ``W``
+    (a zero ``W`` has rank 0).
+
+    >>> wrench_rank([[1, 0, 0], [0, 1, 1], [-0.5, 0.5, 1]])              # Fig. 2
+    3
+    >>> wrench_rank(1e-200 * np.array([[1, 0, 0], [0, 1, 1], [-0.5, 0.5, 1]]))
+    3
+    >>> wrench_rank([[1, 0.707, 0], [0, 0.707, 1], [-1, 0, 1]])          # Fig. 3
+    2
+    """
     s = singular_values(W)
-    return int(np.sum(s > rtol * max(s[0], 1.0)))
+    return _rank(s, fraction(rtol, "rtol"))
+
+
+def _rank(s: np.ndarray, rtol: float) -> int:
+    return int(np.sum(s > rtol * s[0]))
 
 
 def free_twist(W) -> np.ndarray:
@@ -240,7 +257,7 @@ def detaching_cone_rays(W, tol: float = 1e-9) -> np.ndarray:
     for rows in itertools.combinations(range(m), n - 1):
         sub = W[:, rows].T
         _, s, vt = np.linalg.svd(sub)
-        if np.sum(s > RANK_RTOL * max(s[0], 1.0)) != n - 1:
+        if _rank(s, RANK_RTOL) != n - 1:
             continue
         d = vt[-1]
         for cand in (d, -d):
@@ -639,7 +656,12 @@ def design_admittance(W, nu=None, alpha=None) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"the design matrix α* of alpha must be positive definite (Eq. 58); "
                          f"its symmetric part has eigenvalue {min_eig:.4g}")
     Bv = -np.linalg.inv(W.T)
-    return Bv @ nu, Bv @ alpha_star @ Bv.T
+    with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+        v0, A = Bv @ nu, Bv @ alpha_star @ Bv.T
+    if not (np.all(np.isfinite(v0)) and np.all(np.isfinite(A))):
+        raise ValueError(f"W is too badly scaled for the design: v0 and A overflow (W⁻ᵀ has entries up to "
+                         f"{np.abs(Bv).max():.3g}); rescale the fixture's lengths")
+    return v0, A
 
 
 def equal_force_design(W, approach_rate: float = 1.0, contact_force: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
@@ -692,19 +714,29 @@ def basis_rotation_centers(W) -> list[tuple[np.ndarray | None, str]]:
 # --------------------------------------------------------------------------- #
 
 
-def random_fixture(dim: int, seed: int, min_singular_value: float = 0.1) -> np.ndarray:
+def random_fixture(dim: int, seed: int, min_singular_value: float = 0.1, *,
+                   max_draws: int = RANDOM_FIXTURE_MAX_DRAWS) -> np.ndarray:
     """A random minimum deterministic fixture: ``N`` fixels at points in ``[−1, 1]^d``, random unit normals.
 
     ``dim`` is 3 (planar) or 6 (spatial). Redraws until the smallest singular value of
-    ``W`` is at least ``min_singular_value``, so that results are well conditioned.
+    ``W`` is at least ``min_singular_value``, so that results are well conditioned;
+    ``ValueError`` after ``max_draws`` draws without one.
+
+    >>> W = random_fixture(3, seed=0)
+    >>> W.shape, is_deterministic(W), bool(singular_values(W)[-1] >= 0.1)
+    ((3, 3), True, True)
     """
     if dim not in (3, 6):
-        raise ValueError(f"dim must be 3 (planar) or 6 (spatial), got {dim}")
+        raise ValueError(f"dim must be 3 (planar) or 6 (spatial), got {dim!r}")
+    min_singular_value = nonnegative(min_singular_value, "min_singular_value")
+    max_draws = count(max_draws, "max_draws", minimum=1)
     rng = np.random.default_rng(seed)
     space = 2 if dim == 3 else 3
-    while True:
+    for _ in range(max_draws):
         points = rng.uniform(-1, 1, (dim, space))
         directions = rng.normal(size=(dim, space))
         W = wrench_matrix(points, directions)
         if singular_values(W)[-1] >= min_singular_value:
             return W
+    raise ValueError(f"no fixture with smallest singular value >= min_singular_value = {min_singular_value:g} "
+                     f"in max_draws = {max_draws} draws; ask for a smaller one")

@@ -70,7 +70,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from forceasm import fixtures, quasistatic
-from forceasm.validation import as_array, positive
+from forceasm.validation import MAX_TIME_STEPS, as_array, nonnegative, positive, time_steps
 
 #: Relative tolerance for "this inequality is active" and "this ray satisfies the cone".
 CONE_RTOL = 1e-9
@@ -1237,7 +1237,8 @@ def _full_contact_motion(W, H, g, v0, A, mu, dt, tol):
 
 
 def simulate_insertion_friction(fixture, mu, initial_poses, dt: float = 1e-3, max_time: float = 1.0,
-                                gap_tol: float = 1e-12, tol: float = 1e-9) -> np.ndarray:
+                                gap_tol: float = 1e-12, tol: float = 1e-9, *,
+                                max_steps: int = MAX_TIME_STEPS) -> np.ndarray:
     """Extension: :func:`forceasm.quasistatic.simulate_insertion` (finite motion, 1992) with Coulomb friction.
 
     Same model — a convex planar workpiece, fixels fixed in the world, the damper
@@ -1251,10 +1252,12 @@ def simulate_insertion_friction(fixture, mu, initial_poses, dt: float = 1e-3, ma
     produce it. Status per trial (:data:`FINITE_STATUSES`): ``"assembled"`` (every gap
     closed and held), ``"jammed"`` (zero twist), ``"no_consistent_motion"`` or
     ``"timeout"`` (still moving at ``max_time``, e.g. creeping into a wedged state).
+    ``ValueError`` if ``max_time/dt`` exceeds ``max_steps`` steps.
     Contact points are assumed to stay on their faces (true for small misalignments).
     """
     q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
-    dt, max_time = positive(dt, "dt"), positive(max_time, "max_time")
+    dt, max_time, steps = time_steps(dt, max_time, max_steps=max_steps)
+    gap_tol, tol = nonnegative(gap_tol, "gap_tol"), nonnegative(tol, "tol")
     mu = _require_mu(mu)
     tangents = dataclasses.replace(fixture, face_normals=fixture.face_normals @ _ROT90.T)
     n, m = q.shape[0], fixture.fixel_points.shape[0]
@@ -1262,7 +1265,7 @@ def simulate_insertion_friction(fixture, mu, initial_poses, dt: float = 1e-3, ma
     status = np.full(n, "timeout", dtype=object)
     running = np.ones(n, bool)
     previous = np.zeros(n, dtype=int)           # index into combos of the last accepted modes
-    for step in range(int(np.ceil(max_time / dt))):
+    for step in range(steps):
         idx = np.flatnonzero(running)
         if idx.size == 0:
             break

@@ -67,7 +67,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from forceasm import fixtures
-from forceasm.validation import as_array, positive
+from forceasm.validation import MAX_TIME_STEPS, as_array, count, nonnegative, positive, time_steps
 
 STATUSES = ("inserted", "timeout", "slid_off", "no_lcp_solution")
 
@@ -259,17 +259,19 @@ class InsertionResult:
 
 
 def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, max_time: float = 1.0,
-                       gap_tol: float = 1e-12, record: bool = False) -> InsertionResult:
+                       gap_tol: float = 1e-12, record: bool = False, *,
+                       max_steps: int = MAX_TIME_STEPS) -> InsertionResult:
     """Quasi-static LCP time stepping of Eq. (13) from each initial pose ``(n, 3)`` (or one ``(3,)``).
 
     ``dt`` and ``max_time`` in s; ``gap_tol`` (length unit) is how closed every gap must
     be, before and after a step with all fixels pushing, for a trial to count as inserted.
+    ``ValueError`` if ``max_time/dt`` exceeds ``max_steps`` steps.
     Initial poses must not penetrate (every gap ≥ −gap_tol) and every fixel must face its
     segment; ``ValueError`` names the offending trials otherwise.
     """
     q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
-    dt = positive(dt, "dt")
-    max_time = positive(max_time, "max_time")
+    dt, max_time, steps = time_steps(dt, max_time, max_steps=max_steps)
+    gap_tol = nonnegative(gap_tol, "gap_tol")
     n, m = q.shape[0], fixture.fixel_points.shape[0]
     g0 = gaps(fixture, q)
     bad = np.flatnonzero(np.any(g0 < -gap_tol, axis=1))
@@ -290,7 +292,6 @@ def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, 
     was_active = np.zeros((n, m), dtype=bool)
     hist = {"time": [0.0], "poses": [q.copy()], "forces": [np.zeros((n, m))], "gaps": [g0]} if record else None
 
-    steps = int(np.ceil(max_time / dt))
     for step in range(steps):
         idx = np.flatnonzero(running)
         if idx.size == 0:
@@ -577,7 +578,7 @@ def solve_lcp_warm(M: np.ndarray, q: np.ndarray, guess: np.ndarray, tol: float =
 
 
 def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_time: float = 1.0,
-                               gap_tol: float = 1e-12) -> InsertionResult:
+                               gap_tol: float = 1e-12, *, max_steps: int = MAX_TIME_STEPS) -> InsertionResult:
     """EXTENSION: :func:`simulate_insertion` for a spatial box fixture (frictionless, N = 6, 2^6 contact sets).
 
     ``box`` is a :class:`forceasm.spatial.BoxFixture`, ``(v0, A)`` the Eq. (13) controller
@@ -591,7 +592,8 @@ def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_
     q = as_array(initial_poses, "initial_poses", (..., 6)).reshape(-1, 6)
     v0 = as_array(v0, "v0", (6,))
     A = as_array(A, "A", (6, 6))
-    dt, max_time = positive(dt, "dt"), positive(max_time, "max_time")
+    dt, max_time, steps = time_steps(dt, max_time, max_steps=max_steps)
+    gap_tol = nonnegative(gap_tol, "gap_tol")
     n, m = q.shape[0], box.points.shape[0]
     R, p = spatial_rotations(q[:, 3:]), q[:, :3].copy()
     g0 = spatial_gaps(box, R, p)
@@ -609,7 +611,7 @@ def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_
     peak = np.zeros(n)
     lost = np.zeros(n, dtype=int)
     was_active = np.zeros((n, m), dtype=bool)
-    for step in range(int(np.ceil(max_time / dt))):
+    for step in range(steps):
         idx = np.flatnonzero(running)
         if idx.size == 0:
             break

@@ -156,6 +156,12 @@ def brown(
         if fun is None:
             raise ValueError("give fun(x) -> (n,) or component(x, i) -> float")
         f_vec = fun
+        m = np.shape(f_vec(np.asarray(x)))
+        if m != (n,):
+            # Brown's method eliminates one variable per equation: any equation beyond
+            # the n-th would be silently ignored, a missing one is an IndexError.
+            raise ValueError(f"fun must return {n} equations for {n} unknowns (the length of x0), "
+                             f"got shape {m}")
 
         def component(xs, i):
             return float(np.asarray(f_vec(np.asarray(xs)), dtype=float)[i])
@@ -334,8 +340,15 @@ def central_difference_jacobian(fun: Callable, x, step=1e-6) -> np.ndarray:
     array([[3., 2.],
            [0., 6.]])
     """
-    x = np.asarray(x, dtype=float)
-    steps = np.broadcast_to(np.asarray(step, dtype=float), x.shape)
+    x = as_array(x, "x")
+    step = as_array(step, "step")
+    try:
+        steps = np.broadcast_to(step, x.shape)
+    except ValueError as exc:
+        raise ValueError(f"step must be a scalar or one step per component of x {x.shape}, "
+                         f"got shape {step.shape}") from exc
+    if np.any(steps <= 0):
+        raise ValueError(f"step must be positive, got {step}")
     cols = []
     for i in range(x.size):
         e = np.zeros_like(x)

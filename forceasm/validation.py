@@ -45,16 +45,143 @@ def _shape_text(shape: tuple) -> str:
     return "(" + ", ".join(parts) + ("," if len(parts) == 1 else "") + ")"
 
 
-def positive(value: float, name: str) -> float:
-    """A finite, strictly positive scalar."""
-    v = float(value)
+def real(value, name: str) -> float:
+    """``value`` as a float, refusing what is not a real number (a string, a bool, an array).
+
+    >>> real(2, "b")
+    2.0
+    >>> real("30", "b")
+    Traceback (most recent call last):
+    ...
+    TypeError: b must be a real number, got str '30'
+    """
+    if isinstance(value, (str, bytes, bool, np.bool_)) or np.ndim(value) != 0:
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+    try:
+        return float(value)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}") from exc
+
+
+def finite(value, name: str) -> float:
+    """A finite real scalar.
+
+    >>> finite(float("nan"), "omega")
+    Traceback (most recent call last):
+    ...
+    ValueError: omega must be finite, got nan
+    """
+    v = real(value, name)
+    if not np.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return v
+
+
+def positive(value, name: str) -> float:
+    """A finite, strictly positive scalar.
+
+    >>> positive(0.5, "dphi")
+    0.5
+    >>> positive(-1, "tol")
+    Traceback (most recent call last):
+    ...
+    ValueError: tol must be a finite positive number, got -1
+    """
+    v = real(value, name)
     if not np.isfinite(v) or v <= 0:
         raise ValueError(f"{name} must be a finite positive number, got {value!r}")
     return v
 
 
-def nonnegative(value: float, name: str) -> float:
-    v = float(value)
+def nonnegative(value, name: str) -> float:
+    """A finite scalar ≥ 0.
+
+    >>> nonnegative(0, "mu")
+    0.0
+    """
+    v = real(value, name)
     if not np.isfinite(v) or v < 0:
         raise ValueError(f"{name} must be a finite non-negative number, got {value!r}")
     return v
+
+
+def fraction(value, name: str) -> float:
+    """A relative tolerance or fraction strictly between 0 and 1.
+
+    >>> fraction(1e-9, "rtol")
+    1e-09
+    >>> fraction(2, "rtol")
+    Traceback (most recent call last):
+    ...
+    ValueError: rtol must be a number in (0, 1), got 2
+    """
+    v = real(value, name)
+    if not 0 < v < 1:
+        raise ValueError(f"{name} must be a number in (0, 1), got {value!r}")
+    return v
+
+
+def count(value, name: str, *, minimum: int = 0, maximum: int | None = None) -> int:
+    """An integer in ``[minimum, maximum]`` (an integral float such as ``3.0`` is accepted).
+
+    ``maximum`` caps counts that set a run time (steps, draws), so that a typo cannot hang.
+
+    >>> count(12, "n_points", minimum=1)
+    12
+    >>> count(-10, "n_points", minimum=1)
+    Traceback (most recent call last):
+    ...
+    ValueError: n_points must be an integer >= 1, got -10
+    >>> count(10**9, "steps", maximum=10**6)
+    Traceback (most recent call last):
+    ...
+    ValueError: steps must be an integer <= 1000000, got 1000000000
+    """
+    v = real(value, name)
+    if not v.is_integer():
+        raise ValueError(f"{name} must be an integer, got {value!r}")
+    n = int(v)
+    if n < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if maximum is not None and n > maximum:
+        raise ValueError(f"{name} must be an integer <= {maximum}, got {value!r}")
+    return n
+
+
+def choice(value, name: str, options) -> object:
+    """``value`` if it is one of ``options``.
+
+    >>> choice("brown", "method", ("brown", "scipy"))
+    'brown'
+    >>> choice("newton", "method", ("brown", "scipy"))
+    Traceback (most recent call last):
+    ...
+    ValueError: method must be one of 'brown', 'scipy', got 'newton'
+    """
+    if not any(value == o and type(value) is type(o) for o in options):
+        raise ValueError(f"{name} must be one of {', '.join(repr(o) for o in options)}, got {value!r}")
+    return value
+
+
+#: Time-stepping simulations refuse more steps than this (about an hour of CPU at the
+#: planar model's speed): a mistyped ``dt`` or ``max_time`` must not run for days.
+MAX_TIME_STEPS = 1_000_000
+
+
+def time_steps(dt, max_time, *, max_steps: int = MAX_TIME_STEPS) -> tuple[float, float, int]:
+    """``(dt, max_time, steps)`` of a fixed-step simulation, ``steps = ⌈max_time/dt⌉ ≤ max_steps``.
+
+    >>> time_steps(1e-3, 1.0)
+    (0.001, 1.0, 1000)
+    >>> time_steps(1e-9, 1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: max_time / dt = 1e+09 steps exceeds max_steps = 1000000; use a larger dt or a shorter max_time
+    """
+    dt, max_time = positive(dt, "dt"), positive(max_time, "max_time")
+    max_steps = count(max_steps, "max_steps", minimum=1)
+    steps = int(np.ceil(max_time / dt))
+    if steps > max_steps:
+        raise ValueError(f"max_time / dt = {max_time / dt:.3g} steps exceeds max_steps = {max_steps}; "
+                         "use a larger dt or a shorter max_time")
+    return dt, max_time, steps

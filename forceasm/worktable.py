@@ -294,8 +294,32 @@ def inverse_kinematics(R, T, *, geometry: TableGeometry | None = None, check_ran
     array([311.336211, 311.336211, 311.336211, 311.336211, 311.336211,
            311.336211])
     """
-    legs = leg_construction(R, T, geometry=geometry).legs
-    return check_legs(legs, geometry=geometry) if check_range else legs
+    build = leg_construction(R, T, geometry=geometry)
+    if not check_range:
+        return build.legs
+    _check_pins_above_base(build)
+    return check_legs(build.legs, geometry=geometry)
+
+
+def _pins_above_base(build: LegConstruction) -> np.ndarray:
+    """Whether every pin C_k lies above the base plane: the jacks rise from the base (Fig. 5.1).
+
+    The closed form also solves the mirror pose below the base, with legs of a
+    plausible length; that branch is no pose of the table.
+    """
+    return np.all(build.C[..., 2] > 0.0, axis=-1)
+
+
+def _check_pins_above_base(build: LegConstruction) -> None:
+    below = ~_pins_above_base(build)
+    if np.any(below):
+        index = tuple(int(i) for i in np.argwhere(below)[0]) if below.ndim else ()
+        pair = int(np.argmin(build.C[index][..., 2])) + 1
+        where = f" at pose {index if len(index) > 1 else index[0]}" if index else ""
+        raise WorkspaceError(
+            f"pin C{pair} would be at z = {float(build.C[index][pair - 1, 2]):.6f} mm{where}, not above the "
+            "base plane: the jacks rise from the base (Fig. 5.1), so T must put the platform above it",
+            pose_index=index or None)
 
 
 # --------------------------------------------------------------------------- #
@@ -978,7 +1002,7 @@ def reachable(R, T, *, step_register: bool = False, geometry: TableGeometry | No
     g = geometry or dtabl()
     build = leg_construction(R, T, geometry=g)
     with np.errstate(invalid="ignore"):
-        ok = np.all((build.legs >= g.leg_min) & (build.legs <= g.leg_max), -1)
+        ok = np.all((build.legs >= g.leg_min) & (build.legs <= g.leg_max), -1) & _pins_above_base(build)
     if step_register:
         lo, hi = data.value(DATA_FILE, "position_number_range")
         steps = np.zeros(build.legs.shape, dtype=int)
