@@ -45,7 +45,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from forceasm.validation import as_array
+from forceasm.validation import as_array, finite, nonnegative, positive
 
 # --------------------------------------------------------------------------- #
 # small linear-algebra helpers
@@ -67,7 +67,11 @@ def skew(v) -> np.ndarray:
 
 
 def unskew(S) -> np.ndarray:
-    """Vector of a skew-symmetric matrix (the antisymmetric part of ``S``)."""
+    """Vector of a skew-symmetric matrix (the antisymmetric part of ``S``).
+
+    >>> unskew(skew([1.0, 2.0, 3.0]))
+    array([1., 2., 3.])
+    """
     S = as_array(S, "S", (..., 3, 3))
     return 0.5 * np.stack([S[..., 2, 1] - S[..., 1, 2], S[..., 0, 2] - S[..., 2, 0], S[..., 1, 0] - S[..., 0, 1]], -1)
 
@@ -78,8 +82,10 @@ def reciprocal_product(wrench, twist) -> np.ndarray:
     > 0: the twist is *repelling* (breaks the contact); = 0 *reciprocal*; < 0 *contrary*
     (Schimmels & Peshkin 1992, Eq. (1)). Vectorised over leading axes.
 
-    >>> reciprocal_product([0.0, 1.0, 2.0], [0.0, 1.0, -0.5])
-    array(0.)
+    >>> float(reciprocal_product([0.0, 1.0, 2.0], [0.0, 1.0, -0.5]))   # reciprocal
+    0.0
+    >>> reciprocal_product([[0.0, 1.0, 2.0], [1.0, 0.0, 0.0]], [0.0, 1.0, 0.0])   # repelling, reciprocal
+    array([1., 0.])
     """
     w = as_array(wrench, "wrench")
     t = as_array(twist, "twist")
@@ -117,6 +123,7 @@ def rotation_center(twist, tol: float = 1e-12):
     (array([2., 1.]), 'CCW')
     """
     t = as_array(twist, "twist", (3,))
+    tol = nonnegative(tol, "tol")
     scale = max(np.linalg.norm(t), 1.0)
     if abs(t[2]) <= tol * scale:
         return None, "translation"
@@ -129,6 +136,11 @@ def planar_transform(point) -> np.ndarray:
     ``T = [[1, 0, 0], [0, 1, 0], [−y, x, 1]]``. A twist moves to the new point as
     ``t′ = Tᵀ t``, a wrench as ``w′ = T⁻¹ w`` (so ``w = T w′``), and an accommodation
     matrix as ``A′ = Tᵀ A T``; the power ``w·t`` is unchanged.
+
+    >>> planar_transform([2.0, 1.0])
+    array([[ 1.,  0.,  0.],
+           [ 0.,  1.,  0.],
+           [-1.,  2.,  1.]])
     """
     x, y = as_array(point, "point", (2,))
     return np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-y, x, 1.0]])
@@ -145,7 +157,11 @@ def planar_twist_at(twist, point) -> np.ndarray:
 
 
 def planar_wrench_at(wrench, point) -> np.ndarray:
-    """Wrench referred to ``point``: same force, moment about ``point``."""
+    """Wrench referred to ``point``: same force, moment about ``point``.
+
+    >>> planar_wrench_at([0.0, 1.0, 2.0], [2.0, 0.0])   # fixel 3 of 1992 §VII: no moment about its own point
+    array([0., 1., 0.])
+    """
     w = as_array(wrench, "wrench", (..., 3))
     return w @ np.linalg.inv(planar_transform(point)).T
 
@@ -155,6 +171,11 @@ def transform_accommodation(A, point) -> np.ndarray:
 
     ``A`` maps a wrench at the origin to a twist at the origin; ``A′`` maps a wrench
     at ``point`` to a twist at ``point``.
+
+    >>> transform_accommodation(np.eye(3), [1.0, 0.0])
+    array([[1., 0., 0.],
+           [0., 2., 1.],
+           [0., 1., 1.]])
     """
     A = as_array(A, "A", (3, 3))
     T = planar_transform(point)
@@ -171,6 +192,9 @@ def twist_adjoint(R, p) -> np.ndarray:
 
     ``t_A = Ad @ t_B`` with ``Ad = [[R, [p]× R], [0, R]]`` (forceasm ordering; Pinocchio's
     ``SE3.action``). Wrenches ``[f; τ]`` map with ``inv(Ad).T``: see :func:`wrench_adjoint`.
+
+    >>> twist_adjoint(np.eye(3), [1.0, 0.0, 0.0]) @ [0, 0, 0, 0, 0, 1.0]   # spin about B's z, seen from A
+    array([ 0., -1.,  0.,  0.,  0.,  1.])
     """
     R = as_array(R, "R", (3, 3))
     p = as_array(p, "p", (3,))
@@ -182,7 +206,11 @@ def twist_adjoint(R, p) -> np.ndarray:
 
 
 def wrench_adjoint(R, p) -> np.ndarray:
-    """6×6 map of wrenches ``[f; τ]`` from frame B to frame A: ``[[R, 0], [[p]× R, R]]``."""
+    """6×6 map of wrenches ``[f; τ]`` from frame B to frame A: ``[[R, 0], [[p]× R, R]]``.
+
+    >>> wrench_adjoint(np.eye(3), [1.0, 0.0, 0.0]) @ [0, 1.0, 0, 0, 0, 0]   # a y force at B has a z moment about A
+    array([0., 1., 0., 0., 0., 1.])
+    """
     R = as_array(R, "R", (3, 3))
     p = as_array(p, "p", (3,))
     X = np.zeros((6, 6))
@@ -198,22 +226,38 @@ def _swap_halves(x, name: str) -> np.ndarray:
 
 
 def to_drake(x) -> np.ndarray:
-    """forceasm ``[v; ω]`` (or ``[f; τ]``) → Drake ``[ω; v]`` (or ``[τ; f]``); batches on leading axes."""
+    """forceasm ``[v; ω]`` (or ``[f; τ]``) → Drake ``[ω; v]`` (or ``[τ; f]``); batches on leading axes.
+
+    >>> to_drake([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    array([4., 5., 6., 1., 2., 3.])
+    """
     return _swap_halves(x, "spatial vector")
 
 
 def from_drake(x) -> np.ndarray:
-    """Drake ``[ω; v]`` / ``[τ; f]`` → forceasm ``[v; ω]`` / ``[f; τ]``."""
+    """Drake ``[ω; v]`` / ``[τ; f]`` → forceasm ``[v; ω]`` / ``[f; τ]``.
+
+    >>> from_drake([4.0, 5.0, 6.0, 1.0, 2.0, 3.0])
+    array([1., 2., 3., 4., 5., 6.])
+    """
     return _swap_halves(x, "Drake spatial vector")
 
 
 def to_pinocchio(x) -> np.ndarray:
-    """forceasm → Pinocchio ordering. Both are ``[linear; angular]``: a checked copy."""
+    """forceasm → Pinocchio ordering. Both are ``[linear; angular]``: a checked copy.
+
+    >>> to_pinocchio([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    array([1., 2., 3., 4., 5., 6.])
+    """
     return as_array(x, "spatial vector", (..., 6)).copy()
 
 
 def from_pinocchio(x) -> np.ndarray:
-    """Pinocchio ``Motion.vector`` / ``Force.vector`` → forceasm ordering (the same; a checked copy)."""
+    """Pinocchio ``Motion.vector`` / ``Force.vector`` → forceasm ordering (the same; a checked copy).
+
+    >>> from_pinocchio([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    array([1., 2., 3., 4., 5., 6.])
+    """
     return as_array(x, "Pinocchio spatial vector", (..., 6)).copy()
 
 
@@ -223,22 +267,43 @@ def from_pinocchio(x) -> np.ndarray:
 
 
 def check_rotation(R, name: str = "R", tol: float = 1e-9) -> np.ndarray:
-    """``R`` as an array after checking ``RᵀR = I`` and ``det R = +1`` within ``tol``."""
+    """``R`` as an array after checking ``RᵀR = I`` and ``det R = +1`` within ``tol``.
+
+    >>> check_rotation(np.eye(3)).shape
+    (3, 3)
+    >>> check_rotation(2 * np.eye(3))
+    Traceback (most recent call last):
+    ...
+    ValueError: R is not a rotation matrix (orthogonality error 3.00e+00, det 8.)
+    """
     R = as_array(R, name, (..., 3, 3))
+    tol = positive(tol, "tol")
     err = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(initial=0.0)
-    if err > tol or np.any(np.linalg.det(R) < 0):
-        raise ValueError(f"{name} is not a rotation matrix (orthogonality error {err:.2e}, det {np.linalg.det(R)})")
+    det = np.linalg.det(R)
+    if err > tol or np.any(det < 0):
+        raise ValueError(f"{name} is not a rotation matrix (orthogonality error {err:.2e}, "
+                         f"det {np.array2string(np.asarray(det), precision=6)})")
     return R
 
 
 def rotvec_to_matrix(rotvec) -> np.ndarray:
-    """``R = exp([φ]×)`` for a rotation vector ``φ = δ a`` (rad); vectorised over ``(..., 3)``."""
+    """``R = exp([φ]×)`` for a rotation vector ``φ = δ a`` (rad); vectorised over ``(..., 3)``.
+
+    >>> rotvec_to_matrix([0.0, 0.0, np.pi / 2]).round(12)
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
     r = as_array(rotvec, "rotvec", (..., 3))
     return Rotation.from_rotvec(r.reshape(-1, 3)).as_matrix().reshape(r.shape[:-1] + (3, 3))
 
 
 def matrix_to_rotvec(R) -> np.ndarray:
-    """Rotation vector with ``|φ| ≤ π`` of a rotation matrix."""
+    """Rotation vector with ``|φ| ≤ π`` of a rotation matrix.
+
+    >>> matrix_to_rotvec([[0, -1, 0], [1, 0, 0], [0, 0, 1]]).round(6)
+    array([0.      , 0.      , 1.570796])
+    """
     R = check_rotation(R)
     return Rotation.from_matrix(R.reshape(-1, 3, 3)).as_rotvec().reshape(R.shape[:-2] + (3,))
 
@@ -247,12 +312,18 @@ def axis_angle_to_matrix(axis, angle) -> np.ndarray:
     """Euler axis–angle matrix ``cosδ I + (1 − cosδ) a aᵀ + sinδ [a]×`` (Pham Eq. 4.x; Rodrigues' formula).
 
     ``axis`` need not be unit length; a zero axis raises ``ValueError``.
+
+    >>> axis_angle_to_matrix([0.0, 0.0, 2.0], np.pi / 2).round(12)
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
     """
     a = as_array(axis, "axis", (3,))
     n = np.linalg.norm(a)
     if n == 0:
         raise ValueError("axis must be non-zero")
     a = a / n
+    angle = finite(angle, "angle")
     c, s = np.cos(angle), np.sin(angle)
     return c * np.eye(3) + (1 - c) * np.outer(a, a) + s * skew(a)
 
@@ -261,13 +332,22 @@ def euler_zyz_to_matrix(angles) -> np.ndarray:
     """``R = Rz(φ) Ry(θ) Rz(ψ)`` for ``angles = (φ, θ, ψ)`` (Pham Eq. 5.4a); vectorised.
 
     The third column ``(cosφ sinθ, sinφ sinθ, cosθ)`` is the rotated z axis.
+
+    >>> euler_zyz_to_matrix([0.0, np.pi / 2, 0.0]).round(12)   # θ = 90°: z turns onto x
+    array([[ 0.,  0.,  1.],
+           [ 0.,  1.,  0.],
+           [-1.,  0.,  0.]])
     """
     e = as_array(angles, "angles", (..., 3))
     return Rotation.from_euler("ZYZ", e.reshape(-1, 3)).as_matrix().reshape(e.shape[:-1] + (3, 3))
 
 
 def matrix_to_euler_zyz(R) -> np.ndarray:
-    """``(φ, θ, ψ)`` with θ ∈ [0, π]; at θ = 0 or π only φ ± ψ is defined (ψ is set to 0)."""
+    """``(φ, θ, ψ)`` with θ ∈ [0, π]; at θ = 0 or π only φ ± ψ is defined (ψ is set to 0).
+
+    >>> matrix_to_euler_zyz(euler_zyz_to_matrix([0.1, 0.2, 0.3])).round(12)
+    array([0.1, 0.2, 0.3])
+    """
     import warnings
 
     R = check_rotation(R)
@@ -277,13 +357,23 @@ def matrix_to_euler_zyz(R) -> np.ndarray:
 
 
 def xyz_to_matrix(angles) -> np.ndarray:
-    """Elementary rotations about the fixed x, y, z axes in that order: ``R = Rz(θz) Ry(θy) Rx(θx)``."""
+    """Elementary rotations about the fixed x, y, z axes in that order: ``R = Rz(θz) Ry(θy) Rx(θx)``.
+
+    >>> xyz_to_matrix([np.pi / 2, 0.0, 0.0]).round(12)
+    array([[ 1.,  0.,  0.],
+           [ 0.,  0., -1.],
+           [ 0.,  1.,  0.]])
+    """
     e = as_array(angles, "angles", (..., 3))
     return Rotation.from_euler("xyz", e.reshape(-1, 3)).as_matrix().reshape(e.shape[:-1] + (3, 3))
 
 
 def matrix_to_xyz(R) -> np.ndarray:
-    """Inverse of :func:`xyz_to_matrix` (θy ∈ [−π/2, π/2])."""
+    """Inverse of :func:`xyz_to_matrix` (θy ∈ [−π/2, π/2]).
+
+    >>> matrix_to_xyz(xyz_to_matrix([0.1, 0.2, 0.3])).round(12)
+    array([0.1, 0.2, 0.3])
+    """
     import warnings
 
     R = check_rotation(R)
@@ -308,7 +398,11 @@ def rodrigues_to_matrix(rho) -> np.ndarray:
 
 
 def matrix_to_rodrigues(R) -> np.ndarray:
-    """Rodrigues parameters ``2 tan(δ/2) a`` of ``R``; ``ValueError`` at δ = π where they are infinite."""
+    """Rodrigues parameters ``2 tan(δ/2) a`` of ``R``; ``ValueError`` at δ = π where they are infinite.
+
+    >>> matrix_to_rodrigues(rotvec_to_matrix([0.0, 0.0, np.pi / 2])).round(12)   # 2 tan(45°) = 2
+    array([0., 0., 2.])
+    """
     phi = matrix_to_rotvec(R)
     delta = np.linalg.norm(phi, axis=-1, keepdims=True)
     if np.any(np.isclose(delta, np.pi, atol=1e-9)):
@@ -319,7 +413,11 @@ def matrix_to_rodrigues(R) -> np.ndarray:
 
 
 def rodrigues_to_rotvec(rho) -> np.ndarray:
-    """Rotation vector ``δ a`` of Rodrigues parameters ``2 tan(δ/2) a``."""
+    """Rotation vector ``δ a`` of Rodrigues parameters ``2 tan(δ/2) a``.
+
+    >>> rodrigues_to_rotvec([0.0, 0.0, 2.0]).round(12)
+    array([0.        , 0.        , 1.57079633])
+    """
     r = as_array(rho, "rho", (..., 3))
     n = np.linalg.norm(r, axis=-1, keepdims=True)
     scale = np.where(n > 1e-8, 2 * np.arctan(n / 2) / np.where(n > 1e-8, n, 1.0), 1.0 - n**2 / 12)
