@@ -67,9 +67,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from forceasm import fixtures
-from forceasm.validation import MAX_TIME_STEPS, as_array, count, nonnegative, positive, time_steps
+from forceasm.validation import MAX_TIME_STEPS, as_array, choice, count, nonnegative, positive, time_steps
 
 STATUSES = ("inserted", "timeout", "slid_off", "no_lcp_solution")
+#: The rejection samplers give up after this many rounds of redrawing (each round draws n poses).
+MAX_REDRAW_ROUNDS = 1000
 
 
 @dataclass(frozen=True)
@@ -100,6 +102,11 @@ def fixture_from_polygon(vertices, fixel_points, fixel_normals, v0, A, tol: floa
 
     Each fixel must lie on an edge of the outline whose inward normal is its force
     direction; ``ValueError`` names the fixel otherwise.
+
+    >>> f = fixture_from_polygon([[0, 0], [2, 0], [2, 1], [0, 1]], [[1, 0], [0, 0.5], [2, 0.5]], [[0, 1], [1, 0], [-1, 0]], np.zeros(3), np.eye(3))
+    >>> f.face_segments[0]
+    array([[0., 0.],
+           [2., 0.]])
     """
     V = as_array(vertices, "vertices", (None, 2))
     P = as_array(fixel_points, "fixel_points", (None, 2))
@@ -129,7 +136,12 @@ def fixture_from_polygon(vertices, fixel_points, fixel_normals, v0, A, tol: floa
 
 
 def example_fixture(nu=None, alpha=None) -> PlanarFixture:
-    """The §VII fixture on the chosen workpiece of ``data/schimmels1992/fixture.toml``, with the designed ``(v0, A)``."""
+    """The §VII fixture on the chosen workpiece of ``data/schimmels1992/fixture.toml``, with the designed ``(v0, A)``.
+
+    >>> fixture = example_fixture()
+    >>> np.round(fixture.v0, 4), fixture.fixel_points.shape
+    (array([ 0.4142, -3.8284,  1.4142]), (3, 2))
+    """
     from forceasm import data
 
     geometry = data.load("schimmels1992/fixture.toml")
@@ -150,7 +162,12 @@ def _rotations(theta: np.ndarray) -> np.ndarray:
 
 
 def gaps(fixture: PlanarFixture, poses) -> np.ndarray:
-    """Signed gaps ``g_i(q)`` (n, m) of every fixel at poses ``(n, 3)``; ≥ 0 apart, < 0 penetrating."""
+    """Signed gaps ``g_i(q)`` (n, m) of every fixel at poses ``(n, 3)``; ≥ 0 apart, < 0 penetrating.
+
+    >>> gaps(example_fixture(), [[0.0, 0.0, 0.0], [0.03, 0.01, 0.0]]).round(4)
+    array([[0.    , 0.    , 0.    ],
+           [0.0141, 0.03  , 0.01  ]])
+    """
     q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
     R = _rotations(q[:, 2])
     a = fixture.fixel_points                       # contact points at q*, body frame
@@ -161,7 +178,13 @@ def gaps(fixture: PlanarFixture, poses) -> np.ndarray:
 
 
 def wrench_matrices(fixture: PlanarFixture, poses) -> np.ndarray:
-    """``W(q)`` (n, 3, m) at poses ``(n, 3)``: columns ``[R n_i; p_i × R n_i]``."""
+    """``W(q)`` (n, 3, m) at poses ``(n, 3)``: columns ``[R n_i; p_i × R n_i]``.
+
+    >>> wrench_matrices(example_fixture(), [[0.0, 0.0, 0.0]])[0].round(4)   # W of 1992 §VII at q*
+    array([[ 0.7071,  1.    ,  0.    ],
+           [-0.7071,  0.    ,  1.    ],
+           [-2.8284, -1.    ,  2.    ]])
+    """
     q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
     normals = fixture.face_normals @ np.swapaxes(_rotations(q[:, 2]), 1, 2)
     p = fixture.fixel_points[None]
@@ -183,6 +206,11 @@ def screw_step(poses: np.ndarray, twists: np.ndarray, dt: float) -> np.ndarray:
 
     A body point ``r`` obeys ``ṙ = v + ω ẑ × r``, so after ``dt``
     ``r′ = R(ωdt) r + [sin(ωdt)/ω I + (1 − cos ωdt)/ω J] v``, ``J = [[0, −1], [1, 0]]``.
+
+    >>> screw_step(np.zeros((1, 3)), np.array([[0.0, 0.0, np.pi / 2]]), 1.0).round(12)   # a quarter turn in place
+    array([[0.        , 0.        , 1.57079633]])
+    >>> screw_step(np.zeros((1, 3)), np.array([[1.0, -2.0, 1.0]]), np.pi).round(12)   # half a turn about (2, 1)
+    array([[4.        , 2.        , 3.14159265]])
     """
     v, w = twists[:, :2], twists[:, 2]
     angle = w * dt
@@ -201,6 +229,10 @@ def solve_lcp(M: np.ndarray, q: np.ndarray, tol: float = 1e-12) -> tuple[np.ndar
     ``M_CC z_C = −q_C``, kept if ``z_C ≥ 0`` and ``(Mz + q)_C̄ ≥ 0``. Returns
     ``(z, solved)``; the solution is unique for a P-matrix ``M`` (the designed
     ``dt·α*`` near q*), otherwise the one with the fewest contacts is returned.
+
+    >>> z, solved = solve_lcp(np.eye(2)[None], np.array([[-1.0, 2.0]]))
+    >>> z, solved
+    (array([[1., 0.]]), array([ True]))
     """
     n, m = q.shape
     z = np.zeros((n, m))
@@ -268,6 +300,10 @@ def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, 
     ``ValueError`` if ``max_time/dt`` exceeds ``max_steps`` steps.
     Initial poses must not penetrate (every gap ≥ −gap_tol) and every fixel must face its
     segment; ``ValueError`` names the offending trials otherwise.
+
+    >>> r = simulate_insertion(example_fixture(), [[0.03, 0.01, 0.0]])
+    >>> str(r.status[0]), r.contact_order[0], np.round(r.final_forces[0], 6)
+    ('inserted', array([2, 0, 1]), array([1., 1., 1.]))
     """
     q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
     dt, max_time, steps = time_steps(dt, max_time, max_steps=max_steps)
@@ -356,7 +392,11 @@ def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, 
 
 
 def pose_from_twist(fixture: PlanarFixture, twists) -> np.ndarray:
-    """Pose reached from q* by moving along the world-origin twist ``d`` for unit time (Eq. 7, ``q = q* + d δt``)."""
+    """Pose reached from q* by moving along the world-origin twist ``d`` for unit time (Eq. 7, ``q = q* + d δt``).
+
+    >>> pose_from_twist(example_fixture(), [[0.0, 0.0, 0.1]]).round(6)
+    array([[0. , 0. , 0.1]])
+    """
     d = as_array(twists, "twists", (..., 3)).reshape(-1, 3)
     return screw_step(np.zeros_like(d), d, 1.0)
 
@@ -367,12 +407,17 @@ def sample_cone_poses(fixture: PlanarFixture, n: int, magnitude: float, seed: in
 
     First-order gaps are ``Wᵀd = λ·magnitude/‖d‖ ≥ 0``; finite rotation can still make
     a few poses penetrate. Those are redrawn; returns ``(poses (n, 3), redrawn)``.
+
+    >>> poses, redrawn = sample_cone_poses(example_fixture(), 4, 0.03, seed=0)
+    >>> poses.shape, bool(np.all(gaps(example_fixture(), poses) >= 0))
+    ((4, 3), True)
     """
+    n = count(n, "n", minimum=1)
     positive(magnitude, "magnitude")
     rng = np.random.default_rng(seed)
     Bv = fixtures.nominal_velocity_basis(fixture.wrench_matrix)
     out, redrawn = [], 0
-    while sum(len(o) for o in out) < n:
+    for _ in _redraw_rounds("magnitude", magnitude, lambda: sum(len(o) for o in out) < n):
         lam = rng.exponential(size=(n, Bv.shape[1]))
         d = -lam @ Bv.T
         d *= magnitude / np.linalg.norm(d, axis=1, keepdims=True)
@@ -387,18 +432,34 @@ def sample_box_poses(fixture: PlanarFixture, n: int, half_widths, seed: int) -> 
     """Uniform random poses in ``|x|, |y|, |θ| ≤ half_widths`` (length, length, rad), keeping the non-penetrating ones.
 
     Returns ``(poses (n, 3), rejected)``.
+
+    >>> poses, rejected = sample_box_poses(example_fixture(), 4, [0.05, 0.05, 0.02], seed=0)
+    >>> poses.shape, bool(np.all(np.abs(poses) <= [0.05, 0.05, 0.02]))
+    ((4, 3), True)
     """
+    n = count(n, "n", minimum=1)
     h = as_array(half_widths, "half_widths", (3,))
     if np.any(h <= 0):
         raise ValueError(f"half_widths must be positive, got {h}")
     rng = np.random.default_rng(seed)
     out, rejected = [], 0
-    while sum(len(o) for o in out) < n:
+    for _ in _redraw_rounds("half_widths", h, lambda: sum(len(o) for o in out) < n):
         poses = rng.uniform(-h, h, size=(4 * n, 3))
         ok = np.all(gaps(fixture, poses) >= 0, axis=1) & _faces_ok(fixture, poses)
         rejected += int(np.sum(~ok))
         out.append(poses[ok])
     return np.concatenate(out)[:n], rejected
+
+
+def _redraw_rounds(name: str, value, wanted):
+    """Rounds of a rejection sampler while ``wanted()``; ``ValueError`` after :data:`MAX_REDRAW_ROUNDS`."""
+    for k in range(MAX_REDRAW_ROUNDS):
+        if not wanted():
+            return
+        yield k
+    if wanted():
+        raise ValueError(f"fewer than the wanted poses survive {MAX_REDRAW_ROUNDS} rounds of redrawing: at "
+                         f"{name} = {value} nearly every pose penetrates the fixture; ask for a smaller {name}")
 
 
 def _faces_ok(fixture: PlanarFixture, poses: np.ndarray) -> np.ndarray:
@@ -413,9 +474,14 @@ def monte_carlo(fixture: PlanarFixture, magnitudes, n: int = 1000, seed: int = 0
     ``mode="cone"`` samples Eq. (7) errors of norm ``magnitude`` (:func:`sample_cone_poses`);
     ``mode="box"`` samples poses uniformly in ``±magnitude`` (x, y) and ``±magnitude/2`` rad
     (:func:`sample_box_poses`). Returns one summary dict per magnitude.
+
+    >>> row = monte_carlo(example_fixture(), [0.03], n=20)[0]
+    >>> row['success_rate'], row['trials']
+    (1.0, 20)
     """
-    if mode not in ("cone", "box"):
-        raise ValueError(f"mode must be 'cone' or 'box', got {mode!r}")
+    choice(mode, "mode", ("cone", "box"))
+    n = count(n, "n", minimum=1)
+    magnitudes = as_array(magnitudes, "magnitudes")
     rows = []
     for k, mag in enumerate(np.atleast_1d(np.asarray(magnitudes, dtype=float))):
         if mode == "cone":
@@ -450,7 +516,13 @@ def monte_carlo(fixture: PlanarFixture, magnitudes, n: int = 1000, seed: int = 0
 
 
 def spatial_rotations(rotvecs) -> np.ndarray:
-    """Rotation matrices (n, 3, 3) of rotation vectors (n, 3) (Rodrigues' formula, vectorised)."""
+    """Rotation matrices (n, 3, 3) of rotation vectors (n, 3) (Rodrigues' formula, vectorised).
+
+    >>> spatial_rotations([[0.0, 0.0, np.pi / 2]]).round(12)
+    array([[[ 0., -1.,  0.],
+            [ 1.,  0.,  0.],
+            [ 0.,  0.,  1.]]])
+    """
     phi = np.asarray(rotvecs, dtype=float).reshape(-1, 3)
     theta = np.linalg.norm(phi, axis=1)
     K = _skew_batch(phi)
@@ -467,14 +539,24 @@ def _skew_batch(v: np.ndarray) -> np.ndarray:
 
 
 def spatial_rotvecs(R: np.ndarray) -> np.ndarray:
-    """Rotation vectors (n, 3) of rotation matrices (n, 3, 3)."""
+    """Rotation vectors (n, 3) of rotation matrices (n, 3, 3).
+
+    >>> spatial_rotvecs(spatial_rotations([[0.1, 0.2, 0.3]])).round(12)
+    array([[0.1, 0.2, 0.3]])
+    """
     from scipy.spatial.transform import Rotation
 
     return Rotation.from_matrix(R).as_rotvec().reshape(-1, 3)
 
 
 def spatial_gaps(box, R, p) -> np.ndarray:
-    """Signed gaps (n, m) of a :class:`forceasm.spatial.BoxFixture` at poses ``R`` (n, 3, 3), ``p`` (n, 3)."""
+    """Signed gaps (n, m) of a :class:`forceasm.spatial.BoxFixture` at poses ``R`` (n, 3, 3), ``p`` (n, 3).
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> box = load_fixture_321()
+    >>> spatial_gaps(box, np.eye(3)[None], np.array([[0.0, 0.0, 0.01]])).round(6)   # lifted 0.01: the three base fixels open
+    array([[0.01, 0.01, 0.01, 0.  , 0.  , 0.  ]])
+    """
     a = box.points
     face = np.einsum("nab,mb->nma", R, a) + p[:, None, :]
     normals = np.einsum("nab,mb->nma", R, box.normals)
@@ -482,7 +564,13 @@ def spatial_gaps(box, R, p) -> np.ndarray:
 
 
 def spatial_wrench_matrices(box, R) -> np.ndarray:
-    """``W(q)`` (n, 6, m): columns ``[R n_i; p_i × R n_i]``."""
+    """``W(q)`` (n, 6, m): columns ``[R n_i; p_i × R n_i]``.
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> box = load_fixture_321()
+    >>> np.allclose(spatial_wrench_matrices(box, np.eye(3)[None])[0], box.W)
+    True
+    """
     normals = np.einsum("nab,mb->nma", R, box.normals)
     torque = np.cross(box.points[None], normals)
     return np.concatenate([normals, torque], axis=-1).transpose(0, 2, 1)
@@ -493,6 +581,10 @@ def spatial_feet_on_faces(box, R, p) -> np.ndarray:
 
     In body coordinates ``Rᵀ(p_i − p)`` the in-face coordinates must stay within the box
     ``[0, a] × [0, b] × [0, c]``; the coordinate along the normal is the gap, not checked here.
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> spatial_feet_on_faces(load_fixture_321(), np.eye(3)[None], np.zeros((1, 3)))
+    array([[ True,  True,  True,  True,  True,  True]])
     """
     local = np.einsum("nba,nmb->nma", R, box.points[None] - p[:, None, :])
     inside = (local >= -1e-12) & (local <= box.size + 1e-12)
@@ -505,6 +597,10 @@ def spatial_screw_step(R: np.ndarray, p: np.ndarray, twists: np.ndarray, dt: flo
 
     World points obey ``ẋ = v + ω × x``, so ``x′ = E x + J v`` with ``E = exp([ω]× dt)`` and
     ``J = dt (I + (1 − cos θ)/θ² [φ]× + (θ − sin θ)/θ³ [φ]×²)``, ``φ = ω dt``, ``θ = |φ|``.
+
+    >>> R, p = spatial_screw_step(np.eye(3)[None], np.zeros((1, 3)), np.array([[0.0, -1.0, 0.0, 0.0, 0.0, 1.0]]), np.pi)
+    >>> p.round(12)   # half a turn about the z axis through (1, 0, 0)
+    array([[2., 0., 0.]])
     """
     v, w = twists[:, :3], twists[:, 3:]
     phi = w * dt
@@ -520,14 +616,25 @@ def spatial_screw_step(R: np.ndarray, p: np.ndarray, twists: np.ndarray, dt: flo
 
 
 def spatial_pose_from_twist(twists) -> np.ndarray:
-    """Poses (n, 6) reached from q* along world-origin twists ``d`` (n, 6) in unit time (1992 Eq. 7)."""
+    """Poses (n, 6) reached from q* along world-origin twists ``d`` (n, 6) in unit time (1992 Eq. 7).
+
+    >>> spatial_pose_from_twist([[0.01, 0.0, 0.0, 0.0, 0.0, 0.0]]).round(12)
+    array([[0.01, 0.  , 0.  , 0.  , 0.  , 0.  ]])
+    """
     d = as_array(twists, "twists", (..., 6)).reshape(-1, 6)
     R, p = spatial_screw_step(np.broadcast_to(np.eye(3), (len(d), 3, 3)).copy(), np.zeros((len(d), 3)), d, 1.0)
     return np.concatenate([p, spatial_rotvecs(R)], axis=1)
 
 
 def sample_spatial_cone_twists(W, n: int, magnitude: float, seed: int) -> np.ndarray:
-    """Detaching twists ``d = −B_v λ`` (λ_i ~ Exp(1)) of norm ``magnitude`` (1992 Eq. 7), shape (n, 6)."""
+    """Detaching twists ``d = −B_v λ`` (λ_i ~ Exp(1)) of norm ``magnitude`` (1992 Eq. 7), shape (n, 6).
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> d = sample_spatial_cone_twists(load_fixture_321().W, 3, 0.02, seed=0)
+    >>> np.linalg.norm(d, axis=1).round(12), bool(np.all(d @ load_fixture_321().W >= 0))
+    (array([0.02, 0.02, 0.02]), True)
+    """
+    n = count(n, "n", minimum=1)
     positive(magnitude, "magnitude")
     rng = np.random.default_rng(seed)
     Bv = fixtures.nominal_velocity_basis(W)
@@ -539,9 +646,15 @@ def sample_spatial_cone_poses(box, n: int, magnitude: float, seed: int) -> tuple
     """Initial poses (n, 6) from :func:`sample_spatial_cone_twists`, redrawing those finite motion makes penetrate.
 
     Returns ``(poses, twists, redrawn)``.
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> poses, twists, redrawn = sample_spatial_cone_poses(load_fixture_321(), 3, 0.02, seed=0)
+    >>> poses.shape, twists.shape
+    ((3, 6), (3, 6))
     """
+    n = count(n, "n", minimum=1)
     poses, twists, redrawn, k = [], [], 0, 0
-    while sum(len(x) for x in poses) < n:
+    for _ in _redraw_rounds("magnitude", magnitude, lambda: sum(len(x) for x in poses) < n):
         d = sample_spatial_cone_twists(box.W, n, magnitude, seed + 7919 * k)
         q = spatial_pose_from_twist(d)
         R = spatial_rotations(q[:, 3:])
@@ -559,6 +672,10 @@ def solve_lcp_warm(M: np.ndarray, q: np.ndarray, guess: np.ndarray, tol: float =
     All guesses are solved in one batch of identity-padded systems; the problems whose
     guess is not a solution go through the enumeration. Same result as :func:`solve_lcp`
     whenever the solution is unique (a P-matrix ``M``).
+
+    >>> z, solved = solve_lcp_warm(np.eye(2)[None], np.array([[-1.0, 2.0]]), np.array([[True, False]]))
+    >>> z, solved
+    (array([[1., 0.]]), array([ True]))
     """
     n, m = q.shape
     block = guess[:, :, None] & guess[:, None, :]
@@ -588,6 +705,13 @@ def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_
     penetrate, :func:`solve_lcp_warm`) and moves along
     the twist by an exact screw motion. Same statuses and fields as
     :func:`simulate_insertion` (``final_poses`` (n, 6)); no ``record``.
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> box = load_fixture_321()
+    >>> v0, A = box.equal_force_design()
+    >>> r = simulate_insertion_spatial(box, v0, A, [[0.0, 0.0, 0.01, 0.0, 0.0, 0.0]])
+    >>> str(r.status[0]), np.round(r.final_forces[0], 6)
+    ('inserted', array([1., 1., 1., 1., 1., 1.]))
     """
     q = as_array(initial_poses, "initial_poses", (..., 6)).reshape(-1, 6)
     v0 = as_array(v0, "v0", (6,))
