@@ -70,7 +70,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from forceasm import fixtures, quasistatic
-from forceasm.validation import MAX_TIME_STEPS, as_array, nonnegative, positive, time_steps
+from forceasm.validation import MAX_TIME_STEPS, as_array, count, nonnegative, positive, real, time_steps
 
 #: Relative tolerance for "this inequality is active" and "this ray satisfies the cone".
 CONE_RTOL = 1e-9
@@ -149,10 +149,7 @@ def _tangents_and_mu(W: np.ndarray, W_tangent, mu) -> tuple[np.ndarray, float]:
 
 def _require_mu(mu, T: np.ndarray | None = None) -> float:
     """A finite μ ≥ 0; with tangents ``T``, μ > 0 also needs every tangent to be non-zero."""
-    try:
-        value = float(mu)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"mu must be a real number, got {mu!r}") from exc
+    value = real(mu, "mu")
     if not math.isfinite(value) or value < 0:
         raise ValueError(f"mu must be a finite non-negative friction coefficient, got {mu!r}")
     if value > 0 and T is not None and not np.all(np.any(T != 0, axis=1)):
@@ -194,6 +191,12 @@ def pyramid_edges(W, W_tangent, mu) -> np.ndarray:
     (conservative), at the cost of admitting a tangential force up to ``√2 μ`` along
     the diagonals. Edge order: signs ``(−,−), (+,−), (+,+), (−,+)`` (around the pyramid).
     ``W_tangent`` is ``(2, N, N)``: two orthogonal unit tangents per fixel.
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> box = load_fixture_321()
+    >>> E = pyramid_edges(box.W, box.W_tangent, 0.1)
+    >>> E.shape, np.allclose(E.mean(axis=0), box.W)
+    ((4, 6, 6), True)
     """
     W = _require_fixture(W)
     T = _require_tangents(W, W_tangent)
@@ -217,6 +220,12 @@ def edge_stack(W, W_tangent, mu) -> np.ndarray:
 
     Planar (``W_tangent`` of shape ``(N, N)``): ``E = [W⁻, W⁺]`` (Eqs. 10–11).
     Spatial (``(2, N, N)``): the four edges of :func:`pyramid_edges`.
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> E = edge_stack(W, W_hat, 0.25)     # E[0] = W⁻ = W − μŴ, E[1] = W⁺ (Eqs. 10–11)
+    >>> E[0]
+    array([[ 1.  , -0.25],
+           [-0.25,  1.  ]])
     """
     W = _require_fixture(W)
     T = _require_tangents(W, W_tangent)
@@ -323,6 +332,11 @@ def characteristic_determinants(W, W_tangent, mu) -> tuple[np.ndarray, np.ndarra
     Returns ``(choices, values)``: ``choices[c]`` the edge index per fixel (0 = "−",
     1 = "+" for r = 2), ``values[c]`` the left side of Eq. (4). The forces are
     characteristic (in the sense of Eq. 4) when every value is > 0.
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> choices, dets = characteristic_determinants(W, W_hat, 0.25)   # 1 − μ² or 1 + μ²
+    >>> choices.tolist(), dets
+    ([[0, 0], [0, 1], [1, 0], [1, 1]], array([0.9375, 1.0625, 1.0625, 0.9375]))
     """
     W = _require_fixture(W)
     T = _require_tangents(W, W_tangent)
@@ -476,7 +490,14 @@ def _subcone_rays(L: np.ndarray, D: np.ndarray | None) -> np.ndarray:
 
 
 def active_rows(L, y, tol: float = CONE_RTOL) -> np.ndarray:
-    """Indices of the rows of ``L`` that a ray ``y`` meets with equality (the faces it lies on)."""
+    """Indices of the rows of ``L`` that a ray ``y`` meets with equality (the faces it lies on).
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> L = subspace_conditions(W, W_hat, 0.25, 0)
+    >>> active_rows(L, cone_edges(L)[0])
+    array([3])
+    """
+    tol = nonnegative(tol, "tol")
     L = as_array(L, "L", (None, None))
     y = as_array(y, "y", (L.shape[1],))
     return np.flatnonzero(np.abs(_row_normalised(L) @ (y / np.linalg.norm(y))) <= tol)
@@ -503,7 +524,13 @@ def paper_edge_search(L, trials=None, tol: float = CONE_RTOL) -> list[EdgeTrial]
     ``trials`` defaults to every (N−1)-subset with every other row as the last row
     (singular ``M`` skipped). Rows are 0-based. Table 1 is
     ``trials = [((0,), 1), ((1,), 2), ((2,), 3), ((3,), 0)]`` on ``{1}L``.
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> trials = paper_edge_search(subspace_conditions(W, W_hat, 0.25, 0))
+    >>> len(trials), sum(t.is_edge for t in trials)
+    (12, 6)
     """
+    tol = nonnegative(tol, "tol")
     L = as_array(L, "L", (None, None))
     m, n = L.shape
     if trials is None:
@@ -531,6 +558,11 @@ def rescale_edges(L, edges, preferred_rows) -> np.ndarray:
 
     This is step 3's normalisation with a chosen "last row"; the paper prints its edges
     with such a choice, which it does not state (reconstructed per example in the data files).
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> L = subspace_conditions(W, W_hat, 0.25, 0)
+    >>> np.round(L[0] @ rescale_edges(L, cone_edges(L), [0]).T, 12)   # row 0 reads −1 on both edges
+    array([-1., -1.])
     """
     L = as_array(L, "L", (None, None))
     edges = as_array(edges, "edges", (None, L.shape[1]))
@@ -566,13 +598,24 @@ def subspace_edges(W, W_tangent, mu) -> list[np.ndarray]:
     every edge meets one condition strictly, Eq. 55 of 1992). Unlike
     :func:`accommodation_basis_friction` this does not refuse μ ≥ μ*: above μ* some
     sub-cones have no edges (an empty array).
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> [e.round(6) for e in subspace_edges(W, W_hat, 0.25)]
+    [array([[ 0.941176, -0.235294],
+           [ 0.235294, -0.941176]]), array([[-0.941176,  0.235294],
+           [-0.235294,  0.941176]])]
     """
     W = _require_fixture(W)
     return _subspace_edge_lists(W, *_tangents_and_mu(W, W_tangent, mu))
 
 
 def lift_edge(b_v, b_a) -> np.ndarray:
-    """Eq. (15): the basis matrix of a sub-cone edge, ``unstring(−b_vi ⊗ b_aj) = −b_vi b_ajᵀ`` (rank one)."""
+    """Eq. (15): the basis matrix of a sub-cone edge, ``unstring(−b_vi ⊗ b_aj) = −b_vi b_ajᵀ`` (rank one).
+
+    >>> lift_edge([-1.0, 0.0], [1.0, -0.25]) + 0.0
+    array([[ 1.  , -0.25],
+           [ 0.  ,  0.  ]])
+    """
     return -np.outer(b_v, b_a)
 
 
@@ -586,6 +629,10 @@ def accommodation_basis_friction(W, W_tangent, mu) -> list[np.ndarray]:
     the N² basis matrices of 1992 Eq. (55), in its order and scale.
 
     Raises :class:`FrictionTooHighError` at μ ≥ μ* (:func:`max_characteristic_friction`).
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> len(accommodation_basis_friction(W, W_hat, 0.25))
+    4
     """
     W = _require_fixture(W)
     T = _require_tangents(W, W_tangent)
@@ -599,7 +646,12 @@ def accommodation_basis_friction(W, W_tangent, mu) -> list[np.ndarray]:
 
 
 def basis_labels(W, W_tangent, mu) -> list[tuple[int, int]]:
-    """``(subspace i, edge j)`` (0-based) of each matrix of :func:`accommodation_basis_friction`, same order."""
+    """``(subspace i, edge j)`` (0-based) of each matrix of :func:`accommodation_basis_friction`, same order.
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> basis_labels(W, W_hat, 0.25)
+    [(0, 0), (0, 1), (1, 0), (1, 1)]
+    """
     return [(i, j) for i, rays in enumerate(subspace_edges(W, W_tangent, mu)) for j in range(len(rays))]
 
 
@@ -609,7 +661,12 @@ def basis_labels(W, W_tangent, mu) -> list[tuple[int, int]]:
 
 
 def symmetric_part(A) -> np.ndarray:
-    """Eq. (20): ``(A + Aᵀ)/2``, vectorised over a stack ``(..., N, N)``; ``xᵀAx = xᵀ sym(A) x`` (Eqs. 21–23)."""
+    """Eq. (20): ``(A + Aᵀ)/2``, vectorised over a stack ``(..., N, N)``; ``xᵀAx = xᵀ sym(A) x`` (Eqs. 21–23).
+
+    >>> symmetric_part([[1.0, 2.0], [0.0, 1.0]])
+    array([[1., 1.],
+           [1., 1.]])
+    """
     A = as_array(A, "A", (..., None, None))
     return 0.5 * (A + np.swapaxes(A, -1, -2))
 
@@ -620,6 +677,11 @@ def power_matrix(W, A) -> np.ndarray:
     For a basis matrix of subspace j only row j of P is non-zero (``Wᵀ(−b_vj) = e_j``);
     by Sylvester's law of inertia ``sym(P) = Wᵀ sym(A) W`` is PD iff ``sym(A)`` is.
     It is the 1992 design matrix α* (Eq. 57 there).
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> power_matrix(W, [[1.0, 2.0], [0.0, 1.0]])
+    array([[1., 2.],
+           [0., 1.]])
     """
     W = as_array(W, "W", (None, None))
     A = as_array(A, "A", (..., W.shape[0], W.shape[0]))
@@ -627,7 +689,11 @@ def power_matrix(W, A) -> np.ndarray:
 
 
 def dominance_margins(S) -> np.ndarray:
-    """Row margins ``S_jj − Σ_{k≠j} |S_jk|`` (§3.3): S is strictly dominant iff all are > 0 (then PD)."""
+    """Row margins ``S_jj − Σ_{k≠j} |S_jk|`` (§3.3): S is strictly dominant iff all are > 0 (then PD).
+
+    >>> dominance_margins([[2.0, -0.5], [-0.5, 1.0]])
+    array([1.5, 0.5])
+    """
     S = as_array(S, "S", (..., None, None))
     if S.shape[-1] != S.shape[-2]:
         raise ValueError(f"S must be square (shape (..., n, n)), got shape {S.shape}")
@@ -663,6 +729,11 @@ def max_dominance_design(W, basis) -> DominanceDesign:
     entries of ``S(α) = Σ α_k sym(P_k)`` and the margin ``t``; maximise ``t`` subject to
     ``S_jj(α) − Σ_l u_jl ≥ t``. Solved with HiGHS. A positive margin means a strictly
     dominant, hence PD, power matrix and so a PD ``A`` (step 4).
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> d = max_dominance_design(W, accommodation_basis_friction(W, W_hat, 0.25))
+    >>> round(d.margin, 6), bool(d.margin > 0)
+    (0.352941, True)
     """
     W = _require_fixture(W)
     stack = _basis_stack(W, basis)
@@ -710,6 +781,11 @@ def most_dominant_design(W, basis) -> DominanceDesign:
     the chosen matrices are weighted to contribute equal diagonals, then ``α`` is
     normalised to ``Σα = 1``. The result need not be dominant: check ``margin``.
     Raises ``ValueError`` if some row has no candidate.
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> d = most_dominant_design(W, accommodation_basis_friction(W, W_hat, 0.25))
+    >>> bool(d.margin > 0)
+    True
     """
     W = _require_fixture(W)
     stack = _basis_stack(W, basis)
@@ -740,7 +816,14 @@ def max_min_eigenvalue_design(W, basis, tol: float = 1e-7, max_iter: int = 2000)
     forms ``xᵀS(α)x``), so Kelley's cutting planes converge: each LP maximises ``t`` under
     ``t ≤ x_jᵀS(α)x_j`` for the eigenvectors ``x_j`` collected so far, until its bound is
     within ``tol`` of the best ``λ_min`` found. ``margin`` is that ``λ_min``.
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> d = max_min_eigenvalue_design(W, accommodation_basis_friction(W, W_hat, 0.25))
+    >>> bool(np.linalg.eigvalsh(symmetric_part(power_matrix(W, d.A)))[0] > 0)
+    True
     """
+    tol = positive(tol, "tol")
+    max_iter = count(max_iter, "max_iter", minimum=1)
     W = _require_fixture(W)
     stack = _basis_stack(W, basis)
     S = symmetric_part(power_matrix(W, stack))
@@ -798,7 +881,16 @@ def check_sufficient_friction(W, W_tangent, v0, A, mu, tol: float = 0.0) -> Suff
     (§A.1) says these six planar conditions are strict and relaxes them to "≤" only for
     the compact notation, a point it never returns to. The other rows pass up to
     round-off (relative ``CONE_RTOL``), since basis combinations meet many of them with equality.
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> A = max_dominance_design(W, accommodation_basis_friction(W, W_hat, 0.25)).A
+    >>> v0 = np.array([-1.0, -1.0])
+    >>> check_sufficient_friction(W, W_hat, v0, A, 0.25).ok
+    True
+    >>> check_sufficient_friction(W, W_hat, v0, A, 1.5).ok   # above μ* = 1
+    False
     """
+    tol = nonnegative(tol, "tol")
     W = _require_fixture(W)
     n = W.shape[0]
     v0 = as_array(v0, "v0", (n,))
@@ -860,6 +952,7 @@ def check_force_assembly_friction(W, W_tangent, v0, A, mu, tol: float = 0.0) -> 
     >>> check_force_assembly_friction(W, W_hat, [-1, -1], [[4, -1], [-1, 4]], 0.25).ok
     True
     """
+    tol = nonnegative(tol, "tol")
     W = _require_fixture(W)
     n = W.shape[0]
     v0 = as_array(v0, "v0", (n,))
@@ -941,7 +1034,15 @@ def contact_motion(W, W_tangent, v0, A, mu, contacts, tol: float = 1e-9) -> Cont
     hold for every force friction allows. Otherwise the first consistent combination
     (modes tried in :data:`CONTACT_MODES` order, no separation first) is returned.
     Planar and 2-DOF fixtures (one tangent per fixel).
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> A = max_dominance_design(W, accommodation_basis_friction(W, W_hat, 0.25)).A
+    >>> v0 = np.array([-1.0, -1.0])
+    >>> m = contact_motion(W, W_hat, v0, A, 0.25, [0])
+    >>> m.status, m.twist.round(6) + 0.0
+    ('moving', array([ 0., -1.]))
     """
+    tol = nonnegative(tol, "tol")
     W = _require_fixture(W)
     n = W.shape[0]
     T = _require_tangents(W, W_tangent)
@@ -1017,7 +1118,14 @@ def simulate_quasistatic(W, W_tangent, v0, A, mu, gaps, tol: float = 1e-9) -> li
     constant until the next gap closes. Returns one of :data:`OUTCOMES` per trial:
     ``"assembled"`` (every gap closed), ``"jammed"``, ``"no_consistent_motion"``,
     ``"lost_contact"`` (a contact opens: not force assembly) or ``"drifting"`` (no gap closes).
+
+    >>> W, W_hat = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])   # Example 1 of §3.2, the 2-DOF corner
+    >>> A = max_dominance_design(W, accommodation_basis_friction(W, W_hat, 0.25)).A
+    >>> v0 = np.array([-1.0, -1.0])
+    >>> simulate_quasistatic(W, W_hat, v0, A, 0.25, [[0.1, 0.2], [0.0, 0.3]])
+    ['assembled', 'assembled']
     """
+    tol = nonnegative(tol, "tol")
     W = _require_fixture(W)
     _, mu = _tangents_and_mu(W, W_tangent, mu)   # checked up front: an all-closed trial never reads them
     n = W.shape[0]
@@ -1070,6 +1178,14 @@ def cross_section(L, omega: float, window) -> np.ndarray:
     half-plane ``ω(τ − c × f) ≤ 0``, bounded by that edge's line of action. The
     intersection is clipped to ``window = [[x_min, x_max], [y_min, y_max]]`` and returned
     as polygon vertices ``(k, 2)``, counter-clockwise (``(0, 2)`` if empty).
+
+    >>> from forceasm.fixtures import wrench_matrix
+    >>> W = wrench_matrix([[-2, 1], [-1, -1], [2, -1]], [[1, 0], [0, 1], [0, 1]])   # Example 2 of §4.1 (data/schimmels1994)
+    >>> W_hat = wrench_matrix([[-2, 1], [-1, -1], [2, -1]], [[0, 1], [-1, 0], [-1, 0]])
+    >>> cross_section(subspace_conditions(W, W_hat, 0.25, 1), -1.0, ((-10, 10), (-10, 10))).round(4)
+    array([[ 0.5   ,  5.    ],
+           [-0.4   ,  1.4   ],
+           [ 1.2941,  1.8235]])
     """
     L = as_array(L, "L", (None, 3))
     (x0, x1), (y0, y1) = as_array(window, "window", (2, 2))
@@ -1105,7 +1221,11 @@ def _clip(poly: np.ndarray, a: np.ndarray, b: float) -> np.ndarray:
 
 
 def polygon_area(vertices) -> float:
-    """Shoelace area of a simple polygon ``(k, 2)`` (0 for fewer than three vertices)."""
+    """Shoelace area of a simple polygon ``(k, 2)`` (0 for fewer than three vertices).
+
+    >>> polygon_area([[0, 0], [2, 0], [2, 1], [0, 1]])
+    2.0
+    """
     v = as_array(vertices, "vertices", (None, 2))
     if len(v) < 3:
         return 0.0
@@ -1114,7 +1234,14 @@ def polygon_area(vertices) -> float:
 
 
 def cross_section_area(L, omega: float, window=((-1e3, 1e3), (-1e3, 1e3))) -> float:
-    """Area of :func:`cross_section` (for a bounded section, independent of a large enough window)."""
+    """Area of :func:`cross_section` (for a bounded section, independent of a large enough window).
+
+    >>> from forceasm.fixtures import wrench_matrix
+    >>> W = wrench_matrix([[-2, 1], [-1, -1], [2, -1]], [[1, 0], [0, 1], [0, 1]])   # Example 2 of §4.1 (data/schimmels1994)
+    >>> W_hat = wrench_matrix([[-2, 1], [-1, -1], [2, -1]], [[0, 1], [-1, 0], [-1, 0]])
+    >>> round(cross_section_area(subspace_conditions(W, W_hat, 0.25, 1), -1.0), 4)   # sub-cone 2 at a₃ = −1 is bounded
+    2.8588
+    """
     return polygon_area(cross_section(L, omega, window))
 
 
@@ -1254,6 +1381,10 @@ def simulate_insertion_friction(fixture, mu, initial_poses, dt: float = 1e-3, ma
     ``"timeout"`` (still moving at ``max_time``, e.g. creeping into a wedged state).
     ``ValueError`` if ``max_time/dt`` exceeds ``max_steps`` steps.
     Contact points are assumed to stay on their faces (true for small misalignments).
+
+    >>> from forceasm.quasistatic import example_fixture
+    >>> simulate_insertion_friction(example_fixture(), 0.0, [[0.03, 0.01, 0.0]])
+    array(['assembled'], dtype='<U9')
     """
     q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
     dt, max_time, steps = time_steps(dt, max_time, max_steps=max_steps)
