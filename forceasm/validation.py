@@ -45,6 +45,14 @@ def _shape_text(shape: tuple) -> str:
     return "(" + ", ".join(parts) + ("," if len(parts) == 1 else "") + ")"
 
 
+class ArgumentTypeError(TypeError, ValueError):
+    """An argument of the wrong type (a string or a bool where a number belongs).
+
+    A ``TypeError``, and also a ``ValueError`` so that callers which catch bad values
+    (every module raises ``ValueError`` for them) catch this too.
+    """
+
+
 def real(value, name: str) -> float:
     """``value`` as a float, refusing what is not a real number (a string, a bool, an array).
 
@@ -53,14 +61,14 @@ def real(value, name: str) -> float:
     >>> real("30", "b")
     Traceback (most recent call last):
     ...
-    TypeError: b must be a real number, got str '30'
+    forceasm.validation.ArgumentTypeError: b must be a real number, got str '30'
     """
     if isinstance(value, (str, bytes, bool, np.bool_)) or np.ndim(value) != 0:
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+        raise ArgumentTypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
     try:
         return float(value)
     except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}") from exc
+        raise ArgumentTypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}") from exc
 
 
 def finite(value, name: str) -> float:
