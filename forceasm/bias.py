@@ -39,11 +39,13 @@ from scipy.optimize import least_squares
 from forceasm import kinematics as kin
 from forceasm.conventions import skew
 from forceasm.solvers import central_difference_jacobian
-from forceasm.validation import as_array, count, finite, positive, real
+from forceasm.validation import as_array, choice, count, finite, positive, real
 
 #: The App. C bound is refused when the Fisher information is this ill-conditioned:
 #: beyond it double precision leaves fewer than about four correct digits.
 CRB_MAX_CONDITION = 1e12
+#: Cap on the estimators' pass and Newton-step counts (the thesis uses 1 pass, Newton needs < 10).
+MAX_PASSES = 1000
 
 
 class ContactModelError(ValueError):
@@ -89,14 +91,27 @@ def minimum_measurements(k_h: int, *, k_b: int = 6, k_z: int = 6, k_x: int = 6) 
 
 
 def contact_residual_fig_ii1(x1, x2, theta, R, r) -> np.ndarray:
-    """The Fig. II‑1 form ``(x1/sinθ)² − (x2 + x1 cotθ)² − (r² − R²)`` (zero on contact; θ ≠ 0)."""
-    x1, x2, th = (np.asarray(v, dtype=float) for v in (x1, x2, theta))
+    """The Fig. II‑1 form ``(x1/sinθ)² − (x2 + x1 cotθ)² − (r² − R²)`` (zero on contact; θ ≠ 0).
+
+    >>> round(float(contact_residual_fig_ii1(0.0, 0.1, 0.2, 1.0, 0.9)), 6)
+    0.18
+    """
+    x1, x2, th = (as_array(v, name) for v, name in ((x1, "x1"), (x2, "x2"), (theta, "theta")))
+    if np.any(np.sin(th) == 0):
+        raise ValueError("theta must not be a multiple of π (the Fig. II-1 form divides by sin θ)")
+    R, r = positive(R, "R"), positive(r, "r")
     return (x1 / np.sin(th)) ** 2 - (x2 + x1 / np.tan(th)) ** 2 - (r**2 - R**2)
 
 
 def contact_residual_c1(x1, x2, x6, R, r) -> np.ndarray:
-    """The C‑1 form ``(x2² − x1²) sin x6 + 2 x1 x2 cos x6 − (R² − r²) sin x6`` (lengths in any unit)."""
-    x1, x2, x6 = (np.asarray(v, dtype=float) for v in (x1, x2, x6))
+    """The C‑1 form ``(x2² − x1²) sin x6 + 2 x1 x2 cos x6 − (R² − r²) sin x6`` (lengths in any unit).
+
+    >>> x1, x2, x6 = pivot_contact_points([0.3], rho=0.5, c=0.012)[0]
+    >>> round(float(contact_residual_c1(x1, x2, x6, 1.0, 0.988)), 12)   # on contact
+    0.0
+    """
+    x1, x2, x6 = (as_array(v, name) for v, name in ((x1, "x1"), (x2, "x2"), (x6, "x6")))
+    R, r = positive(R, "R"), positive(r, "r")
     return (x2**2 - x1**2) * np.sin(x6) + 2 * x1 * x2 * np.cos(x6) - (R**2 - r**2) * np.sin(x6)
 
 
@@ -118,7 +133,11 @@ def contact_residual_2d(x, c) -> np.ndarray:
 
 
 def contact_gradient_2d(x, c) -> np.ndarray:
-    """``∂h/∂(x1, x2, x6)`` of C‑3; shape ``(..., 3)``."""
+    """``∂h/∂(x1, x2, x6)`` of C‑3; shape ``(..., 3)``.
+
+    >>> contact_gradient_2d([0.0, 0.1, 0.0], c=0.012).round(6)
+    array([ 0.2     ,  0.      , -0.013856])
+    """
     c = _clearance(c)
     x = as_array(x, "x", (..., 3))
     x1, x2, x6 = x[..., 0], x[..., 1], x[..., 2]
@@ -156,9 +175,13 @@ def lateral_offset_on_contact(x1, x6, c) -> np.ndarray:
     C‑3 is quadratic in ``x2``: ``sin x6 · x2² + 2 x1 cos x6 · x2 − (x1² + c(2 − c)) sin x6 = 0``;
     the root returned is the one with the tilt pointing along the offset (TPC6D's
     first guard).
+
+    >>> x2 = lateral_offset_on_contact(0.1, 0.2, c=0.012)
+    >>> round(float(x2), 6), round(float(contact_residual_2d([0.1, x2, 0.2], 0.012)), 12)
+    (0.033198, -0.0)
     """
     c = _clearance(c)
-    x1, x6 = np.broadcast_arrays(np.asarray(x1, float), np.asarray(x6, float))
+    x1, x6 = np.broadcast_arrays(as_array(x1, "x1"), as_array(x6, "x6"))
     if np.any(np.isclose(np.sin(x6), 0.0)):
         raise ValueError("x6 must be non-zero: an untilted peg is not in two-point contact")
     s, co = np.sin(x6), np.cos(x6)
@@ -228,6 +251,10 @@ def tpc6d(x_hp, radius: float, c: float, *, full_output: bool = False):
     OCR fixes applied (see the paper README): ``U = V − HP1² − c(2 − c)`` (printed
     ``V*HP1*HP1``), ``H1 = Y − 1 + (1 − c)·cosθ`` (printed ``H1= Y = 1.+…``) and, in
     branch 1, the second ``D122 = 0`` is ``D112 = 0``.
+
+    >>> h, dh = tpc6d([0.0, 0.0, 0.0, 0.0, 0.0, 0.0], radius=1.0, c=0.012)
+    >>> h.shape, dh.shape
+    ((2,), (2, 6))
     """
     c = _clearance(c)
     radius = positive(radius, "radius")
@@ -311,6 +338,10 @@ def tpc6d_point(x_hp, radius: float, c: float) -> tuple[np.ndarray, np.ndarray, 
     The recursive estimator evaluates the constraint some ten times per point (Newton
     steps onto the contact); numpy's per-call cost on 3-vectors dominated it. The
     test suite checks it against :func:`tpc6d` in every branch.
+
+    >>> h, dh, branch = tpc6d_point([0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 1.0, 0.012)
+    >>> h.shape, dh.shape, branch
+    ((2,), (2, 6), 1)
     """
     r1, r2, r3, f1, f2, f3 = x_hp.tolist() if isinstance(x_hp, np.ndarray) else map(float, x_hp)
     A, J = _rotation_and_right_jacobian(f1, f2, f3)
@@ -358,7 +389,11 @@ def tpc6d_point(x_hp, radius: float, c: float) -> tuple[np.ndarray, np.ndarray, 
 
 
 def uniform_angles(n_points: int, dphi: float, phi_start: float = 0.0) -> np.ndarray:
-    """``φ_i = φ_start + i Δφ/N``, ``i = 0…N−1``: N evenly spaced angles of sweep ``Δφ = Nε`` (C‑41, C‑43)."""
+    """``φ_i = φ_start + i Δφ/N``, ``i = 0…N−1``: N evenly spaced angles of sweep ``Δφ = Nε`` (C‑41, C‑43).
+
+    >>> uniform_angles(4, 0.2, phi_start=0.1)
+    array([0.1 , 0.15, 0.2 , 0.25])
+    """
     n = count(n_points, "n_points", minimum=1)
     dphi = positive(dphi, "dphi")
     return finite(phi_start, "phi_start") + np.arange(n) * (dphi / n)
@@ -371,6 +406,10 @@ def fisher_2d(phi, rho: float, r: float) -> np.ndarray:
     ``b2′ = b2 + q`` (C‑26/C‑27) and ``E[v vᵀ] = r I`` (C‑6). ``B = (1/r) Σ_n J_nᵀ J_n``
     with ``J_n`` the Jacobian of ``z(n)``. Size ``(N + 4)²``: use
     :func:`bias_information_2d` for large N.
+
+    >>> B = fisher_2d([0.0, 0.1, 0.2], rho=0.5, r=1e-4)
+    >>> B.shape, np.allclose(B, B.T)
+    ((7, 7), True)
     """
     phi = as_array(phi, "phi", (None,))
     rho = positive(rho, "rho")
@@ -388,6 +427,11 @@ def bias_information_2d(phi, rho: float, r: float) -> np.ndarray:
 
     ``B22`` is diagonal (``(ρ² + 1)/r`` per angle), so the Schur complement is a sum
     over the points and costs O(N).
+
+    >>> phi = uniform_angles(20, 0.3)
+    >>> S = fisher_2d(phi, 0.5, 1e-4)   # the Schur complement of the angle block
+    >>> np.allclose(bias_information_2d(phi, 0.5, 1e-4), S[:4, :4] - S[:4, 4:] @ np.linalg.inv(S[4:, 4:]) @ S[4:, :4])
+    True
     """
     phi = as_array(phi, "phi", (None,))
     rho = positive(rho, "rho")
@@ -413,7 +457,12 @@ class CramerRaoBound2D:
 
 
 def crb_2d_detail(n_points: int, rho: float, dphi: float, r: float, *, phi_start: float = 0.0) -> CramerRaoBound2D:
-    """Exact Cramér–Rao bound of App. C for N points spread uniformly over ``dphi`` (see :func:`crb_2d`)."""
+    """Exact Cramér–Rao bound of App. C for N points spread uniformly over ``dphi`` (see :func:`crb_2d`).
+
+    >>> bound = crb_2d_detail(50, rho=0.5, dphi=0.1, r=1e-4)   # data/simunovic1979/crb_study.toml
+    >>> bound.position_principal.round(4), round(bound.rho, 4)
+    (array([0.049 , 0.0548]), 0.0548)
+    """
     info = bias_information_2d(uniform_angles(n_points, dphi, phi_start), rho, r)
     if n_points < minimum_measurements(1, k_b=3, k_z=3, k_x=3):
         raise ValueError(f"n_points must be at least 3 (II-6 with k_h = 1), got {n_points}")
@@ -467,6 +516,10 @@ def crb_2d_closed_form(n_points: int, rho: float, dphi: float, r: float, *, prin
     ``√(1/λ1) = √(12r/N)/Δφ``, ``√(1/λ2) = √(12r(ρ² + 1)/N)/Δφ·[1 − ρ²Δφ²/120]`` (C‑50),
     ``σ(δρ) ≥ √(12(ρ² + 1)r/N)/Δφ`` and ``σ(δb6) ≥ √(12r/N)/(ρΔφ)`` (C‑52 corrected;
     ``printed=True`` gives the printed ``√(12r/(Nρ))/Δφ``, which is wrong).
+
+    >>> closed = crb_2d_closed_form(50, rho=0.5, dphi=0.1, r=1e-4)
+    >>> closed['position'].round(4), round(closed['b6'], 4)
+    (array([0.049 , 0.0548]), 0.098)
     """
     N = float(count(n_points, "n_points", minimum=1))
     rho, dphi, r = positive(rho, "rho"), positive(dphi, "dphi"), positive(r, "r")
@@ -483,7 +536,12 @@ def crb_2d_closed_form(n_points: int, rho: float, dphi: float, r: float, *, prin
 
 
 def angle_sums(phi) -> tuple[float, float]:
-    """``L1 = Σ_ij [1 − cos(φi − φj)]`` (C‑39) and ``L2 = (N/2) Σ_ijk [sin²(φi − φj) + cos(2φi − φj − φk) − cos(φi − φj)]`` (C‑40)."""
+    """``L1 = Σ_ij [1 − cos(φi − φj)]`` (C‑39) and ``L2 = (N/2) Σ_ijk [sin²(φi − φj) + cos(2φi − φj − φk) − cos(φi − φj)]`` (C‑40).
+
+    >>> L1, L2 = angle_sums([0.0, 0.1, 0.2])
+    >>> round(L1, 6), round(L2, 6)
+    (0.05985, 3e-06)
+    """
     phi = as_array(phi, "phi", (None,))
     n = phi.size
     if n < 2:
@@ -496,7 +554,11 @@ def angle_sums(phi) -> tuple[float, float]:
 
 
 def c46_polynomial_sum(n: int) -> int:
-    """``Σ_{i,j,k=1..N} (i⁴j² − i³j³ − i⁴jk + 2i³j²k − i²j²k²)`` evaluated exactly through power sums (C‑46)."""
+    """``Σ_{i,j,k=1..N} (i⁴j² − i³j³ − i⁴jk + 2i³j²k − i²j²k²)`` evaluated exactly through power sums (C‑46).
+
+    >>> c46_polynomial_sum(1), c46_polynomial_sum(2), c46_polynomial_sum(10)
+    (0, 0, 435600)
+    """
     if isinstance(n, bool) or int(n) != n or n < 1:
         raise ValueError(f"n must be a positive integer (the N of C-46), got {n!r}")
     i = np.arange(1, int(n) + 1, dtype=object)
@@ -1088,6 +1150,14 @@ def recursive_estimator(
         ``S⁻¹ − S⁻¹ H_p (H_pᵀ S⁻¹ H_p)⁻¹ H_pᵀ S⁻¹``, ``S = H_b Σ_b H_bᵀ + R``: its
         expectation is ``k_z − k_p = k_h`` (1 in 2‑D, 2 in 3‑D), the value the
         thesis' normalised log-likelihood "should converge to" (Ch. II §5).
+
+    >>> x = pivot_contact_points(np.linspace(0.1, 0.7, 40), rho=1.0, c=0.012)   # a pivoting sweep (C-26)
+    >>> b = np.array([0.05, -0.03, 0.02])
+    >>> z = x + b + np.random.default_rng(0).normal(scale=0.001, size=x.shape)
+    >>> model, R = PlanarContactModel(0.012), 1e-6 * np.eye(3)
+    >>> est = recursive_estimator(z, R, model, b0=np.zeros(3), b0_cov=0.01 * np.eye(3))
+    >>> np.round(est.estimate, 2), bool(np.all(np.abs(est.estimate - b) < 4 * np.sqrt(np.diag(est.bias_cov[-1]))))
+    (array([ 0.06, -0.03,  0.01]), True)
     """
     z = _measurements(z, model)
     n, kb, kx, kh = z.shape[0], model.k_b, model.k_x, model.k_h
@@ -1097,10 +1167,11 @@ def recursive_estimator(
     P0 = as_array(b0_cov, "b0_cov", (kb, kb))
     if not np.allclose(P0, P0.T) or np.any(np.linalg.eigvalsh(P0) <= 0):
         raise ValueError("b0_cov must be symmetric positive definite")
-    if int(iterations) != iterations or iterations < 1:
-        raise ValueError(f"iterations must be a positive integer, got {iterations!r}")
-    if linearize not in ("measurement", "previous"):
-        raise ValueError(f"linearize must be 'measurement' or 'previous', got {linearize!r}")
+    iterations = count(iterations, "iterations", minimum=1, maximum=MAX_PASSES)
+    choice(linearize, "linearize", ("measurement", "previous"))
+    newton_tol = positive(newton_tol, "newton_tol")
+    newton_max_iter = count(newton_max_iter, "newton_max_iter", minimum=1, maximum=MAX_PASSES)
+    check_fit = None if check_fit is None else positive(check_fit, "check_fit")
     info_b = info_0 = np.linalg.inv(P0)
     drift = None if bias_drift is None else as_array(bias_drift, "bias_drift", (kb, kb))
     if drift is not None and (not np.allclose(drift, drift.T) or np.any(np.linalg.eigvalsh(drift) < 0)):
@@ -1323,6 +1394,14 @@ def smooth_cost_terms(b, z, R, model: ContactModel, cost: str = "thesis") -> np.
     *multiplies* the constraint residual by its propagated variance.
     ``cost="ml"``: ``hᵀ (J R Jᵀ)⁻¹ h`` — the first-order maximum-likelihood weighting
     (our labelled extension).
+
+    >>> x = pivot_contact_points(np.linspace(0.1, 0.7, 40), rho=1.0, c=0.012)   # a pivoting sweep (C-26)
+    >>> b = np.array([0.05, -0.03, 0.02])
+    >>> z = x + b + np.random.default_rng(0).normal(scale=0.001, size=x.shape)
+    >>> model, R = PlanarContactModel(0.012), 1e-6 * np.eye(3)
+    >>> terms = smooth_cost_terms(b, z, R, model)
+    >>> terms.shape, bool(np.all(terms >= 0))
+    ((40,), True)
     """
     z = as_array(z, "z", (None, model.k_z))
     Rn = _measurement_covariances(R, z.shape[0], model.k_z)
@@ -1377,9 +1456,18 @@ def smooth_estimator(
         have zero rows and columns): ``M⁻¹`` with ``M = Σ Gᵀ V⁻¹ G`` for ``"ml"`` and
         the sandwich ``M⁻¹ (Σ Gᵀ W V W G) M⁻¹``, ``M = Σ Gᵀ W G``, ``W = V`` for
         ``"thesis"`` (``G = ∂h/∂b``).
+
+    >>> x = pivot_contact_points(np.linspace(0.1, 0.7, 40), rho=1.0, c=0.012)   # a pivoting sweep (C-26)
+    >>> b = np.array([0.05, -0.03, 0.02])
+    >>> z = x + b + np.random.default_rng(0).normal(scale=0.001, size=x.shape)
+    >>> model, R = PlanarContactModel(0.012), 1e-6 * np.eye(3)
+    >>> est = smooth_estimator(z, R, model, b0=np.zeros(3), cost="ml")    # the thesis' L″ is biased here
+    >>> np.round(est.estimate, 2), est.success
+    (array([ 0.05, -0.03,  0.02]), True)
     """
-    if cost not in ("thesis", "ml"):
-        raise ValueError(f"cost must be 'thesis' or 'ml', got {cost!r}")
+    choice(cost, "cost", ("thesis", "ml"))
+    xtol = positive(xtol, "xtol")
+    check_fit = None if check_fit is None else positive(check_fit, "check_fit")
     z = _measurements(z, model)
     Rn = _measurement_covariances(R, z.shape[0], model.k_z)
     b0 = as_array(b0, "b0", (model.k_b,))
@@ -1450,6 +1538,11 @@ def constrained_bias_crb(x_true, b_true, R, model: ContactModel, *, prior_cov=No
     a turn of the hole about its own axis leaves every contact unchanged, so the
     data alone never determine that bias component (the information is singular;
     ``ValueError`` then).
+
+    >>> x = pivot_contact_points(np.linspace(0.1, 0.7, 40), rho=1.0, c=0.012)
+    >>> cov = constrained_bias_crb(x, np.zeros(3), 1e-6 * np.eye(3), PlanarContactModel(0.012))
+    >>> cov.shape, bool(np.all(np.linalg.eigvalsh(cov) > 0))
+    ((3, 3), True)
     """
     x_true = as_array(x_true, "x_true", (None, model.k_x))
     b_true = as_array(b_true, "b_true", (model.k_b,))
