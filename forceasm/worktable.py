@@ -50,12 +50,14 @@ from forceasm import data
 from forceasm.conventions import (check_rotation, matrix_to_rodrigues, matrix_to_rotvec, rodrigues_to_matrix,
                                   rotvec_to_matrix)
 from forceasm.solvers import BrownResult, ConvergenceError, brown, deflation_roots
-from forceasm.validation import as_array, positive
+from forceasm.validation import as_array, choice, count, positive
 
 DATA_FILE = "pham1979/worktable.toml"
 #: Lengths within this distance (mm) of a jack limit count as on it: the floating-point
 #: noise of the closed forms (~1e-10 mm), far below one motor step (0.0127 mm).
 LENGTH_TOL = 1e-9
+#: :func:`root_census` refuses more multistart points than this (the chosen census uses 3000).
+MAX_CENSUS_STARTS = 1_000_000
 
 
 class WorkspaceError(ValueError):
@@ -222,6 +224,11 @@ def leg_construction(R, T, *, geometry: TableGeometry | None = None) -> LegConst
     (c) pin-D axis ``ŵ = λ(M − (M·n̂)/(AB·n̂) AB)`` with ``M = D − A`` (Eqs. 5.7–5.9), or
     ``AB/|AB|`` when ``AB·n̂ = 0``; (d) ``u = α(M − (M·ŵ)/(AB·ŵ) AB)`` with α > 0 scaling it
     to length ``u_k`` (û points up); (e) ``C = D − u``, legs ``|C − A|``, ``|C − B|``.
+
+    >>> b = leg_construction(np.eye(3), [0.0, 0.0, 290.0])
+    >>> b.legs.round(6), b.C[0].round(3)
+    (array([311.336211, 311.336211, 311.336211, 311.336211, 311.336211,
+           311.336211]), array([   0.   , -152.462,  270.   ]))
     """
     g = geometry or dtabl()
     R = check_rotation(R)
@@ -256,6 +263,13 @@ def check_legs(legs, *, geometry: TableGeometry | None = None) -> np.ndarray:
 
     Raises :class:`WorkspaceError` naming the first offending jack (1-based), its
     length and, for a batch, the pose index.
+
+    >>> check_legs([300.0, 310.0, 320.0, 330.0, 340.0, 350.0])
+    array([300., 310., 320., 330., 340., 350.])
+    >>> check_legs([300.0, 310.0, 320.0, 330.0, 340.0, 351.0])
+    Traceback (most recent call last):
+    ...
+    forceasm.worktable.WorkspaceError: jack 6 would be 351.000000 mm, outside its range [300, 350] mm
     """
     g = geometry or dtabl()
     legs = as_array(legs, "legs", (..., 6))
@@ -342,7 +356,12 @@ class PairTriangles:
 
 
 def pair_triangles(legs, *, geometry: TableGeometry | None = None) -> PairTriangles:
-    """``C_k = ½(|AB| + (ℓ²_2k−1 − ℓ²_2k)/|AB|)``, ``h_k = √(ℓ²_2k−1 − C_k²)`` (§5.2.3) and MOD."""
+    """``C_k = ½(|AB| + (ℓ²_2k−1 − ℓ²_2k)/|AB|)``, ``h_k = √(ℓ²_2k−1 − C_k²)`` (§5.2.3) and MOD.
+
+    >>> p = pair_triangles([300.0] * 6)
+    >>> p.foot.round(6), p.height.round(6)
+    (array([155., 155., 155.]), array([256.855991, 256.855991, 256.855991]))
+    """
     g = geometry or dtabl()
     legs = as_array(legs, "legs", (6,))
     first, second = legs[0::2], legs[1::2]
@@ -369,6 +388,10 @@ def fk_residuals(angles, legs, *, normal: str = "thesis", geometry: TableGeometr
     FUNCT's order: ``|D2−D1|² − T1², |D3−D2|² − T2², |D3−D1|² − T3²`` (mm², Eq. 5.13) and
     ``Ŵ_k · n̂`` (Eq. 5.14). ``normal="thesis"`` divides ``D1D2 × D1D3`` by CORD4's
     constant MOD; ``"exact"`` normalises it (same roots, better conditioned).
+
+    >>> R, T, info = forward_kinematics([300.0] * 6)   # all jacks at their shortest
+    >>> bool(np.abs(fk_residuals(info.angles, [300.0] * 6)).max() < 1e-5)
+    True
     """
     g = geometry or dtabl()
     if normal not in ("thesis", "exact"):
@@ -502,6 +525,7 @@ def forward_kinematics(legs, method: str = "brown", *, x0=None, geometry: TableG
     >>> round(float(T[2]), 6), np.allclose(T[:2], 0.0, atol=1e-6), info.iterations
     (276.845807, True, 5)
     """
+    choice(method, "method", ("brown", "scipy"))
     g = geometry or dtabl()
     legs = check_legs(as_array(legs, "legs", (6,)), geometry=g)
     start = np.full(6, data.value(DATA_FILE, "fk_initial_guess")) if x0 is None else as_array(x0, "x0", (6,))
@@ -539,6 +563,11 @@ def platform_pose(angles, legs, *, geometry: TableGeometry | None = None):
     """CORD4's pose from solved pair angles (listing 0683–0696): ``(R, T)``, R as built (not re-orthonormalised).
 
     Vectorised over ``(..., 6)`` angles.
+
+    >>> R, T, info = forward_kinematics([300.0] * 6)   # all jacks at their shortest
+    >>> R2, T2 = platform_pose(info.angles, [300.0] * 6)
+    >>> bool(np.allclose(T2, T))
+    True
     """
     g = geometry or dtabl()
     x = as_array(angles, "angles", (..., 6))
@@ -629,11 +658,23 @@ def is_feasible(angles, legs, *, max_rotation_deg: float = 90.0, geometry: Table
     (without it the symmetric 350×6 leg set has half-turned roots at z ≈ 100–143 mm).
     Some extreme leg sets also have a root standing on edge (δ ≈ 83–90°, one jack pair
     within 12° of the base): a bound below 80° removes it (see the paper README).
+
+    >>> R, T, info = forward_kinematics([300.0] * 6)   # all jacks at their shortest
+    >>> bool(is_feasible(info.angles, [300.0] * 6))
+    True
     """
     g = geometry or dtabl()
     x = as_array(angles, "angles", (..., 6))
+    max_rotation_deg = _rotation_bound(max_rotation_deg)
     R, _ = platform_pose(x, legs, geometry=g)
     return _feasible(x, R, max_rotation_deg)
+
+
+def _rotation_bound(max_rotation_deg) -> float:
+    bound = positive(max_rotation_deg, "max_rotation_deg")
+    if bound > 180.0:
+        raise ValueError(f"max_rotation_deg must be at most 180 (a rotation angle), got {max_rotation_deg!r}")
+    return bound
 
 
 def _feasible(x: np.ndarray, R: np.ndarray, max_rotation_deg: float = 90.0) -> np.ndarray:
@@ -689,12 +730,18 @@ def root_census(legs, *, starts: int | None = None, seed: int | None = None, max
     and the 82.5° of the on-edge roots gives the same census). The thesis says "up to
     nine roots … only one of these is feasible" (§5.2.3); the count found depends on
     the search, the feasible count should not.
+
+    >>> census = root_census([300.0] * 6, starts=200, seed=0)   # the thesis: 'only one of these is feasible'
+    >>> int(census.feasible.sum()), census.platform_z[census.feasible].round(3)
+    (1, array([276.846]))
     """
     g = geometry or dtabl()
     legs = check_legs(as_array(legs, "legs", (6,)), geometry=g)
-    n = int(data.value(DATA_FILE, "census_starts") if starts is None else starts)
+    n = count(data.value(DATA_FILE, "census_starts") if starts is None else starts, "starts", minimum=1,
+              maximum=MAX_CENSUS_STARTS)
     rng = np.random.default_rng(data.value(DATA_FILE, "census_seed") if seed is None else seed)
-    bound = float(data.value(DATA_FILE, "census_max_rotation") if max_rotation_deg is None else max_rotation_deg)
+    bound = _rotation_bound(data.value(DATA_FILE, "census_max_rotation") if max_rotation_deg is None
+                            else max_rotation_deg)
     x = _newton_batch(legs, rng.uniform(0.0, 2 * np.pi, size=(n, 6)), g)
     f = fk_residuals(x, legs, normal="exact", geometry=g)
     good = np.all(np.isfinite(f), -1) & (np.max(np.abs(f) * _CENSUS_SCALE, -1) < _CENSUS_TOL)
@@ -722,6 +769,10 @@ def deflation_census(legs, *, max_roots: int = 20, geometry: TableGeometry | Non
     """Roots found by Brown + Brown–Gearhart uniform-norm deflation from CORD4's guess (§5.2.3).
 
     ``f*_k = f_k / max_j |x_j − x_j^old|`` per root found, as the thesis describes.
+
+    >>> roots = deflation_census([300.0] * 6, max_roots=2)
+    >>> len(roots) >= 1, roots[0].converged_by
+    (True, 'residual')
     """
     g = geometry or dtabl()
     legs = check_legs(as_array(legs, "legs", (6,)), geometry=g)
@@ -846,6 +897,9 @@ def step_rate_limit() -> float:
     """Fastest accepted step rate (steps/s): the largest rate whose NMEGA is not above −70.
 
     ``int(−CLOCK/(2ω)) ≤ −70`` ⇔ ``ω ≤ CLOCK/140``: 302.142857 steps/s ("about 300").
+
+    >>> round(step_rate_limit(), 6)
+    302.142857
     """
     d = data.load(DATA_FILE)
     return d["clock_frequency"] / (2.0 * abs(d["speed_number_limit"]))
@@ -858,6 +912,14 @@ def trajectory_points(points) -> tuple[np.ndarray, np.ndarray]:
     −200 < 1000ρ_i < 200 (strict; listing 0227–0241) and stores ρ = input/1000.
     Returns ``(T (n, 3), ρ (n, 3))``; raises ``ValueError`` naming the first bad point
     and coordinate.
+
+    >>> T, rho = trajectory_points([[0, 0, 290, 0, 0, 100]])
+    >>> T, rho
+    (array([[  0.,   0., 290.]]), array([[0. , 0. , 0.1]]))
+    >>> trajectory_points([[0, 0, 330, 0, 0, 0]])
+    Traceback (most recent call last):
+    ...
+    ValueError: trajectory point 0: z = 330 is outside INTRA's open interval (260, 320)
     """
     d = data.load(DATA_FILE)
     p = as_array(points, "points", (None, 6))
@@ -988,6 +1050,12 @@ def pose_from_generalised(coordinates) -> tuple[np.ndarray, np.ndarray]:
 
     TR's matrix with its ``1.+25*`` read as ``1.+.25*`` (see the paper README).
     Vectorised over ``(..., 6)``.
+
+    >>> R, T = pose_from_generalised([0.0, 0.0, 290.0, 0.0, 0.0, 2.0])   # ν = 2 tan(45°): a quarter turn
+    >>> R.round(12), T
+    (array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]]), array([  0.,   0., 290.]))
     """
     c = as_array(coordinates, "coordinates", (..., 6))
     return rodrigues_to_matrix(c[..., 3:]), c[..., :3].copy()
@@ -998,6 +1066,9 @@ def reachable(R, T, *, step_register: bool = False, geometry: TableGeometry | No
 
     With ``step_register=True`` also every NSTEP within OPER1's 0…3000 (the practical
     limit of the position registers).
+
+    >>> reachable(np.eye(3), [[0.0, 0.0, 290.0], [0.0, 0.0, 400.0], [0.0, 0.0, -290.0]])
+    array([ True, False, False])
     """
     g = geometry or dtabl()
     build = leg_construction(R, T, geometry=g)
@@ -1019,6 +1090,9 @@ def pure_z_range(*, geometry: TableGeometry | None = None) -> np.ndarray:
     By symmetry the six legs are equal on this line (to the 5e-8 mm of DTABL's
     10-digit data) and grow with z; the range runs from the shortest leg reaching
     300 mm to the longest reaching 350 mm (brentq to 1e-12 mm).
+
+    >>> pure_z_range().round(3)
+    array([276.846, 333.799])
     """
     g = geometry or dtabl()
 
@@ -1030,7 +1104,11 @@ def pure_z_range(*, geometry: TableGeometry | None = None) -> np.ndarray:
 
 
 def pure_z_step_register_limit(*, geometry: TableGeometry | None = None) -> float:
-    """Highest centroid z (mm) on the pure-z line whose NSTEP stays ≤ 3000 (bisection to 1e-9 mm)."""
+    """Highest centroid z (mm) on the pure-z line whose NSTEP stays ≤ 3000 (bisection to 1e-9 mm).
+
+    >>> round(float(pure_z_step_register_limit()), 3)
+    320.485
+    """
     g = geometry or dtabl()
     hi_steps = data.value(DATA_FILE, "position_number_range")[1]
     lo, hi = pure_z_range(geometry=g)
@@ -1050,6 +1128,10 @@ def tilt_limit(z, axis, *, geometry: TableGeometry | None = None) -> tuple[np.nd
     steps up to 45° and the first exit from the workspace is refined by bisection to
     1e-9 rad. Returns ``(negative, positive)`` limits shaped like ``z``; ``nan`` where
     ``(I, (0, 0, z))`` itself is unreachable.
+
+    >>> neg, pos = tilt_limit(290.0, [1.0, 0.0, 0.0])
+    >>> round(float(np.degrees(neg)), 3), round(float(np.degrees(pos)), 3)
+    (-8.603, 4.981)
     """
     g = geometry or dtabl()
     a = as_array(axis, "axis", (3,))
@@ -1081,7 +1163,11 @@ def tilt_limit(z, axis, *, geometry: TableGeometry | None = None) -> tuple[np.nd
 
 
 def stiffness_deflection(force_n: float) -> float:
-    """Platform deflection (mm) under ``force_n`` newtons at the quoted stiffness 'of the order of 10 kN/mm' (§5.1)."""
+    """Platform deflection (mm) under ``force_n`` newtons at the quoted stiffness 'of the order of 10 kN/mm' (§5.1).
+
+    >>> stiffness_deflection(100.0)   # 100 N at 10 kN/mm
+    0.01
+    """
     return positive(force_n, "force_n") / (data.value(DATA_FILE, "table_stiffness") * 1000.0)
 
 
