@@ -231,6 +231,11 @@ def synthetic_force_pair(R, t, force, point, couple=(0.0, 0.0, 0.0)):
     coordinates — the equal and opposite reaction on B2. They satisfy Eqs. 4.1–4.2
     (``f1 = −R f2``, ``m1 + R m2 = t × f1``) for any couple ``τ``. Batched over
     leading axes. Test data for :func:`force_force`.
+
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([10.0, 0, 5])   # table 90° about z
+    >>> f1, m1, f2, m2 = synthetic_force_pair(R, t, [0, 0, -8.0], [2.0, 1, 0])
+    >>> bool(np.allclose(f1, -R @ f2)), bool(np.allclose(m1 + R @ m2, np.cross(t, f1)))   # Eqs. 4.1-4.2
+    (True, True)
     """
     R = as_array(R, "R", (..., 3, 3))
     t = as_array(t, "t", (..., 3))
@@ -372,6 +377,12 @@ def translation_from_moments(R, f1, m1, m2, F1, M1, M2, *, method: str = "combin
     ``method="combined"`` (default): ``t = [(G1·c′) f1 − (g1·c′) F1 + (g1·F1) c′]/|c′|²``,
     the sum of the two (``t·c′ = g1·F1``), exact for every ``t`` and as well
     conditioned as ``f1 × F1`` allows. Batched over leading axes.
+
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([10.0, 0, 5])   # table 90° about z
+    >>> f1, m1, f2, m2 = synthetic_force_pair(R, t, [0, 0, -8.0], [2.0, 1, 0])
+    >>> F1, M1, F2, M2 = synthetic_force_pair(R, t, [3.0, 0, -4], [0, 2.0, 1])
+    >>> translation_from_moments(R, f1, m1, m2, F1, M1, M2).round(9) + 0.0
+    array([10.,  0.,  5.])
     """
     if method not in ("combined", "thesis"):
         raise ValueError(f"method must be 'combined' or 'thesis', got {method!r}")
@@ -555,6 +566,13 @@ def force_force_numerical(f1, F1, f2, F2, R0, *, solver: str = "brown"):
     rejected with ``ValueError`` if it misses them; the closed form of §4.1,
     :func:`rotation_from_force_pairs`, needs no guess. Returns ``R``; Brown's failures
     raise :class:`forceasm.solvers.ConvergenceError`.
+
+    >>> from forceasm.conventions import rotvec_to_matrix
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([10.0, 0, 5])
+    >>> f1, m1, f2, m2 = synthetic_force_pair(R, t, [2.0, 1, -8.0], [2.0, 1, 0])
+    >>> F1, M1, F2, M2 = synthetic_force_pair(R, t, [3.0, 0, -4], [0, 2.0, 1])
+    >>> bool(np.allclose(force_force_numerical(f1, F1, f2, F2, rotvec_to_matrix([0, 0, 0.1]) @ R), R))   # from 0.1 rad off
+    True
     """
     f1, F1, f2, F2 = (as_array(v, n, (3,)) for v, n in ((f1, "f1"), (F1, "F1"), (f2, "f2"), (F2, "F2")))
     R0 = as_array(R0, "R0", (3, 3))
@@ -597,6 +615,15 @@ def hand_motion_compensated(R_D, t_D, F1, M1):
     the pair ``(F1*, M1*), (F2, M2)`` satisfies ``F1* = −R F2`` (Eqs. 3.34–3.36) and
     ``M1* + R M2 = t × F1*`` (Eqs. 3.46–3.48), so :func:`force_force` applies unchanged
     and returns the pose in the *first* hand frame. Batched.
+
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([10.0, 0, 5])   # table 90° about z
+    >>> f1, m1, f2, m2 = synthetic_force_pair(R, t, [0, 0, -8.0], [2.0, 1, 0])
+    >>> F1, M1, F2, M2 = synthetic_force_pair(R, t, [3.0, 0, -4], [0, 2.0, 1])
+    >>> R_D, t_D = np.eye(3), np.array([0.0, 0.0, 1.0])   # the hand rose 1 mm between the readings
+    >>> F1_new, M1_new = F1, M1 - np.cross(t_D, F1)      # the second hand reading, in the moved frame
+    >>> F1c, M1c = hand_motion_compensated(R_D, t_D, F1_new, M1_new)
+    >>> bool(np.allclose(F1c, F1)), bool(np.allclose(M1c, M1))
+    (True, True)
     """
     R_D = as_array(R_D, "R_D", (..., 3, 3))
     t_D = as_array(t_D, "t_D", (..., 3))
@@ -614,6 +641,13 @@ def single_pair_systems(f1, f2, m1, m2, R):
     ``[B] t = g1`` with ``[B] = −[f1]×`` and ``g1 = m1 + R m2`` (Eq. 4.33). Both matrices
     are skew, hence singular (rank 2): one pair leaves a spin about the force and a
     slide along its line free (Figs. 4.4, 4.5). Returns ``(A, b, B, g1)``.
+
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([10.0, 0, 5])   # table 90° about z
+    >>> f1, m1, f2, m2 = synthetic_force_pair(R, t, [0, 0, -8.0], [2.0, 1, 0])
+    >>> F1, M1, F2, M2 = synthetic_force_pair(R, t, [3.0, 0, -4], [0, 2.0, 1])
+    >>> A, b, B, g1 = single_pair_systems(f1, f2, m1, m2, R)
+    >>> int(np.linalg.matrix_rank(A)), int(np.linalg.matrix_rank(B))   # one pair leaves a spin and a slide free
+    (2, 2)
     """
     f1 = as_array(f1, "f1", (3,))
     f2 = as_array(f2, "f2", (3,))
@@ -630,6 +664,13 @@ def poses_consistent_with_one_pair(R, t, f1, angles, slides):
     hold) and ``t(s) = t + s f̂1`` (the table slid along the force line ``l``, Eq. 4.2
     still holds) for each ``θ`` in ``angles`` (rad) and ``s`` in ``slides`` (mm).
     Returns ``(rotations (n, 3, 3), translations (m, 3))``.
+
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([10.0, 0, 5])   # table 90° about z
+    >>> f1, m1, f2, m2 = synthetic_force_pair(R, t, [0, 0, -8.0], [2.0, 1, 0])
+    >>> F1, M1, F2, M2 = synthetic_force_pair(R, t, [3.0, 0, -4], [0, 2.0, 1])
+    >>> Rs, ts = poses_consistent_with_one_pair(R, t, f1, [0.3], [2.0])
+    >>> bool(np.allclose(f1, -Rs[0] @ f2)), ts[0]
+    (True, array([10.,  0.,  3.]))
     """
     R = as_array(R, "R", (3, 3))
     t = as_array(t, "t", (3,))
@@ -652,6 +693,13 @@ def force_force_lstsq(forces_hand, moments_hand, forces_table, moments_table):
 
     Parameters: arrays of shape ``(n, 3)``, hand readings about O1 in hand
     coordinates and table readings about O2 in table coordinates. Returns ``(R, t)``.
+
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([10.0, 0, 5])   # table 90° about z
+    >>> f1, m1, f2, m2 = synthetic_force_pair(R, t, [0, 0, -8.0], [2.0, 1, 0])
+    >>> F1, M1, F2, M2 = synthetic_force_pair(R, t, [3.0, 0, -4], [0, 2.0, 1])
+    >>> R_est, t_est = force_force_lstsq([f1, F1], [m1, M1], [f2, F2], [m2, M2])
+    >>> bool(np.allclose(R_est, R)), bool(np.allclose(t_est, t))
+    (True, True)
     """
     f1 = as_array(forces_hand, "forces_hand", (None, 3))
     m1 = as_array(moments_hand, "moments_hand", (None, 3))
@@ -683,6 +731,9 @@ def contact_point_on_plane(force, moment, plane_point, plane_normal):
     The line is ``(F × M)/|F|² + α F`` (Eqs. 3.64–3.66); ``plane_point`` and
     ``plane_normal`` describe S in table coordinates. Raises ``ValueError`` if the
     force is zero or parallel to the plane.
+
+    >>> contact_point_on_plane([0.0, 0.0, -5.0], [0.0, 10.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]) + 0.0   # 5 N down through (2, 0, 0)
+    array([2., 0., 0.])
     """
     F = as_array(force, "force", (3,))
     M = as_array(moment, "moment", (3,))
@@ -765,6 +816,14 @@ def touch_force_collective(points_hand, forces_table, moments_table, *, x0, solv
     Raises :class:`forceasm.solvers.ConvergenceError` when Brown's method fails from
     ``x0``; ``ValueError`` for a zero force or when the root found is no placement of
     the triangle (the congruence check of :func:`touch_force`).
+
+    >>> P2 = np.array([[0.0, 0, 0], [50, 0, 0], [0, 40, 0]])        # contacts on the table top z2 = 0
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([5.0, 6, 7])
+    >>> F = np.array([[1.0, 0.5, 3], [-0.5, 1, 3], [0.2, -1, 3]])     # table readings
+    >>> M = np.cross(P2, F)
+    >>> R_est, t_est, points = touch_force_collective(P2 @ R.T + t, F, M, x0=[1.0, -7.0, -12.0])
+    >>> bool(np.allclose(R_est, R)), bool(np.allclose(points, P2))
+    (True, True)
     """
     P1 = as_array(points_hand, "points_hand", (3, 3))
     F = as_array(forces_table, "forces_table", (3, 3))
@@ -929,6 +988,11 @@ def synthetic_corner_contacts(R, t, counts, rng, face_extent=(10.0, 100.0)):
     ``TOUCH_TOUCH_STRATEGIES[2]``; each contact has its two in-plane table coordinates
     drawn uniformly from ``face_extent`` (mm) with ``rng``. Returns
     ``{"i": (n_i, 3), "j": …, "k": …}`` mapped by ``p1 = R p2 + t``.
+
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([50.0, -60, -70])   # hand at (60, 50, 70) in the corner
+    >>> contacts = synthetic_corner_contacts(R, t, TOUCH_TOUCH_STRATEGIES[2], np.random.default_rng(0))
+    >>> {k: v.shape for k, v in contacts.items()}
+    {'i': (3, 3), 'j': (2, 3), 'k': (1, 3)}
     """
     R = as_array(R, "R", (3, 3))
     t = as_array(t, "t", (3,))
@@ -958,6 +1022,12 @@ def touch_touch_solutions(contacts: Mapping) -> list[TouchTouchSolution]:
 
     Returns all solutions (8 for consistent generic data, none if the data fit no
     pose). ``ValueError`` for a repeated contact or two parallel difference vectors.
+
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([-50.0, -60, -70])
+    >>> contacts = synthetic_corner_contacts(R, t, TOUCH_TOUCH_STRATEGIES[1], np.random.default_rng(0))
+    >>> solutions = touch_touch_solutions(contacts)
+    >>> len(solutions), any(np.allclose(s.R, R) for s in solutions)
+    (8, True)
     """
     sets = _contact_sets(contacts, 1)
     scale = _scale(sets)
@@ -1041,6 +1111,12 @@ def touch_touch(contacts: Mapping, strategy: int, *, inside_corner: bool = False
         Wrong contact counts, collinear contacts on a plane, ``j1 − j1′ ∥ n̂_i``
         (strategy 2), contacts that break the sign rule; :class:`AmbiguousPoseError`
         (a ``ValueError``) when strategy 1 leaves more than one pose, or none.
+
+    >>> R = np.array([[0, -1.0, 0], [1.0, 0, 0], [0, 0, 1.0]]); t = np.array([50.0, -60, -70])   # hand at (60, 50, 70) in the corner
+    >>> contacts = synthetic_corner_contacts(R, t, TOUCH_TOUCH_STRATEGIES[2], np.random.default_rng(0))
+    >>> R_est, t_est = touch_touch(contacts, 2)   # 3 + 2 + 1 touches
+    >>> bool(np.allclose(R_est, R)), bool(np.allclose(t_est, t))
+    (True, True)
     """
     sets = _contact_sets(contacts, strategy)
     scale = _scale(sets)
@@ -1108,7 +1184,11 @@ def kutzbach(n_links: int, n_joints: int, sum_freedoms: int) -> int:
 
 
 def kutzbach_of_pairs(n_links: int, pairs: Sequence[str]) -> int:
-    """:func:`kutzbach` with the joints given by pair type (keys of :data:`PAIR_FREEDOMS`)."""
+    """:func:`kutzbach` with the joints given by pair type (keys of :data:`PAIR_FREEDOMS`).
+
+    >>> kutzbach_of_pairs(2, ['revolute', 'revolute'])   # two revolutes in parallel: Kutzbach says −4 (Fig. 4.11b)
+    -4
+    """
     unknown = [p for p in pairs if p not in PAIR_FREEDOMS]
     if unknown:
         raise ValueError(f"unknown pair types {unknown}; known: {sorted(PAIR_FREEDOMS)}")
@@ -1133,7 +1213,11 @@ def synthesis_bounds(n_joints: int) -> tuple[int, int]:
 
 
 def minimum_pairs(sum_freedoms: int) -> int:
-    """Fewest pairs that can lock two arrays with ``Σf`` freedoms in all: ``⌈1 + Σf/6⌉`` (Eq. 4.42)."""
+    """Fewest pairs that can lock two arrays with ``Σf`` freedoms in all: ``⌈1 + Σf/6⌉`` (Eq. 4.42).
+
+    >>> minimum_pairs(6), minimum_pairs(12)
+    (2, 3)
+    """
     f = _integer(sum_freedoms, "sum_freedoms", 1)
     return -(-(6 + f) // 6)
 
@@ -1143,6 +1227,9 @@ def bilateral_minimum_pairs(max_sum_freedoms: int = 60) -> int:
 
     For each ``Σf`` the least ``j`` allowed by both Eq. 4.42 and ``Σf ≤ 5j`` — the
     minimum is 2: "bilateral sensing is inherently a multinary process".
+
+    >>> bilateral_minimum_pairs()
+    2
     """
     top = _integer(max_sum_freedoms, "max_sum_freedoms", 1)
     return min(max(minimum_pairs(f), -(-f // 5)) for f in range(1, top + 1))
@@ -1164,7 +1251,11 @@ class KinematicPair:
 
 
 def pair_freedom_twists(pair: KinematicPair) -> np.ndarray:
-    """The ``f × 6`` twists ``[v; ω]`` (about the origin) that the pair allows between the arrays."""
+    """The ``f × 6`` twists ``[v; ω]`` (about the origin) that the pair allows between the arrays.
+
+    >>> pair_freedom_twists(KinematicPair('revolute', (1.0, 0.0, 0.0), (0.0, 0.0, 1.0)))
+    array([[ 0., -1.,  0.,  0.,  0.,  1.]])
+    """
     if pair.kind not in PAIR_FREEDOMS:
         raise ValueError(f"unknown pair type {pair.kind!r}; known: {sorted(PAIR_FREEDOMS)}")
     p = as_array(pair.point, "point", (3,))
