@@ -158,7 +158,13 @@ def _square(M, name: str, n: int) -> np.ndarray:
 
 
 def singular_values(W) -> np.ndarray:
-    """Singular values of ``W``, largest first; the smallest measures how deterministic it is."""
+    """Singular values of ``W``, largest first; the smallest measures how deterministic it is.
+
+    >>> singular_values([[1, 0, 0], [0, 1, 1], [-0.5, 0.5, 1]]).round(4)             # Fig. 2
+    array([1.8212, 1.0563, 0.2599])
+    >>> singular_values([[1, 0.707, 0], [0, 0.707, 1], [-1, 0, 1]]).round(4)          # Fig. 3: one is 0
+    array([1.7321, 1.4141, 0.    ])
+    """
     return np.linalg.svd(_wrench_matrix(W), compute_uv=False)
 
 
@@ -188,6 +194,9 @@ def free_twist(W) -> np.ndarray:
 
     For the Fig. 3 fixture it is the rotation about the point (1, 1) where all three
     lines of action meet.
+
+    >>> free_twist([[1, 0.707, 0], [0, 0.707, 1], [-1, 0, 1]]).round(4)   # Fig. 3: rotation about (1, 1)
+    array([-0.5774,  0.5774, -0.5774])
     """
     W = _wrench_matrix(W)
     _, _, vt = np.linalg.svd(W.T)
@@ -212,6 +221,11 @@ def require_deterministic(W, rtol: float = RANK_RTOL) -> np.ndarray:
 
     The design method of §VI needs ``m = N`` fixels with ``rank W = N``. The error
     names the rank and the twist the fixture leaves free.
+
+    >>> require_deterministic([[1, 0.707, 0], [0, 0.707, 1], [-1, 0, 1]])
+    Traceback (most recent call last):
+    ...
+    forceasm.fixtures.NotDeterministicError: W has rank 2 < N = 3: the fixture does not constrain the twist [-0.5774  0.5774 -0.5774] (Wᵀt = 0, Eq. 4)
     """
     W = _wrench_matrix(W)
     n, m = W.shape
@@ -279,6 +293,9 @@ def is_accessible(W, tol: float = 1e-9) -> bool:
 
     Solved as the LP ``max 1ᵀWᵀd`` over ``Wᵀd ≥ 0, −1 ≤ d ≤ 1`` (a rank-deficient ``W``
     is always accessible: its free twist detaches nothing and violates nothing).
+
+    >>> is_accessible([[1, 0, 0], [0, 1, 1], [-0.5, 0.5, 1]])   # Fig. 2: N fixels never hold a part in form closure
+    True
     """
     W = _wrench_matrix(W)
     n, m = W.shape
@@ -516,6 +533,11 @@ def leading_minors(W, A) -> np.ndarray:
     (27) is ``−w₁ᵀAw₁ < 0``, (39) ``det[[w₁ᵀAw₁, w₁ᵀAw₂], [w₂ᵀAw₁, w₂ᵀAw₂]] > 0`` and
     (45) ``det(WᵀAW) > 0``; together they make the design matrix positive definite
     (Sylvester's test, symmetric case).
+
+    >>> W = wrench_matrix([[1, 3], [0, 1], [2, 0]], [[1, -1], [1, 0], [0, 1]])   # the §VII fixture
+    >>> v0, A = design_admittance(W)
+    >>> leading_minors(W, A).round(6)   # α* = I: all minors 1
+    array([1., 1., 1.])
     """
     W = _wrench_matrix(W)
     A = _square(A, "A", W.shape[0])
@@ -583,6 +605,12 @@ def condition_matrix(W) -> np.ndarray:
     So ``(Gᵀ vec A)_(i,j) = −w_iᵀAw_i`` on the diagonal conditions (27), (30), (33)
     and ``w_iᵀAw_j`` off it (28), (29), …; row order and signs are the paper's.
     Equals ``S · kron(Wᵀ, Wᵀ)`` with ``S`` the signs of footnote 7.
+
+    >>> condition_matrix(np.eye(2)) + 0.0
+    array([[-1.,  0.,  0.,  0.],
+           [ 0.,  1.,  0.,  0.],
+           [ 0.,  0.,  1.,  0.],
+           [ 0.,  0.,  0., -1.]])
     """
     W = require_deterministic(W)
     return _sign_vector(W.shape[0])[:, None] * np.kron(W.T, W.T)
@@ -594,13 +622,24 @@ def accommodation_basis(W) -> np.ndarray:
     Computed in closed form, ``B_A = −kron(B_v, B_v) S``: ``A_k = b_vi b_viᵀ`` for
     ``i = j`` and ``−b_vi b_vjᵀ`` otherwise (rank one; non-symmetric off the
     diagonal). ``Gᵀ b_Ak = −e_k``: one condition of (47) strict, the rest equalities.
+
+    >>> accommodation_basis(np.eye(2)) + 0.0
+    array([[ 1.,  0.,  0.,  0.],
+           [ 0., -1.,  0.,  0.],
+           [ 0.,  0., -1.,  0.],
+           [ 0.,  0.,  0.,  1.]])
     """
     Bv = nominal_velocity_basis(W)
     return -np.kron(Bv, Bv) * _sign_vector(Bv.shape[0])[None, :]
 
 
 def basis_matrices(W) -> np.ndarray:
-    """The basis accommodation matrices ``A_1 … A_N²`` (un-strung columns of ``B_A``), shape ``(N², N, N)``."""
+    """The basis accommodation matrices ``A_1 … A_N²`` (un-strung columns of ``B_A``), shape ``(N², N, N)``.
+
+    >>> basis_matrices(np.eye(2))[1] + 0.0   # A_2 = −b_v1 b_v2ᵀ
+    array([[ 0., -1.],
+           [ 0.,  0.]])
+    """
     BA = accommodation_basis(W)
     n = BA.shape[0]
     side = int(round(np.sqrt(n)))
@@ -625,7 +664,11 @@ def design_matrix(alpha) -> np.ndarray:
 
 
 def design_coefficients(alpha_star) -> np.ndarray:
-    """Inverse of :func:`design_matrix`: the coefficients ``α`` of a design matrix ``α*``."""
+    """Inverse of :func:`design_matrix`: the coefficients ``α`` of a design matrix ``α*``.
+
+    >>> design_coefficients(design_matrix([1, 2, 0, 0, 1, 0, 0, 0, 1]))
+    array([1., 2., 0., 0., 1., 0., 0., 0., 1.])
+    """
     M = as_array(alpha_star, "alpha_star", (None, None))
     return -_sign_vector(M.shape[0]) * string_out(M)
 
@@ -639,6 +682,15 @@ def design_admittance(W, nu=None, alpha=None) -> tuple[np.ndarray, np.ndarray]:
     conditions and zero elsewhere (``α* = I``, §VII.B). Then ``WᵀAW = α*`` and
     ``A = B_v α* B_vᵀ``. Raises :class:`NotDeterministicError` for a non-square or
     rank-deficient ``W`` and ``ValueError`` for ``nu``/``alpha`` outside their cones.
+
+    >>> W = wrench_matrix([[1, 3], [0, 1], [2, 0]], [[1, -1], [1, 0], [0, 1]])   # the §VII fixture
+    >>> v0, A = design_admittance(W)
+    >>> v0.round(4)
+    array([ 0.4142, -3.8284,  1.4142])
+    >>> (W.T @ A @ W).round(12) + 0.0   # = α* = I
+    array([[1., 0., 0.],
+           [0., 1., 0.],
+           [0., 0., 1.]])
     """
     W = require_deterministic(W)
     n = W.shape[0]
@@ -668,6 +720,13 @@ def equal_force_design(W, approach_rate: float = 1.0, contact_force: float = 1.0
     """Eq. (61): ``ν = β·1`` and a diagonal ``α* = (β/h) I``, so every contact force in every state equals ``h``.
 
     ``approach_rate`` is β (the rate at which each gap closes), ``contact_force`` is h.
+
+    >>> W = wrench_matrix([[1, 3], [0, 1], [2, 0]], [[1, -1], [1, 0], [0, 1]])   # the §VII fixture
+    >>> v0, A = equal_force_design(W, approach_rate=2.0, contact_force=0.5)
+    >>> (-W.T @ v0).round(12), (W.T @ A @ W).round(12) + 0.0
+    (array([2., 2., 2.]), array([[4., 0., 0.],
+           [0., 4., 0.],
+           [0., 0., 4.]]))
     """
     W = require_deterministic(W)
     beta, h = float(approach_rate), float(contact_force)
@@ -702,7 +761,12 @@ def normal_form(A) -> tuple[np.ndarray, np.ndarray]:
 
 
 def basis_rotation_centers(W) -> list[tuple[np.ndarray | None, str]]:
-    """Rotation centre and sense of each nominal-velocity basis twist ``b_vi`` (the "vertices" of Fig. 8)."""
+    """Rotation centre and sense of each nominal-velocity basis twist ``b_vi`` (the "vertices" of Fig. 8).
+
+    >>> W = wrench_matrix([[1, 3], [0, 1], [2, 0]], [[1, -1], [1, 0], [0, 1]])   # the §VII fixture
+    >>> [(None if c is None else c.round(4), s) for c, s in basis_rotation_centers(W)]
+    [(array([2., 1.]), 'CCW'), (array([2., 2.]), 'CW'), (array([3., 1.]), 'CCW')]
+    """
     Bv = nominal_velocity_basis(W)
     if Bv.shape[0] != 3:
         raise ValueError("rotation centres are defined for planar (N = 3) fixtures only")

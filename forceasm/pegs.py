@@ -222,6 +222,12 @@ def small_angle_contacts(depth, radius, mu, *, tilt_sign: int = 1) -> ContactSet
     A at ``(0, v r)`` with normal ``(0, −v)`` (the wall pushes the tip back), B at
     ``(−l, −v r)`` with normal ``(0, v)``; both friction cones open about the lateral
     normals (Eq. B-3).
+
+    >>> c = small_angle_contacts(0.8, 1.0, 0.2)   # depth l = 0.8 r, μ = 0.2
+    >>> c.points, c.normals + 0.0
+    (array([[ 0. ,  1. ],
+           [-0.8, -1. ]]), array([[ 0., -1.],
+           [ 0.,  1.]]))
     """
     depth = float(_positive(depth, "depth"))
     radius = float(_positive(radius, "radius"))
@@ -238,6 +244,10 @@ def two_point_contacts(tilt, hole_radius, peg_radius, mu_a, mu_b=None) -> Contac
     The tip corner A touches the wall (normal: the wall's), the mouth edge B touches
     the peg's side (normal: the peg side's, tilted by θ from the wall normal); the
     depth follows from :func:`two_point_depth`. The sign of ``tilt`` is the tilt sign.
+
+    >>> c = two_point_contacts(0.01, 1.0, 0.99, 0.2)
+    >>> round(c.depth, 6), c.mu
+    (1.999933, array([0.2, 0.2]))
     """
     R, r = _radii(hole_radius, peg_radius)
     theta = float(as_array(tilt, "tilt"))
@@ -274,6 +284,12 @@ def contact_forces_lp(wrench, contacts: ContactSet, *, normalise: bool = False,
     ``Σ N = 1`` so that a self-equilibrated (wedged) solution is sought for a zero
     wrench. Solved as a feasibility LP with HiGHS; returns an ``(n, 2)`` array of
     ``(N, T)`` rows.
+
+    >>> c = small_angle_contacts(0.8, 1.0, 0.2)
+    >>> contact_forces_lp([1.0, 0.0, 2.1], c) is not None   # m3/(f1 r) = 2.1 > 2λμ: held (jammed)
+    True
+    >>> contact_forces_lp([1.0, 0.0, 0.0], c) is None       # a pure push slides in
+    True
     """
     w = as_array(wrench, "wrench", (3,))
     points, normals, mu = contacts.points, contacts.normals, contacts.mu
@@ -324,6 +340,9 @@ def one_point_equilibrium_lp(f1, f2, mu) -> bool:
     The reaction of one contact is one force inside its friction cone about the lateral
     normal; the moment is not balanced (the peg turns into two-point contact), so only
     the two force equations are imposed, for A and for B of either tilt sign.
+
+    >>> one_point_equilibrium_lp(0.1, 1.0, 0.2), one_point_equilibrium_lp(0.3, 1.0, 0.2)   # |f1| ≤ μ|f2| (B-8) or not
+    (True, False)
     """
     mu = float(_nonnegative(mu, "mu"))
     for normal in ((0.0, -1.0), (0.0, 1.0)):
@@ -356,7 +375,11 @@ def one_point_bound(tilt, mu, *, contact: str = "A") -> float:
 
 
 def wedging_lp(contacts: ContactSet) -> bool:
-    """Can contacts A and B hold each other with no applied force (wedging, Fig. B-4)? (LP)"""
+    """Can contacts A and B hold each other with no applied force (wedging, Fig. B-4)? (LP)
+
+    >>> wedging_lp(small_angle_contacts(0.3, 1.0, 0.2)), wedging_lp(small_angle_contacts(0.5, 1.0, 0.2))   # wedges iff l < 2μr
+    (True, False)
+    """
     return contact_forces_lp(np.zeros(3), contacts, normalise=True) is not None
 
 
@@ -398,6 +421,9 @@ def wedging_friction_threshold(tilt, hole_radius, peg_radius, *, contact: str, p
     ``printed=True`` evaluates the two lines of B-5 as printed, solved for μ:
     ``μ_A* = l/(2R) − (1 − c) sin θ`` (the factor ½ on the sine is missing) and
     ``μ_B* = (l − r sin θ)/(2 r cos θ)``.
+
+    >>> round(float(wedging_friction_threshold(0.01, 1.0, 0.99, contact='A')), 6)
+    0.995017
     """
     if contact not in ("A", "B"):
         raise ValueError(f"contact must be 'A' or 'B', got {contact!r}")
@@ -458,6 +484,9 @@ def sliding_boundaries(lam, mu, *, printed: bool = False) -> dict:
     Two-point lines ``m3/(f1 r) = ±λ − s f2/f1`` with slope ``−s``, ``s = μ(λ+1)``
     (printed B-10: ``s = λ/((λ+1)μ)``); one-point lines ``f2/f1 = ±b`` with ``b = 1/μ``
     (printed B-8: ``b = μ``). Returns ``{"slope", "intercept", "one_point"}``.
+
+    >>> {k: np.round(v, 6).tolist() for k, v in sliding_boundaries(2.0, 0.2).items()}
+    {'slope': -0.6, 'intercept': 2.0, 'one_point': 5.0}
     """
     lam, mu = (float(x) for x in _lam_mu(lam, mu))
     if printed:
@@ -539,6 +568,9 @@ def jam_distance_coefficients(p, lam, mu, radius, *, printed: bool = False) -> n
 
     ``printed=True``: the printed forms multiply by ``N`` instead of dividing
     (``A1 = N/(rλ)``, ``A2 = N μ(λ+1)/λ``) and write ``A3 = p + √(1/λ² + ((λ+1)/λ)²)``.
+
+    >>> jam_distance_coefficients(1.0, 2.0, 0.2, 10.0).round(6)
+    array([0.085749, 0.514496, 2.714986])
     """
     p = float(as_array(p, "p"))
     lam, mu = (float(x) for x in _lam_mu(lam, mu))
@@ -562,6 +594,9 @@ def jam_distance_rate(f1, p, lam, mu, radius, stiffness_column, *, tilt_sign: in
     With ``k21 = k61 = 0`` (Eq. B-15) the rate is ``−A3 k11/f1``, negative for every
     jammed point (``p > 0``, so ``A3 > 0``): pushing in drives it towards the sliding
     region, whatever the tilt.
+
+    >>> round(jam_distance_rate(1.0, 1.0, 2.0, 0.2, 10.0, [0.0, 0.01, 0.001]), 6)
+    0.005231
     """
     f1 = float(_positive(f1, "f1"))
     k11, k21, k61 = as_array(stiffness_column, "stiffness_column", (3,))
@@ -602,6 +637,10 @@ def second_order_wrench(compliance, force, moment) -> tuple[np.ndarray, np.ndarr
     """Change of the wrench seen in the deflected frame (Eqs. B-18, B-21, B-22)::
 
         dr = D f + H m,  dω = Hᵀ f + G m,   df = f × dω,   dm = f × dr + m × dω
+
+    >>> df, dm = second_order_wrench(np.eye(6) * 0.01, [0.0, 0.0, 10.0], [1.0, 0.0, 0.0])
+    >>> df.round(6) + 0.0, dm.round(6) + 0.0
+    (array([0. , 0.1, 0. ]), array([0., 0., 0.]))
     """
     C = as_array(compliance, "compliance", (6, 6))
     f = as_array(force, "force", (3,))
@@ -619,6 +658,9 @@ def second_order_planar(compliance, f1, f2, m3, *, printed: bool = False) -> tup
 
     ``printed=True`` drops the ``h23`` term of ``df2`` and writes ``d11 f2 f2`` for
     ``d12 f2 f2``, as printed.
+
+    >>> np.round(second_order_planar(np.eye(6) * 0.01, 10.0, 1.0, 2.0), 6)
+    array([-0.2,  0. ])
     """
     C = as_array(compliance, "compliance", (6, 6))
     D, H, G = C[:3, :3], C[:3, 3:], C[3:, 3:]
@@ -639,6 +681,9 @@ def direct_control_terms(principal, h1, f2, m3, radius) -> np.ndarray:
         dm3/(f1 r) = ((c2 − c1)/r + h1² c6/r) f2 − (h1/r) c6 m3
 
     Both vanish for every residual ``(f2, m3)`` only if ``h1 = 0`` and ``c1 = c2``.
+
+    >>> direct_control_terms([1, 1, 1, 2, 2, 2], 3.0, 0.1, 0.2, 1.0).round(6)
+    array([0.2, 0.6])
     """
     c = _positive(principal, "principal")
     radius = float(_positive(radius, "radius"))
@@ -679,6 +724,9 @@ def chamfer_reaction_angle(chamfer_angle, mu=0.0):
     (45° either way round); the frictionless reaction is the face normal, at
     ``π/2 − α`` to the axis, and friction opposing the inward slide turns it by
     ``atan μ`` towards the axis.
+
+    >>> round(float(np.degrees(chamfer_reaction_angle(np.pi / 4))), 6), round(float(np.degrees(chamfer_reaction_angle(np.pi / 4, 0.2))), 6)
+    (45.0, 33.690068)
     """
     alpha = as_array(chamfer_angle, "chamfer_angle")
     mu = _nonnegative(mu, "mu")
