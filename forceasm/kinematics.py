@@ -73,6 +73,9 @@ def dcm_to_rotvec(A) -> np.ndarray:
     """Rotation vector ``φ^{βα}`` (``|φ| ≤ π``) of a direction-cosine matrix ``A^{βα}`` (A‑26…A‑30, ATOFI).
 
     Uses the exact π (the listing's ``PI = 3.14159`` costs 2.6e-6 rad above π/2).
+
+    >>> dcm_to_rotvec(rotvec_to_dcm([0.1, -0.2, 0.3])).round(12)
+    array([ 0.1, -0.2,  0.3])
     """
     A = as_array(A, "A", (..., 3, 3))
     return matrix_to_rotvec(np.swapaxes(A, -1, -2))
@@ -98,7 +101,11 @@ def transform_from_x(x) -> np.ndarray:
 
 
 def x_from_transform(T) -> np.ndarray:
-    """Inverse of :func:`transform_from_x`: ``[r; φ]`` of a 4×4 rigid transform ``T_αβ``."""
+    """Inverse of :func:`transform_from_x`: ``[r; φ]`` of a 4×4 rigid transform ``T_αβ``.
+
+    >>> x_from_transform(transform_from_x([1.0, 2.0, 3.0, 0.0, 0.0, 0.5])).round(12)
+    array([1. , 2. , 3. , 0. , 0. , 0.5])
+    """
     T = as_array(T, "T", (..., 4, 4))
     return np.concatenate([T[..., :3, 3], matrix_to_rotvec(T[..., :3, :3])], axis=-1)
 
@@ -123,7 +130,11 @@ def xtob(x) -> np.ndarray:
 
 
 def btox(B) -> np.ndarray:
-    """``x^{αβ}`` of ``B^{αβ}`` (A‑33, routine BTOX); inverse of :func:`xtob`."""
+    """``x^{αβ}`` of ``B^{αβ}`` (A‑33, routine BTOX); inverse of :func:`xtob`.
+
+    >>> btox(xtob([1.0, 2.0, 3.0, 0.1, 0.2, 0.3])).round(12)
+    array([1. , 2. , 3. , 0.1, 0.2, 0.3])
+    """
     B = as_array(B, "B", (..., 4, 4))
     A = B[..., :3, :3]
     r = -np.einsum("...ji,...j->...i", A, B[..., :3, 3])
@@ -131,7 +142,12 @@ def btox(B) -> np.ndarray:
 
 
 def invert_b(B) -> np.ndarray:
-    """``B^{βα} = (B^{αβ})⁻¹`` (A‑15, routine INVB)."""
+    """``B^{βα} = (B^{αβ})⁻¹`` (A‑15, routine INVB).
+
+    >>> B = xtob([1.0, 0.0, 0.0, 0.0, 0.0, np.pi / 2])
+    >>> np.allclose(invert_b(B) @ B, np.eye(4))
+    True
+    """
     B = as_array(B, "B", (..., 4, 4))
     A = B[..., :3, :3]
     out = np.zeros_like(B)
@@ -153,7 +169,12 @@ def invert_x(x) -> np.ndarray:
 
 
 def compose_b(B12, B23) -> np.ndarray:
-    """``B^{13} = B^{12} B^{23}`` (A‑16 as corrected; routine BBB)."""
+    """``B^{13} = B^{12} B^{23}`` (A‑16 as corrected; routine BBB).
+
+    >>> x12, x23 = [1.0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, np.pi / 2]
+    >>> np.allclose(compose_b(xtob(x12), xtob(x23)), xtob(compose_x(x12, x23)))
+    True
+    """
     return as_array(B12, "B12", (..., 4, 4)) @ as_array(B23, "B23", (..., 4, 4))
 
 
@@ -244,6 +265,11 @@ def compose_x_jacobians(x12, x23):
     ``∂φ¹³/∂φ¹² = J_r(φ¹³)⁻¹ J_r(φ¹²)``; ``∂r¹³/∂r²³ = I``,
     ``∂r¹³/∂φ²³ = −R²³ [r¹²]× J_r(φ²³)``, ``∂φ¹³/∂φ²³ = J_r(φ¹³)⁻¹ R¹²ᵀ J_r(φ²³)``.
     Vectorised over leading axes.
+
+    >>> x13, d_dx12, d_dx23 = compose_x_jacobians([1.0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0.5])
+    >>> x13.round(12), d_dx12.shape, d_dx23.shape
+    (array([0.87758256, 0.47942554, 0.        , 0.        , 0.        ,
+           0.5       ]), (6, 6), (6, 6))
     """
     x12 = as_array(x12, "x12", (..., 6))
     x23 = as_array(x23, "x23", (..., 6))
@@ -269,6 +295,14 @@ def dxdx(x41, x43, x32) -> np.ndarray:
 
     The frames chain as ``B^{41} = B^{43} B^{32} B^{21}``; ``x^{21}`` is implied by the
     three arguments. Returns the 6×6 block upper-triangular tensor (``∂φ/∂r = 0``).
+
+    >>> dxdx([0.0] * 6, [0.0] * 6, [0.0] * 6).round(12) + 0.0   # all frames together: the identity
+    array([[1., 0., 0., 0., 0., 0.],
+           [0., 1., 0., 0., 0., 0.],
+           [0., 0., 1., 0., 0., 0.],
+           [0., 0., 0., 1., 0., 0.],
+           [0., 0., 0., 0., 1., 0.],
+           [0., 0., 0., 0., 0., 1.]])
     """
     x41 = as_array(x41, "x41", (..., 6))
     x43 = as_array(x43, "x43", (..., 6))
@@ -285,6 +319,14 @@ def invert_x_jacobian(x12) -> np.ndarray:
 
     With ``A = R(φ¹²)ᵀ`` and ``r²¹ = −A r¹²``: ``∂r²¹/∂r¹² = −A``,
     ``∂r²¹/∂φ¹² = [r²¹]× J_r(φ¹²)`` and ``∂φ²¹/∂φ¹² = −I``.
+
+    >>> invert_x_jacobian([0.0] * 6) + 0.0   # at the identity: −I
+    array([[-1.,  0.,  0.,  0.,  0.,  0.],
+           [ 0., -1.,  0.,  0.,  0.,  0.],
+           [ 0.,  0., -1.,  0.,  0.,  0.],
+           [ 0.,  0.,  0., -1.,  0.,  0.],
+           [ 0.,  0.,  0.,  0., -1.,  0.],
+           [ 0.,  0.,  0.,  0.,  0., -1.]])
     """
     x12 = as_array(x12, "x12", (..., 6))
     A = rotvec_to_dcm(x12[..., 3:])
@@ -322,6 +364,10 @@ def transform_compliance(C_alpha, x_ba) -> np.ndarray:
 
     ``C`` maps a wrench ``[f; m]`` to a small displacement ``[δr; δω]`` (A‑76), both in
     the same frame and about the same point.
+
+    >>> C = np.diag([1.0, 1.0, 1.0, 0.1, 0.1, 0.1])
+    >>> np.diagonal(transform_compliance(C, [0.0, 0.0, 2.0, 0.0, 0.0, 0.0])).round(6)   # 2 units along z: x, y grow by 2²·0.1
+    array([1.4, 1.4, 1. , 0.1, 0.1, 0.1])
     """
     C = as_array(C_alpha, "C_alpha", (6, 6))
     P_ab = wrench_transform(invert_x(x_ba))
@@ -329,7 +375,12 @@ def transform_compliance(C_alpha, x_ba) -> np.ndarray:
 
 
 def transform_stiffness(K_alpha, x_ba) -> np.ndarray:
-    """Stiffness referred to frame β: ``K^β = p^{βα} K^α (p^{βα})ᵀ`` (A‑77)."""
+    """Stiffness referred to frame β: ``K^β = p^{βα} K^α (p^{βα})ᵀ`` (A‑77).
+
+    >>> K = np.diag([1.0, 2.0, 3.0, 0.1, 0.2, 0.3])
+    >>> bool(np.allclose(transform_stiffness(K, [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]), np.linalg.inv(transform_compliance(np.linalg.inv(K), [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]))))
+    True
+    """
     K = as_array(K_alpha, "K_alpha", (6, 6))
     P_ba = wrench_transform(x_ba)
     return P_ba @ K @ P_ba.T

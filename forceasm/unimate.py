@@ -118,6 +118,10 @@ def joint_limits() -> tuple[np.ndarray, np.ndarray]:
     For the coupled wrist joints q6 and q7 these are the extremes over the box of
     encoder ranges (so a joint vector inside them may still need a reading outside
     a range; :func:`encoders_from_joints` checks the readings themselves).
+
+    >>> lo, hi = joint_limits()   # per joint, in its unit (mm or rad)
+    >>> np.round(lo[:2], 4), np.round(hi[:2], 4)
+    (array([-0.9   ,  1.3046]), array([297.2   ,   5.0294]))
     """
     E = encoder_to_joint_matrix()
     low = np.full(7, float(ENCODER_MIN))
@@ -146,7 +150,16 @@ def encoders_from_joints(q, *, rounded: bool = True) -> np.ndarray:
 
 
 def check_joints(q) -> np.ndarray:
-    """``q`` as an array after checking its shape and that every encoder reading it needs is in range."""
+    """``q`` as an array after checking its shape and that every encoder reading it needs is in range.
+
+    >>> q = joints_from_encoders(np.zeros(7))
+    >>> check_joints(q).shape
+    (7,)
+    >>> check_joints(q[:6])
+    Traceback (most recent call last):
+    ...
+    ValueError: q must have shape (..., 7), got (6,)
+    """
     q = as_array(q, "q", (..., 7))
     try:
         encoders_from_joints(q, rounded=False)
@@ -281,7 +294,12 @@ def forward_kinematics(q, *, s6_mm: float = S6_SB07_MM) -> np.ndarray:
 
 
 def peg_pose(q, *, s6_mm: float = S6_SB07_MM) -> np.ndarray:
-    """``T_0_P(q)``: the thesis' peg frame P in shoulder coordinates (``T_0_7 · R_7_P``)."""
+    """``T_0_P(q)``: the thesis' peg frame P in shoulder coordinates (``T_0_7 · R_7_P``).
+
+    >>> q = joints_from_encoders(np.zeros(7))
+    >>> np.round(peg_pose(q)[:3, 3], 2)   # mm, shoulder coordinates
+    array([-170.58, 1147.5 , -467.59])
+    """
     T = forward_kinematics(q, s6_mm=s6_mm)
     T[..., :3, :3] = T[..., :3, :3] @ R_7_P
     return T
@@ -299,6 +317,10 @@ def drwde_joint(q, *, s6_mm: float = S6_DRWDE_MM) -> np.ndarray:
     the hand, both relative to the shoulder and in P components (the frame change
     of the listing's ``CC`` statements). Column 2's ``DJ(2,2)`` uses ``P033`` where the
     OCR prints ``P053`` (module docstring). Vectorised over leading axes of ``q``.
+
+    >>> q = joints_from_encoders(np.zeros(7))
+    >>> drwde_joint(q).shape
+    (6, 7)
     """
     q = as_array(q, "q", (..., 7))
     Q4 = q[..., 3]
@@ -442,6 +464,10 @@ def drwde(counts, *, s6_mm: float = S6_DRWDE_MM) -> np.ndarray:
 
     ``drwde_joint(q(counts)) @ E`` with ``E`` the joint map (the listing's final
     ``DO 20`` loop, which scales column 4 by ``−R1``). Rows: mm (or rad) per count.
+
+    >>> J = drwde(np.zeros(7))   # per encoder count
+    >>> J.shape, bool(np.allclose(J, drwde_joint(joints_from_encoders(np.zeros(7))) @ encoder_to_joint_matrix()))
+    ((6, 7), True)
     """
     q = joints_from_encoders(counts)
     return drwde_joint(q, s6_mm=s6_mm) @ encoder_to_joint_matrix()
@@ -463,6 +489,9 @@ def joint_points(*, s6_mm: float = S6_SB07_MM) -> np.ndarray:
     Consecutive differences are the link-frame offsets of a model whose link frames
     all line up with the shoulder frame at q = 0 (:mod:`sims.unimate` builds Drake and
     Pinocchio models from them).
+
+    >>> joint_points().shape
+    (7, 3)
     """
     return np.array([[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0],
                      [A3_MM, 0, 0], [A3_MM, 0, 0], [A3_MM, -float(s6_mm), 0]], dtype=float)
@@ -518,7 +547,12 @@ def _exp_screw(screw, theta) -> np.ndarray:
 
 
 def poe_forward_kinematics(q, *, s6_mm: float = S6_SB07_MM) -> np.ndarray:
-    """``T_0_7(q)`` from the product of exponentials (:func:`poe_screws`); vectorised."""
+    """``T_0_7(q)`` from the product of exponentials (:func:`poe_screws`); vectorised.
+
+    >>> q = joints_from_encoders(np.zeros(7))
+    >>> bool(np.allclose(poe_forward_kinematics(q), forward_kinematics(q)))   # POE = the SB07 chain
+    True
+    """
     q = as_array(q, "q", (..., 7))
     S, M = poe_screws(s6_mm=s6_mm)
     T = np.broadcast_to(np.eye(4), q.shape[:-1] + (4, 4)).copy()
@@ -538,7 +572,13 @@ def _adjoint(T) -> np.ndarray:
 
 
 def space_jacobian(q, *, s6_mm: float = S6_SB07_MM) -> np.ndarray:
-    """Space Jacobian ``J_s`` (6×7, rows ``[v; ω]`` at the shoulder origin) of the POE model."""
+    """Space Jacobian ``J_s`` (6×7, rows ``[v; ω]`` at the shoulder origin) of the POE model.
+
+    >>> q = joints_from_encoders(np.zeros(7))
+    >>> J = space_jacobian(q)
+    >>> J.shape, int(np.linalg.matrix_rank(J))
+    ((6, 7), 6)
+    """
     q = as_array(q, "q", (..., 7))
     S, _ = poe_screws(s6_mm=s6_mm)
     J = np.empty(q.shape[:-1] + (6, 7))
@@ -554,6 +594,13 @@ def body_jacobian(q, *, frame: str = "7", s6_mm: float = S6_SB07_MM) -> np.ndarr
 
     ``frame="P"`` expresses it in the peg axes; this is what DRWDE's
     :func:`drwde_joint` computes (test: equal to 1e-9).
+
+    >>> q = joints_from_encoders(np.zeros(7))
+    >>> from forceasm.conventions import twist_adjoint
+    >>> T = poe_forward_kinematics(q)
+    >>> Ad = twist_adjoint(T[:3, :3], T[:3, 3])
+    >>> bool(np.allclose(Ad @ body_jacobian(q), space_jacobian(q)))   # J_s = Ad_T J_b
+    True
     """
     q = as_array(q, "q", (..., 7))
     T = poe_forward_kinematics(q, s6_mm=s6_mm)
@@ -581,6 +628,10 @@ def measurement(counts, T_R_0) -> np.ndarray:
     ``x^RP = compose_x(x^RH, x^HP)``. (Program LISTING writes ``X7R``, the inverse
     pose, under the name the estimators read as ``XRP``; we keep the estimators'
     meaning. See the paper README.) Vectorised over readings.
+
+    >>> np.round(measurement(np.zeros(7), np.eye(4)), 2)   # mm and rad; reference frame = shoulder frame
+    array([ 1.11190e+02, -2.45680e+02,  1.22138e+03, -1.01000e+00,
+            1.80000e-01, -3.00000e-01])
     """
     T_R_0 = as_array(T_R_0, "T_R_0", (4, 4))
     T_R_P = T_R_0 @ peg_pose(joints_from_encoders(counts))
@@ -594,6 +645,9 @@ def measurement_jacobian(counts, T_R_0) -> np.ndarray:
     ``x^PR = [p; φ]`` (P relative to R) moves by ``dp = R_R_P v`` and
     ``dφ = J_r(φ)⁻¹ ω`` (E-9, E-11); LISTING's ``INVDX`` then maps ``dx^PR`` to ``dx^RP``
     (:func:`forceasm.kinematics.invert_x_jacobian`).
+
+    >>> measurement_jacobian(np.zeros(7), np.eye(4)).shape
+    (6, 7)
     """
     T_R_0 = as_array(T_R_0, "T_R_0", (4, 4))
     q = joints_from_encoders(counts)
@@ -612,6 +666,10 @@ def measurement_covariance(counts, T_R_0, *, encoder_variance: float = 1.0) -> n
     ``R = D · (σ² I) · Dᵀ`` with ``D = ∂z^RP/∂IE`` (:func:`measurement_jacobian`).
     Program LISTING forms ``DJ·DJᵀ``, i.e. ``encoder_variance = 1`` count²; a uniform
     rounding error has ``1/12`` count² (``encoder_variance_uniform`` in the data file).
+
+    >>> Rn = measurement_covariance(np.zeros(7), np.eye(4))   # one count² per encoder (E-12)
+    >>> Rn.shape, bool(np.allclose(Rn, Rn.T))
+    ((6, 6), True)
     """
     if not (np.isfinite(encoder_variance) and encoder_variance > 0):
         raise ValueError(f"encoder_variance must be a positive number of count^2, got {encoder_variance!r}")
@@ -649,7 +707,12 @@ def contact_samples(force, *, first_threshold: float = -50.0, keep_threshold: fl
 
 
 def fig_e1_quantization() -> np.ndarray:
-    """Range / counts of each Fig. E-1 encoder row, in the row's own unit (rad or in)."""
+    """Range / counts of each Fig. E-1 encoder row, in the row's own unit (rad or in).
+
+    >>> fig_e1_quantization().round(8)
+    array([4.07170e-04, 4.02549e-03, 6.48900e-05, 4.02549e-03, 9.77320e-04,
+           3.97010e-04, 1.07950e-04])
+    """
     ranges = np.asarray(_C["table_ranges"], dtype=float)
     counts = np.asarray(_C["table_counts"], dtype=float)
     angle = np.asarray(_C["table_range_is_angle"], dtype=bool)
