@@ -697,6 +697,11 @@ def profile(*, peg_diameter, diametral_clearance, chamfer_width, lateral_stiffne
             force_limit=100.0, n_steps=240, wedge_rule="sliding") -> Profile:
     """θ, y and the contact state against depth for one insertion (to plot beside a
     Drake trace).
+
+    >>> common = dict(peg_diameter=0.012, diametral_clearance=12e-6, chamfer_width=2.5e-3, lateral_stiffness=7500.0, angular_stiffness=5.0, mu=0.1, lateral_error=1e-3, tilt=np.radians(1.5))
+    >>> p = profile(centre_height=0.025, tilt_direction='towards', **common)
+    >>> p.outcome, len(p.depth)
+    ('inserted', 240)
     """
     cases, shape = _cases(peg_diameter, diametral_clearance, chamfer_width, lateral_stiffness,
                           angular_stiffness, centre_height, lateral_error, tilt, tilt_direction, mu,
@@ -735,6 +740,12 @@ def predict_outcome(*, peg_diameter, diametral_clearance, chamfer_width, lateral
     docstring, phases 1–4); a string for scalar input, an array of strings shaped like
     the broadcast parameters otherwise (vectorised: one pass over the depths for every
     case).
+
+    >>> common = dict(peg_diameter=0.012, diametral_clearance=12e-6, chamfer_width=2.5e-3, lateral_stiffness=7500.0, angular_stiffness=5.0, mu=0.1, lateral_error=1e-3, tilt=np.radians(1.5))
+    >>> str(predict_outcome(centre_height=0.025, tilt_direction='towards', **common))
+    'inserted'
+    >>> str(predict_outcome(centre_height=0.025, tilt_direction='away', **common))   # tilted the wrong way: wedges
+    'wedged'
     """
     cases, shape = _cases(peg_diameter, diametral_clearance, chamfer_width, lateral_stiffness,
                           angular_stiffness, centre_height, lateral_error, tilt, tilt_direction, mu,

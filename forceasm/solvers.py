@@ -282,7 +282,12 @@ def deflate(fun: Callable, roots: Sequence, *, ord=np.inf) -> Callable:
 
 
 def deflate_component(component: Callable[[list, int], float], roots: Sequence, *, ord=np.inf) -> Callable:
-    """:func:`deflate` for a one-equation-at-a-time ``component(x, i)`` as :func:`brown` takes."""
+    """:func:`deflate` for a one-equation-at-a-time ``component(x, i)`` as :func:`brown` takes.
+
+    >>> g = deflate_component(lambda x, i: x[0] ** 2 - 1.0, [[1.0]])
+    >>> g([-1.0], 0), g([3.0], 0)
+    (0.0, 4.0)
+    """
     known = [np.asarray(r, dtype=float) for r in roots]
 
     def deflated(x, i):
@@ -312,6 +317,10 @@ def deflation_roots(
     ``distinct_tol`` in the uniform norm), or after ``max_roots`` roots.
 
     Returns the roots in the order found (the first is the plain Brown root).
+
+    >>> roots = deflation_roots(lambda x, i: x[0] ** 2 - 1.0, [0.5])   # x² = 1 from 0.5
+    >>> sorted(round(float(r.x[0]), 4) for r in roots)
+    [-1.0, 1.0]
     """
     if int(max_roots) != max_roots or max_roots < 1:
         raise ValueError(f"max_roots must be a positive integer, got {max_roots!r}")

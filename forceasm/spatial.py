@@ -115,7 +115,12 @@ class BoxFixture:
 
 
 def load_fixture_321(relpath: str = DATA_321) -> BoxFixture:
-    """The chosen 3-2-1 fixture of ``data/schimmels1992/fixture_321.toml``."""
+    """The chosen 3-2-1 fixture of ``data/schimmels1992/fixture_321.toml``.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> box.size, box.points.shape, bool(fixtures.is_deterministic(box.W))
+    (array([4., 3., 2.]), (6, 3), True)
+    """
     from forceasm import data
 
     d = data.load(relpath)
@@ -130,6 +135,11 @@ def inscribed_tangents(fixture: BoxFixture) -> tuple[np.ndarray, float]:
     ``±t1 ± t2`` of unit tangents (circumscribed about the Coulomb circle of radius μ).
     With the tangents turned by 45° and μ scaled by 1/√2, its edges are ``±μ t1``,
     ``±μ t2`` of the original tangents: the pyramid inscribed in the circle.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> T, scale = inscribed_tangents(box)
+    >>> T.shape, round(float(scale), 6)   # 1/√2: the inscribed pyramid
+    ((2, 6, 6), 0.707107)
     """
     t1, t2 = fixture.tangents, fixture.second_tangents
     r1 = (t1 + t2) / np.sqrt(2.0)
@@ -178,6 +188,11 @@ def refer_accommodation(A, point) -> np.ndarray:
 
     The twist at ``c`` is ``t_c = T t`` with ``T = [[I, −[c]×], [0, I]]`` and the wrench
     ``w = Tᵀ w_c``, so ``t_c = T A Tᵀ w_c`` (the spatial form of 1992 Eq. 62).
+
+    >>> refer_accommodation(np.eye(6), [0.0, 0.0, 1.0])[:3, 3:] + 0.0   # coupling −[c]× appears at c
+    array([[ 0.,  1.,  0.],
+           [-1.,  0.,  0.],
+           [ 0.,  0.,  0.]])
     """
     A = as_array(A, "A", (6, 6))
     c = as_array(point, "point", (3,))
@@ -271,6 +286,11 @@ def friction_design(fixture: BoxFixture, fraction: float, approach_rates=None,
     conditions (Eqs. 1–4, App. A), so A is scaled to make the largest frictionless
     full-contact force ``(WᵀAW)⁻¹ν`` equal ``contact_force`` — the force level of the
     1992 equal-force design with h = 1.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> d = friction_design(box, 0.5)
+    >>> round(d.mu_design / d.mu_star, 12), d.n_basis, bool(d.margin > 0)
+    (0.5, 549, True)
     """
     from forceasm import friction
 
@@ -293,6 +313,13 @@ def provable_friction(W, W_tangent, v0, A, upper: float, tol: float = 1e-5) -> f
     Assumes the μ at which the conditions hold form an interval ``[0, μ_NS)`` (the
     friction cones grow with μ; tests/test_spatial.py checks it on a grid for the 3-2-1
     designs). ``upper`` must fail (e.g. μ*).
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> v0, A = box.equal_force_design()
+    >>> from forceasm.friction import max_characteristic_friction
+    >>> mu = provable_friction(box.W, box.W_tangent, v0, A, max_characteristic_friction(box.W, box.W_tangent))
+    >>> bool(0 < mu < max_characteristic_friction(box.W, box.W_tangent))
+    True
     """
     from forceasm import friction
 
@@ -345,6 +372,12 @@ def contact_motion_box(W, W_tangent, v0, A, mu, contacts, tol: float = 1e-9) -> 
     whether the contacts can exert the wrench ``−A⁻¹v0`` (an LP). Otherwise every
     combination is solved in one batch per separation pattern, fewest separations first,
     and the first consistent one is returned.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> v0, A = box.equal_force_design()
+    >>> m = contact_motion_box(box.W, box.W_tangent, v0, A, 0.0, [0, 1, 2])
+    >>> m.status
+    'moving'
     """
     W = fixtures.require_deterministic(W)
     n = W.shape[0]
@@ -448,6 +481,11 @@ def simulate_quasistatic_box(W, W_tangent, v0, A, mu, gaps, tol: float = 1e-9) -
     N) are the initial first-order distances ``Wᵀd ≥ 0`` to the fixels, ``ġ = Wᵀt``, and in
     each contact state the twist of :func:`contact_motion_box` (cached per state) holds
     until the next gap closes. Outcomes: :data:`BOX_OUTCOMES`.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> v0, A = box.equal_force_design()
+    >>> simulate_quasistatic_box(box.W, box.W_tangent, v0, A, 0.0, [[0.1, 0.0, 0.2, 0.0, 0.1, 0.3]])
+    ['assembled']
     """
     W = fixtures.require_deterministic(W)
     n = W.shape[0]

@@ -63,7 +63,12 @@ def wrist_points(b: float, h: float) -> dict[str, np.ndarray]:
 
 
 def ram_endpoints(b: float, h: float) -> tuple[np.ndarray, np.ndarray]:
-    """``(base_ends, platform_ends)``, each (6, 3) in mm, of rams 1–6 (Eq. 6.1 row order)."""
+    """``(base_ends, platform_ends)``, each (6, 3) in mm, of rams 1–6 (Eq. 6.1 row order).
+
+    >>> base, top = ram_endpoints(30.0, 20.0)   # the reference design, data/pham1979/wrist.toml
+    >>> base[0].round(3), top[0].round(3)   # ram 1 = AD
+    (array([-30.   , -17.321, -20.   ]), array([  0.   , -17.321,   0.   ]))
+    """
     points = wrist_points(b, h)
     base = np.array([points[lo] for lo, _ in RAM_ENDS])
     top = np.array([points[hi] for _, hi in RAM_ENDS])
@@ -71,7 +76,11 @@ def ram_endpoints(b: float, h: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def free_length(b: float, h: float) -> float:
-    """Ram length ``ℓ0 = √(b² + h²)`` (mm), the same for all six rams."""
+    """Ram length ``ℓ0 = √(b² + h²)`` (mm), the same for all six rams.
+
+    >>> round(free_length(30.0, 20.0), 6)   # √(30² + 20²)
+    36.055513
+    """
     return math.hypot(positive(b, "b"), positive(h, "h"))
 
 
@@ -97,6 +106,9 @@ def compatibility_matrix_eq61(b: float, h: float) -> np.ndarray:
 
     Row 1 is the worked derivation of §6.2:
     ``Δℓ1 = (b x + h z − bh(√3/3) θx + b²(√3/3) θz)/ℓ0``.
+
+    >>> (compatibility_matrix_eq61(30.0, 20.0)[0] * free_length(30.0, 20.0)).round(3)   # row 1: (b, 0, h, −bh√3/3, 0, b²√3/3)
+    array([  30.   ,    0.   ,   20.   , -346.41 ,    0.   ,  519.615])
     """
     b = positive(b, "b")
     h = positive(h, "h")
@@ -130,7 +142,12 @@ def stiffness_matrix(b: float, h: float, k: float) -> np.ndarray:
 
 
 def stiffness_matrix_eq63(b: float, h: float, k: float) -> np.ndarray:
-    """The closed form of Eq. 6.3: ``(k/ℓ0²) diag(3b², 3b², 6h², b²h², b²h², 2b⁴)``."""
+    """The closed form of Eq. 6.3: ``(k/ℓ0²) diag(3b², 3b², 6h², b²h², b²h², 2b⁴)``.
+
+    >>> np.diag(stiffness_matrix_eq63(30.0, 20.0, 2.0)).round(6)
+    array([   4.153846,    4.153846,    3.692308,  553.846154,  553.846154,
+           2492.307692])
+    """
     b, h, k = positive(b, "b"), positive(h, "h"), positive(k, "k")
     return k / (b * b + h * h) * np.diag([3 * b**2, 3 * b**2, 6 * h**2, b**2 * h**2, b**2 * h**2, 2 * b**4])
 
@@ -140,19 +157,30 @@ def compliance_matrix(b: float, h: float, k: float) -> np.ndarray:
 
     ``(x, y, z, θx, θy, θz)ᵀ = [C] (Fx, Fy, Fz, Mx, My, Mz)ᵀ`` for a wrench resolved at O
     in ``(i, j, k)`` (§6.4).
+
+    >>> np.diag(compliance_matrix(30.0, 20.0, 2.0)).round(6)
+    array([0.240741, 0.240741, 0.270833, 0.001806, 0.001806, 0.000401])
     """
     return np.linalg.inv(stiffness_matrix(b, h, k))
 
 
 def compliance_matrix_closed_form(b: float, h: float, k: float) -> np.ndarray:
-    """The printed ``[C] = (ℓ0²/k) diag(1/3b², 1/3b², 1/6h², 1/b²h², 1/b²h², 1/2b⁴)`` (§6.3)."""
+    """The printed ``[C] = (ℓ0²/k) diag(1/3b², 1/3b², 1/6h², 1/b²h², 1/b²h², 1/2b⁴)`` (§6.3).
+
+    >>> bool(np.allclose(compliance_matrix_closed_form(30.0, 20.0, 2.0), compliance_matrix(30.0, 20.0, 2.0)))
+    True
+    """
     b, h, k = positive(b, "b"), positive(h, "h"), positive(k, "k")
     return (b * b + h * h) / k * np.diag(
         [1 / (3 * b**2), 1 / (3 * b**2), 1 / (6 * h**2), 1 / (b**2 * h**2), 1 / (b**2 * h**2), 1 / (2 * b**4)])
 
 
 def displacement_under_wrench(wrench, b: float, h: float, k: float) -> np.ndarray:
-    """Small displacement ``[C] w`` of the platform under a wrench ``w`` at O; vectorised over ``(..., 6)``."""
+    """Small displacement ``[C] w`` of the platform under a wrench ``w`` at O; vectorised over ``(..., 6)``.
+
+    >>> displacement_under_wrench([1.0, 0, 0, 0, 0, 0], 30.0, 20.0, 2.0).round(6) + 0.0   # 1 N along x: a pure slide
+    array([0.240741, 0.      , 0.      , 0.      , 0.      , 0.      ])
+    """
     w = as_array(wrench, "wrench", (..., 6))
     return w @ compliance_matrix(b, h, k).T
 
@@ -162,6 +190,11 @@ def ram_lengths(b: float, h: float, displacement) -> np.ndarray:
 
     The platform turns by the rotation vector ``θ`` about O and then translates; the
     linearisation of this about ``0`` is ``ℓ0 + [a] Δd``. Vectorised over ``(..., 6)``.
+
+    >>> ram_lengths(30.0, 20.0, np.zeros(6)).round(6)   # all at ℓ0
+    array([36.055513, 36.055513, 36.055513, 36.055513, 36.055513, 36.055513])
+    >>> (ram_lengths(30.0, 20.0, [0, 0, 0.01, 0, 0, 0]) - free_length(30.0, 20.0)).round(6)   # ≈ [a] Δd
+    array([0.005548, 0.005548, 0.005548, 0.005548, 0.005548, 0.005548])
     """
     d = as_array(displacement, "displacement", (..., 6))
     base, top = ram_endpoints(b, h)
@@ -171,7 +204,13 @@ def ram_lengths(b: float, h: float, displacement) -> np.ndarray:
 
 
 def translational_isotropy_ratio() -> float:
-    """The ``b/h`` at which the three translational stiffnesses are equal: ``3b² = 6h²`` gives √2."""
+    """The ``b/h`` at which the three translational stiffnesses are equal: ``3b² = 6h²`` gives √2.
+
+    >>> round(translational_isotropy_ratio(), 12)
+    1.414213562373
+    >>> np.diag(stiffness_matrix(np.sqrt(2.0), 1.0, 1.0))[:3].round(12)   # b/h = √2: equal
+    array([2., 2., 2.])
+    """
     return math.sqrt(2.0)
 
 
@@ -194,6 +233,10 @@ def worktable_height_ratio() -> float:
 
 
 def coupling_norm(matrix) -> float:
-    """Largest translation–rotation coupling term ``max |S[:3, 3:]|`` of a 6×6 stiffness or compliance."""
+    """Largest translation–rotation coupling term ``max |S[:3, 3:]|`` of a 6×6 stiffness or compliance.
+
+    >>> round(coupling_norm(stiffness_matrix(30.0, 20.0, 2.0)), 12)   # the centroid is a centre of compliance
+    0.0
+    """
     m = as_array(matrix, "matrix", (6, 6))
     return float(np.max(np.abs(np.concatenate([m[:3, 3:].ravel(), m[3:, :3].ravel()]))))
