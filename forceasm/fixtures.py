@@ -60,7 +60,8 @@ import numpy as np
 from scipy.optimize import linprog
 
 from forceasm.conventions import rotation_center, transform_accommodation
-from forceasm.validation import as_array, count, fraction, nonnegative
+from forceasm import validation
+from forceasm.validation import as_array, count, fraction, indices, nonnegative, positive
 
 #: Relative singular-value threshold below which a wrench matrix counts as rank deficient.
 RANK_RTOL = 1e-9
@@ -407,10 +408,7 @@ def _regular(M: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
 
 
 def _contact_tuple(contacts, m: int) -> tuple[int, ...]:
-    C = tuple(int(i) for i in contacts)
-    if len(set(C)) != len(C) or any(i < 0 or i >= m for i in C):
-        raise ValueError(f"contacts must be distinct fixel indices in 0..{m - 1}, got {tuple(contacts)}")
-    return tuple(sorted(C))
+    return tuple(sorted(indices(contacts, "contacts", m, "fixel indices")))
 
 
 @dataclass(frozen=True)
@@ -729,9 +727,7 @@ def equal_force_design(W, approach_rate: float = 1.0, contact_force: float = 1.0
            [0., 0., 4.]]))
     """
     W = require_deterministic(W)
-    beta, h = float(approach_rate), float(contact_force)
-    if not (np.isfinite(beta) and beta > 0 and np.isfinite(h) and h > 0):
-        raise ValueError(f"approach_rate and contact_force must be finite and positive, got {approach_rate}, {contact_force}")
+    beta, h = positive(approach_rate, "approach_rate"), positive(contact_force, "contact_force")
     n = W.shape[0]
     alpha = -np.minimum(_sign_vector(n), 0.0) * beta / h
     return design_admittance(W, nu=np.full(n, beta), alpha=alpha)
@@ -794,7 +790,7 @@ def random_fixture(dim: int, seed: int, min_singular_value: float = 0.1, *,
         raise ValueError(f"dim must be 3 (planar) or 6 (spatial), got {dim!r}")
     min_singular_value = nonnegative(min_singular_value, "min_singular_value")
     max_draws = count(max_draws, "max_draws", minimum=1)
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(validation.seed(seed))
     space = 2 if dim == 3 else 3
     for _ in range(max_draws):
         points = rng.uniform(-1, 1, (dim, space))

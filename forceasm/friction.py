@@ -70,7 +70,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from forceasm import fixtures, quasistatic
-from forceasm.validation import MAX_TIME_STEPS, as_array, count, nonnegative, positive, real, time_steps
+from forceasm.validation import MAX_TIME_STEPS, as_array, count, indices, nonnegative, positive, real, time_steps
 
 #: Relative tolerance for "this inequality is active" and "this ray satisfies the cone".
 CONE_RTOL = 1e-9
@@ -296,6 +296,7 @@ def combination_count_full(r: int, n: int) -> int:
     >>> combination_count_full(2, 3)
     43758
     """
+    r, n = _edges_and_fixels(r, n)
     return math.comb(r * n * n, n * n - 1)
 
 
@@ -305,7 +306,13 @@ def combination_count_decomposed(r: int, n: int) -> int:
     >>> combination_count_decomposed(4, 6)
     255024
     """
+    r, n = _edges_and_fixels(r, n)
     return n * math.comb(r * n, n - 1)
+
+
+def _edges_and_fixels(r, n) -> tuple[int, int]:
+    """``r`` friction edges per fixel and ``N`` fixels of Eqs. (6)–(7); N ≤ 6 for a rigid body, r ≤ 64."""
+    return count(r, "r", minimum=1, maximum=64), count(n, "n", minimum=1, maximum=6)
 
 
 # --------------------------------------------------------------------------- #
@@ -616,7 +623,7 @@ def lift_edge(b_v, b_a) -> np.ndarray:
     array([[ 1.  , -0.25],
            [ 0.  ,  0.  ]])
     """
-    return -np.outer(b_v, b_a)
+    return -np.outer(as_array(b_v, "b_v", (None,)), as_array(b_a, "b_a", (None,)))
 
 
 def accommodation_basis_friction(W, W_tangent, mu) -> list[np.ndarray]:
@@ -1052,9 +1059,7 @@ def contact_motion(W, W_tangent, v0, A, mu, contacts, tol: float = 1e-9) -> Cont
     mu = _require_mu(mu, T)
     v0 = as_array(v0, "v0", (n,))
     A = as_array(A, "A", (n, n))
-    C = tuple(sorted(int(i) for i in contacts))
-    if len(set(C)) != len(C) or any(i < 0 or i >= n for i in C):
-        raise ValueError(f"contacts must be distinct fixel indices in 0..{n - 1}, got {tuple(contacts)}")
+    C = tuple(sorted(indices(contacts, "contacts", n, "fixel indices")))
     if len(C) == n:  # every fixel touches: the deterministic fixture admits no motion
         return ContactMotion("assembled", np.zeros(n), (), 0)
     scale = max(np.linalg.norm(v0), 1.0)

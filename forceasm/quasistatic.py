@@ -66,8 +66,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from forceasm import fixtures
-from forceasm.validation import MAX_TIME_STEPS, as_array, choice, count, nonnegative, positive, time_steps
+from forceasm import fixtures, validation
+from forceasm.validation import (MAX_SAMPLES, MAX_TIME_STEPS, as_array, choice, count, finite, instance, nonnegative,
+                                 positive, time_steps)
 
 STATUSES = ("inserted", "timeout", "slid_off", "no_lcp_solution")
 #: The rejection samplers give up after this many rounds of redrawing (each round draws n poses).
@@ -168,6 +169,7 @@ def gaps(fixture: PlanarFixture, poses) -> np.ndarray:
     array([[0.    , 0.    , 0.    ],
            [0.0141, 0.03  , 0.01  ]])
     """
+    instance(fixture, "fixture", PlanarFixture)
     q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
     R = _rotations(q[:, 2])
     a = fixture.fixel_points                       # contact points at q*, body frame
@@ -185,6 +187,7 @@ def wrench_matrices(fixture: PlanarFixture, poses) -> np.ndarray:
            [-0.7071,  0.    ,  1.    ],
            [-2.8284, -1.    ,  2.    ]])
     """
+    instance(fixture, "fixture", PlanarFixture)
     q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
     normals = fixture.face_normals @ np.swapaxes(_rotations(q[:, 2]), 1, 2)
     p = fixture.fixel_points[None]
@@ -212,6 +215,9 @@ def screw_step(poses: np.ndarray, twists: np.ndarray, dt: float) -> np.ndarray:
     >>> screw_step(np.zeros((1, 3)), np.array([[1.0, -2.0, 1.0]]), np.pi).round(12)   # half a turn about (2, 1)
     array([[4.        , 2.        , 3.14159265]])
     """
+    poses = as_array(poses, "poses", (None, 3))
+    twists = as_array(twists, "twists", poses.shape)
+    dt = finite(dt, "dt")
     v, w = twists[:, :2], twists[:, 2]
     angle = w * dt
     s1 = dt * np.sinc(angle / np.pi)                              # sin(ωdt)/ω
@@ -234,6 +240,10 @@ def solve_lcp(M: np.ndarray, q: np.ndarray, tol: float = 1e-12) -> tuple[np.ndar
     >>> z, solved
     (array([[1., 0.]]), array([ True]))
     """
+    M = as_array(M, "M", (None, None, None))
+    q = as_array(q, "q", M.shape[:2])
+    _square_batch(M)
+    tol = nonnegative(tol, "tol")
     n, m = q.shape
     z = np.zeros((n, m))
     solved = np.all(q >= -tol, axis=1)            # C = ∅
@@ -305,6 +315,7 @@ def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, 
     >>> str(r.status[0]), r.contact_order[0], np.round(r.final_forces[0], 6)
     ('inserted', array([2, 0, 1]), array([1., 1., 1.]))
     """
+    instance(fixture, "fixture", PlanarFixture)
     q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
     dt, max_time, steps = time_steps(dt, max_time, max_steps=max_steps)
     gap_tol = nonnegative(gap_tol, "gap_tol")
@@ -397,6 +408,7 @@ def pose_from_twist(fixture: PlanarFixture, twists) -> np.ndarray:
     >>> pose_from_twist(example_fixture(), [[0.0, 0.0, 0.1]]).round(6)
     array([[0. , 0. , 0.1]])
     """
+    instance(fixture, "fixture", PlanarFixture)
     d = as_array(twists, "twists", (..., 3)).reshape(-1, 3)
     return screw_step(np.zeros_like(d), d, 1.0)
 
@@ -412,7 +424,9 @@ def sample_cone_poses(fixture: PlanarFixture, n: int, magnitude: float, seed: in
     >>> poses.shape, bool(np.all(gaps(example_fixture(), poses) >= 0))
     ((4, 3), True)
     """
-    n = count(n, "n", minimum=1)
+    instance(fixture, "fixture", PlanarFixture)
+    seed = validation.seed(seed)
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     positive(magnitude, "magnitude")
     rng = np.random.default_rng(seed)
     Bv = fixtures.nominal_velocity_basis(fixture.wrench_matrix)
@@ -437,7 +451,9 @@ def sample_box_poses(fixture: PlanarFixture, n: int, half_widths, seed: int) -> 
     >>> poses.shape, bool(np.all(np.abs(poses) <= [0.05, 0.05, 0.02]))
     ((4, 3), True)
     """
-    n = count(n, "n", minimum=1)
+    instance(fixture, "fixture", PlanarFixture)
+    seed = validation.seed(seed)
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     h = as_array(half_widths, "half_widths", (3,))
     if np.any(h <= 0):
         raise ValueError(f"half_widths must be positive, got {h}")
@@ -449,6 +465,18 @@ def sample_box_poses(fixture: PlanarFixture, n: int, half_widths, seed: int) -> 
         rejected += int(np.sum(~ok))
         out.append(poses[ok])
     return np.concatenate(out)[:n], rejected
+
+
+def _box(box):
+    """``box`` if it is a :class:`forceasm.spatial.BoxFixture`, else ``TypeError``."""
+    from forceasm.spatial import BoxFixture
+
+    return instance(box, "box", BoxFixture)
+
+
+def _square_batch(M: np.ndarray) -> None:
+    if M.shape[1] != M.shape[2]:
+        raise ValueError(f"M must be a stack of square matrices (n, m, m), got {M.shape}")
 
 
 def _redraw_rounds(name: str, value, wanted):
@@ -479,8 +507,10 @@ def monte_carlo(fixture: PlanarFixture, magnitudes, n: int = 1000, seed: int = 0
     >>> row['success_rate'], row['trials']
     (1.0, 20)
     """
+    instance(fixture, "fixture", PlanarFixture)
+    seed = validation.seed(seed)
     choice(mode, "mode", ("cone", "box"))
-    n = count(n, "n", minimum=1)
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     magnitudes = as_array(magnitudes, "magnitudes")
     rows = []
     for k, mag in enumerate(np.atleast_1d(np.asarray(magnitudes, dtype=float))):
@@ -523,7 +553,7 @@ def spatial_rotations(rotvecs) -> np.ndarray:
             [ 1.,  0.,  0.],
             [ 0.,  0.,  1.]]])
     """
-    phi = np.asarray(rotvecs, dtype=float).reshape(-1, 3)
+    phi = as_array(rotvecs, "rotvecs", (..., 3)).reshape(-1, 3)
     theta = np.linalg.norm(phi, axis=1)
     K = _skew_batch(phi)
     s1 = np.sinc(theta / np.pi)                               # sin θ / θ
@@ -544,6 +574,7 @@ def spatial_rotvecs(R: np.ndarray) -> np.ndarray:
     >>> spatial_rotvecs(spatial_rotations([[0.1, 0.2, 0.3]])).round(12)
     array([[0.1, 0.2, 0.3]])
     """
+    R = as_array(R, "R", (..., 3, 3))
     from scipy.spatial.transform import Rotation
 
     return Rotation.from_matrix(R).as_rotvec().reshape(-1, 3)
@@ -557,6 +588,9 @@ def spatial_gaps(box, R, p) -> np.ndarray:
     >>> spatial_gaps(box, np.eye(3)[None], np.array([[0.0, 0.0, 0.01]])).round(6)   # lifted 0.01: the three base fixels open
     array([[0.01, 0.01, 0.01, 0.  , 0.  , 0.  ]])
     """
+    box = _box(box)
+    R = as_array(R, "R", (None, 3, 3))
+    p = as_array(p, "p", (R.shape[0], 3))
     a = box.points
     face = np.einsum("nab,mb->nma", R, a) + p[:, None, :]
     normals = np.einsum("nab,mb->nma", R, box.normals)
@@ -571,6 +605,8 @@ def spatial_wrench_matrices(box, R) -> np.ndarray:
     >>> np.allclose(spatial_wrench_matrices(box, np.eye(3)[None])[0], box.W)
     True
     """
+    box = _box(box)
+    R = as_array(R, "R", (None, 3, 3))
     normals = np.einsum("nab,mb->nma", R, box.normals)
     torque = np.cross(box.points[None], normals)
     return np.concatenate([normals, torque], axis=-1).transpose(0, 2, 1)
@@ -586,6 +622,9 @@ def spatial_feet_on_faces(box, R, p) -> np.ndarray:
     >>> spatial_feet_on_faces(load_fixture_321(), np.eye(3)[None], np.zeros((1, 3)))
     array([[ True,  True,  True,  True,  True,  True]])
     """
+    box = _box(box)
+    R = as_array(R, "R", (None, 3, 3))
+    p = as_array(p, "p", (R.shape[0], 3))
     local = np.einsum("nba,nmb->nma", R, box.points[None] - p[:, None, :])
     inside = (local >= -1e-12) & (local <= box.size + 1e-12)
     inside[:, np.arange(len(box.points)), box.normal_axes(box.normals)] = True
@@ -602,6 +641,10 @@ def spatial_screw_step(R: np.ndarray, p: np.ndarray, twists: np.ndarray, dt: flo
     >>> p.round(12)   # half a turn about the z axis through (1, 0, 0)
     array([[2., 0., 0.]])
     """
+    R = as_array(R, "R", (None, 3, 3))
+    p = as_array(p, "p", (R.shape[0], 3))
+    twists = as_array(twists, "twists", (R.shape[0], 6))
+    dt = finite(dt, "dt")
     v, w = twists[:, :3], twists[:, 3:]
     phi = w * dt
     theta = np.linalg.norm(phi, axis=1)
@@ -634,7 +677,8 @@ def sample_spatial_cone_twists(W, n: int, magnitude: float, seed: int) -> np.nda
     >>> np.linalg.norm(d, axis=1).round(12), bool(np.all(d @ load_fixture_321().W >= 0))
     (array([0.02, 0.02, 0.02]), True)
     """
-    n = count(n, "n", minimum=1)
+    seed = validation.seed(seed)
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     positive(magnitude, "magnitude")
     rng = np.random.default_rng(seed)
     Bv = fixtures.nominal_velocity_basis(W)
@@ -652,7 +696,9 @@ def sample_spatial_cone_poses(box, n: int, magnitude: float, seed: int) -> tuple
     >>> poses.shape, twists.shape
     ((3, 6), (3, 6))
     """
-    n = count(n, "n", minimum=1)
+    box = _box(box)
+    seed = validation.seed(seed)
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     poses, twists, redrawn, k = [], [], 0, 0
     for _ in _redraw_rounds("magnitude", magnitude, lambda: sum(len(x) for x in poses) < n):
         d = sample_spatial_cone_twists(box.W, n, magnitude, seed + 7919 * k)
@@ -677,6 +723,11 @@ def solve_lcp_warm(M: np.ndarray, q: np.ndarray, guess: np.ndarray, tol: float =
     >>> z, solved
     (array([[1., 0.]]), array([ True]))
     """
+    M = as_array(M, "M", (None, None, None))
+    q = as_array(q, "q", M.shape[:2])
+    _square_batch(M)
+    guess = as_array(guess, "guess", q.shape, dtype=bool)
+    tol = nonnegative(tol, "tol")
     n, m = q.shape
     block = guess[:, :, None] & guess[:, None, :]
     padded = np.where(block, M, np.eye(m)[None])
@@ -713,6 +764,7 @@ def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_
     >>> str(r.status[0]), np.round(r.final_forces[0], 6)
     ('inserted', array([1., 1., 1., 1., 1., 1.]))
     """
+    box = _box(box)
     q = as_array(initial_poses, "initial_poses", (..., 6)).reshape(-1, 6)
     v0 = as_array(v0, "v0", (6,))
     A = as_array(A, "A", (6, 6))

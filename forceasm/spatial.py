@@ -38,7 +38,7 @@ import numpy as np
 
 from forceasm import fixtures
 from forceasm.conventions import skew, unskew
-from forceasm.validation import as_array, positive
+from forceasm.validation import as_array, fraction as _fraction, indices, instance, nonnegative, positive
 
 DATA_321 = "schimmels1992/fixture_321.toml"
 
@@ -294,8 +294,8 @@ def friction_design(fixture: BoxFixture, fraction: float, approach_rates=None,
     """
     from forceasm import friction
 
-    if not 0 < fraction < 1:
-        raise ValueError(f"fraction must lie in (0, 1) (a design below μ*), got {fraction}")
+    instance(fixture, "fixture", BoxFixture)
+    fraction = _fraction(fraction, "fraction")   # a design below μ*
     W, T = fixture.W, fixture.W_tangent
     mu_star = friction.max_characteristic_friction(W, T)
     mu = fraction * mu_star
@@ -323,6 +323,7 @@ def provable_friction(W, W_tangent, v0, A, upper: float, tol: float = 1e-5) -> f
     """
     from forceasm import friction
 
+    upper, tol = positive(upper, "upper"), positive(tol, "tol")
     if friction.check_force_assembly_friction(W, W_tangent, v0, A, upper).ok:
         raise ValueError(f"the design still passes at upper = {upper}; raise it")
     lo, hi = 0.0, float(upper)
@@ -384,8 +385,9 @@ def contact_motion_box(W, W_tangent, v0, A, mu, contacts, tol: float = 1e-9) -> 
     H = as_array(W_tangent, "W_tangent", (2, n, n))
     v0 = as_array(v0, "v0", (n,))
     A = as_array(A, "A", (n, n))
-    mu = float(mu)
-    C = tuple(sorted(int(i) for i in contacts))
+    mu = nonnegative(mu, "mu")
+    tol = nonnegative(tol, "tol")
+    C = tuple(sorted(indices(contacts, "contacts", n, "fixel indices")))
     if len(C) == n:
         return BoxContactMotion("assembled", np.zeros(n), 0)
     scale = max(np.linalg.norm(v0), 1.0)

@@ -193,3 +193,51 @@ def time_steps(dt, max_time, *, max_steps: int = MAX_TIME_STEPS) -> tuple[float,
         raise ValueError(f"max_time / dt = {max_time / dt:.3g} steps exceeds max_steps = {max_steps}; "
                          "use a larger dt or a shorter max_time")
     return dt, max_time, steps
+
+
+def indices(value, name: str, n: int, noun: str = "indices") -> tuple[int, ...]:
+    """Distinct integer indices into ``range(n)`` (e.g. the fixels in contact), as a tuple.
+
+    >>> indices([2, 0], "contacts", 3)
+    (2, 0)
+    >>> indices([0, 3], "contacts", 3)
+    Traceback (most recent call last):
+    ...
+    ValueError: contacts must be distinct indices in 0..2, got [0, 3]
+    """
+    if isinstance(value, (str, bytes)) or np.ndim(value) != 1:
+        raise ArgumentTypeError(f"{name} must be a sequence of indices in 0..{n - 1}, got {value!r}")
+    out = tuple(count(i, name) for i in np.asarray(value, dtype=object).tolist())
+    if len(set(out)) != len(out) or any(i >= n for i in out):
+        raise ValueError(f"{name} must be distinct {noun} in 0..{n - 1}, got {list(value)!r}")
+    return out
+
+
+def instance(value, name: str, cls: type):
+    """``value`` if it is a ``cls``, else ``TypeError`` naming the argument.
+
+    >>> instance(3, "fixture", str)
+    Traceback (most recent call last):
+    ...
+    TypeError: fixture must be a str, got int
+    """
+    if not isinstance(value, cls):
+        raise TypeError(f"{name} must be a {cls.__name__}, got {type(value).__name__}")
+    return value
+
+
+def seed(value, name: str = "seed") -> int:
+    """A random seed: an integer ≥ 0 (what ``np.random.default_rng`` takes).
+
+    >>> seed(1992)
+    1992
+    >>> seed(-1)
+    Traceback (most recent call last):
+    ...
+    ValueError: seed must be an integer >= 0, got -1
+    """
+    return count(value, name)
+
+
+#: Sample counts above this are refused: the arrays alone would not fit in memory.
+MAX_SAMPLES = 10_000_000
