@@ -39,7 +39,7 @@ from scipy.optimize import least_squares
 from forceasm import kinematics as kin
 from forceasm.conventions import skew
 from forceasm.solvers import central_difference_jacobian
-from forceasm.validation import as_array, choice, count, finite, positive, real
+from forceasm.validation import MAX_SAMPLES, as_array, choice, count, finite, instance, positive, real
 
 #: The App. C bound is refused when the Fisher information is this ill-conditioned:
 #: beyond it double precision leaves fewer than about four correct digits.
@@ -74,9 +74,8 @@ def minimum_measurements(k_h: int, *, k_b: int = 6, k_z: int = 6, k_x: int = 6) 
     >>> minimum_measurements(1, k_b=3, k_z=3, k_x=3)    # the planar problem of App. C
     3
     """
-    for name, k in (("k_h", k_h), ("k_b", k_b), ("k_z", k_z), ("k_x", k_x)):
-        if int(k) != k or k < 1:
-            raise ValueError(f"{name} must be a positive integer, got {k!r}")
+    k_h, k_b, k_z, k_x = (count(k, name, minimum=1) for name, k in (("k_h", k_h), ("k_b", k_b), ("k_z", k_z),
+                                                                      ("k_x", k_x)))
     if k_h > k_x:
         raise ValueError(f"k_h ({k_h}) cannot exceed k_x ({k_x})")
     surplus = k_z + k_h - k_x
@@ -394,7 +393,7 @@ def uniform_angles(n_points: int, dphi: float, phi_start: float = 0.0) -> np.nda
     >>> uniform_angles(4, 0.2, phi_start=0.1)
     array([0.1 , 0.15, 0.2 , 0.25])
     """
-    n = count(n_points, "n_points", minimum=1)
+    n = count(n_points, "n_points", minimum=1, maximum=MAX_SAMPLES)
     dphi = positive(dphi, "dphi")
     return finite(phi_start, "phi_start") + np.arange(n) * (dphi / n)
 
@@ -559,8 +558,7 @@ def c46_polynomial_sum(n: int) -> int:
     >>> c46_polynomial_sum(1), c46_polynomial_sum(2), c46_polynomial_sum(10)
     (0, 0, 435600)
     """
-    if isinstance(n, bool) or int(n) != n or n < 1:
-        raise ValueError(f"n must be a positive integer (the N of C-46), got {n!r}")
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)   # the N of C-46
     i = np.arange(1, int(n) + 1, dtype=object)
     s1, s2, s3, s4 = (sum(i**p) for p in (1, 2, 3, 4))
     N = int(n)
@@ -1057,6 +1055,7 @@ def rcsv6_start(z, R, model: ContactModel, x_first=None) -> tuple[np.ndarray, np
     >>> b0, np.diag(P0)
     (array([0.1, 0.2, 0.3]), array([0.001, 0.001, 0.001]))
     """
+    instance(model, "model", ContactModel)
     z = _measurements(z, model)
     Rn = _measurement_covariances(R, z.shape[0], model.k_z)
     x0 = np.zeros(model.k_x) if x_first is None else as_array(x_first, "x_first", (model.k_x,))
@@ -1159,6 +1158,7 @@ def recursive_estimator(
     >>> np.round(est.estimate, 2), bool(np.all(np.abs(est.estimate - b) < 4 * np.sqrt(np.diag(est.bias_cov[-1]))))
     (array([ 0.06, -0.03,  0.01]), True)
     """
+    instance(model, "model", ContactModel)
     z = _measurements(z, model)
     n, kb, kx, kh = z.shape[0], model.k_b, model.k_x, model.k_h
     Rn = _measurement_covariances(R, n, model.k_z)
@@ -1403,6 +1403,7 @@ def smooth_cost_terms(b, z, R, model: ContactModel, cost: str = "thesis") -> np.
     >>> terms.shape, bool(np.all(terms >= 0))
     ((40,), True)
     """
+    instance(model, "model", ContactModel)
     z = as_array(z, "z", (None, model.k_z))
     Rn = _measurement_covariances(R, z.shape[0], model.k_z)
     _, h, V, _ = _smooth_terms(z, as_array(b, "b", (model.k_b,)), model, Rn)
@@ -1465,6 +1466,7 @@ def smooth_estimator(
     >>> np.round(est.estimate, 2), est.success
     (array([ 0.05, -0.03,  0.02]), True)
     """
+    instance(model, "model", ContactModel)
     choice(cost, "cost", ("thesis", "ml"))
     xtol = positive(xtol, "xtol")
     check_fit = None if check_fit is None else positive(check_fit, "check_fit")
@@ -1544,6 +1546,7 @@ def constrained_bias_crb(x_true, b_true, R, model: ContactModel, *, prior_cov=No
     >>> cov.shape, bool(np.all(np.linalg.eigvalsh(cov) > 0))
     ((3, 3), True)
     """
+    instance(model, "model", ContactModel)
     x_true = as_array(x_true, "x_true", (None, model.k_x))
     b_true = as_array(b_true, "b_true", (model.k_b,))
     Rn = _measurement_covariances(R, x_true.shape[0], model.k_z)

@@ -272,6 +272,7 @@ def wedging_lambda(contact_spacing, peg_diameter, mu):
     >>> round(float(wedging_lambda(0.6e-3, 0.012, 0.1)), 12)
     0.5
     """
+    peg_diameter = _check(peg_diameter, "peg_diameter", positive=True)
     return wedging_ratio(contact_spacing, np.asarray(peg_diameter) / 2, mu)
 
 
@@ -282,6 +283,7 @@ def wedging_condition(contact_spacing, peg_diameter, mu):
     >>> wedging_condition([1.19e-3, 1.21e-3], 0.012, 0.1)
     array([ True, False])
     """
+    peg_diameter = _check(peg_diameter, "peg_diameter", positive=True)
     return wedging_possible(contact_spacing, np.asarray(peg_diameter) / 2, mu)
 
 
@@ -295,6 +297,7 @@ def wrench_in_sliding_region(f1, f2, m3, peg_diameter, contact_spacing, mu):
     >>> bool(wrench_in_sliding_region(1.0, 0.0, 0.0, 0.012, 2.4e-3, 0.1))
     True
     """
+    f2, m3 = _check(f2, "f2"), _check(m3, "m3")
     f1 = _check(f1, "f1", positive=True)
     r = _check(peg_diameter, "peg_diameter", positive=True) / 2
     lam = wedging_lambda(contact_spacing, 2 * r, mu)

@@ -70,7 +70,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from forceasm import fixtures, quasistatic
-from forceasm.validation import MAX_TIME_STEPS, as_array, count, indices, nonnegative, positive, real, time_steps
+from forceasm.validation import MAX_TIME_STEPS, as_array, count, indices, instance, nonnegative, positive, real, time_steps
 
 #: Relative tolerance for "this inequality is active" and "this ray satisfies the cone".
 CONE_RTOL = 1e-9
@@ -573,6 +573,7 @@ def rescale_edges(L, edges, preferred_rows) -> np.ndarray:
     """
     L = as_array(L, "L", (None, None))
     edges = as_array(edges, "edges", (None, L.shape[1]))
+    preferred_rows = list(indices(preferred_rows, "preferred_rows", L.shape[0], "row indices of L"))
     out = np.empty_like(edges)
     for k, y in enumerate(edges):
         values = L[list(preferred_rows)] @ y
@@ -1391,6 +1392,7 @@ def simulate_insertion_friction(fixture, mu, initial_poses, dt: float = 1e-3, ma
     >>> simulate_insertion_friction(example_fixture(), 0.0, [[0.03, 0.01, 0.0]])
     array(['assembled'], dtype='<U9')
     """
+    instance(fixture, "fixture", quasistatic.PlanarFixture)
     q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
     dt, max_time, steps = time_steps(dt, max_time, max_steps=max_steps)
     gap_tol, tol = nonnegative(gap_tol, "gap_tol"), nonnegative(tol, "tol")

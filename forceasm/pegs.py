@@ -74,7 +74,7 @@ import numpy as np
 from scipy.optimize import brentq, linprog
 
 from forceasm.conventions import skew
-from forceasm.validation import as_array
+from forceasm.validation import as_array, finite, instance
 
 __all__ = [
     "clearance_ratio", "two_point_depth", "two_point_tilt", "ContactSet",
@@ -291,6 +291,7 @@ def contact_forces_lp(wrench, contacts: ContactSet, *, normalise: bool = False,
     >>> contact_forces_lp([1.0, 0.0, 0.0], c) is None       # a pure push slides in
     True
     """
+    instance(contacts, "contacts", ContactSet)
     w = as_array(wrench, "wrench", (3,))
     points, normals, mu = contacts.points, contacts.normals, contacts.mu
     tangents = normals @ np.array([[0.0, 1.0], [-1.0, 0.0]])  # n rotated by −90°
@@ -380,6 +381,7 @@ def wedging_lp(contacts: ContactSet) -> bool:
     >>> wedging_lp(small_angle_contacts(0.3, 1.0, 0.2)), wedging_lp(small_angle_contacts(0.5, 1.0, 0.2))   # wedges iff l < 2μr
     (True, False)
     """
+    instance(contacts, "contacts", ContactSet)
     return contact_forces_lp(np.zeros(3), contacts, normalise=True) is not None
 
 
@@ -662,9 +664,9 @@ def second_order_planar(compliance, f1, f2, m3, *, printed: bool = False) -> tup
     >>> np.round(second_order_planar(np.eye(6) * 0.01, 10.0, 1.0, 2.0), 6)
     array([-0.2,  0. ])
     """
+    f1, f2, m3 = finite(f1, "f1"), finite(f2, "f2"), finite(m3, "m3")
     C = as_array(compliance, "compliance", (6, 6))
     D, H, G = C[:3, :3], C[:3, 3:], C[3:, 3:]
-    f1, f2, m3 = float(f1), float(f2), float(m3)
     h23 = 0.0 if printed else H[1, 2]
     d12 = D[0, 0] if printed else D[0, 1]
     df2 = -H[0, 2] * f1**2 - h23 * f1 * f2 - G[2, 2] * f1 * m3
@@ -685,6 +687,7 @@ def direct_control_terms(principal, h1, f2, m3, radius) -> np.ndarray:
     >>> direct_control_terms([1, 1, 1, 2, 2, 2], 3.0, 0.1, 0.2, 1.0).round(6)
     array([0.2, 0.6])
     """
+    h1, f2, m3 = (finite(v, name) for v, name in ((h1, "h1"), (f2, "f2"), (m3, "m3")))
     c = _positive(principal, "principal")
     radius = float(_positive(radius, "radius"))
     c1, c2, c6 = c[0], c[1], c[5]

@@ -141,6 +141,7 @@ def inscribed_tangents(fixture: BoxFixture) -> tuple[np.ndarray, float]:
     >>> T.shape, round(float(scale), 6)   # 1/√2: the inscribed pyramid
     ((2, 6, 6), 0.707107)
     """
+    instance(fixture, "fixture", BoxFixture)
     t1, t2 = fixture.tangents, fixture.second_tangents
     r1 = (t1 + t2) / np.sqrt(2.0)
     r2 = np.cross(fixture.normals, r1)

@@ -139,18 +139,19 @@ def count(value, name: str, *, minimum: int = 0, maximum: int | None = None) -> 
     >>> count(-10, "n_points", minimum=1)
     Traceback (most recent call last):
     ...
-    ValueError: n_points must be an integer >= 1, got -10
+    ValueError: n_points must be a positive integer, got -10
     >>> count(10**9, "steps", maximum=10**6)
     Traceback (most recent call last):
     ...
     ValueError: steps must be an integer <= 1000000, got 1000000000
     """
+    kind = {0: "a non-negative integer", 1: "a positive integer"}.get(minimum, f"an integer >= {minimum}")
+    if isinstance(value, (bool, np.bool_)):
+        raise ArgumentTypeError(f"{name} must be {kind}, got {value!r}")
     v = real(value, name)
-    if not v.is_integer():
-        raise ValueError(f"{name} must be an integer, got {value!r}")
+    if not v.is_integer() or v < minimum:
+        raise ValueError(f"{name} must be {kind}, got {value!r}")
     n = int(v)
-    if n < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
     if maximum is not None and n > maximum:
         raise ValueError(f"{name} must be an integer <= {maximum}, got {value!r}")
     return n
@@ -234,7 +235,7 @@ def seed(value, name: str = "seed") -> int:
     >>> seed(-1)
     Traceback (most recent call last):
     ...
-    ValueError: seed must be an integer >= 0, got -1
+    ValueError: seed must be a non-negative integer, got -1
     """
     return count(value, name)
 
