@@ -51,7 +51,7 @@ import numpy as np
 
 from forceasm.conventions import rodrigues_to_matrix, rotvec_to_matrix, skew, unskew
 from forceasm.solvers import brown
-from forceasm.validation import as_array
+from forceasm.validation import as_array, count, instance
 
 #: Relative threshold below which a vector, cross product or triple product counts as zero.
 DEGENERACY_TOL = 1e-9
@@ -133,9 +133,7 @@ def sensor_space_size(n_binary_switches: int) -> int:
     >>> sensor_space_size(6)
     64
     """
-    if isinstance(n_binary_switches, bool) or int(n_binary_switches) != n_binary_switches or n_binary_switches < 0:
-        raise ValueError(f"n_binary_switches must be a non-negative integer, got {n_binary_switches!r}")
-    return 2 ** int(n_binary_switches)
+    return 2 ** count(n_binary_switches, "n_binary_switches", maximum=1024)
 
 
 @dataclass(frozen=True)
@@ -994,6 +992,8 @@ def synthetic_corner_contacts(R, t, counts, rng, face_extent=(10.0, 100.0)):
     >>> {k: v.shape for k, v in contacts.items()}
     {'i': (3, 3), 'j': (2, 3), 'k': (1, 3)}
     """
+    instance(rng, "rng", np.random.Generator)
+    counts = [count(n, "counts") for n in _sequence(counts, "counts")]
     R = as_array(R, "R", (3, 3))
     t = as_array(t, "t", (3,))
     lo, hi = face_extent
@@ -1189,6 +1189,7 @@ def kutzbach_of_pairs(n_links: int, pairs: Sequence[str]) -> int:
     >>> kutzbach_of_pairs(2, ['revolute', 'revolute'])   # two revolutes in parallel: Kutzbach says −4 (Fig. 4.11b)
     -4
     """
+    pairs = _sequence(pairs, "pairs")
     unknown = [p for p in pairs if p not in PAIR_FREEDOMS]
     if unknown:
         raise ValueError(f"unknown pair types {unknown}; known: {sorted(PAIR_FREEDOMS)}")
@@ -1235,6 +1236,12 @@ def bilateral_minimum_pairs(max_sum_freedoms: int = 60) -> int:
     return min(max(minimum_pairs(f), -(-f // 5)) for f in range(1, top + 1))
 
 
+def _sequence(value, name: str) -> list:
+    if isinstance(value, (str, bytes)) or not isinstance(value, (Sequence, np.ndarray)):
+        raise TypeError(f"{name} must be a sequence, got {type(value).__name__}")
+    return list(value)
+
+
 @dataclass(frozen=True)
 class KinematicPair:
     """A pair joining the two arrays, for :func:`relative_mobility`.
@@ -1256,6 +1263,7 @@ def pair_freedom_twists(pair: KinematicPair) -> np.ndarray:
     >>> pair_freedom_twists(KinematicPair('revolute', (1.0, 0.0, 0.0), (0.0, 0.0, 1.0)))
     array([[ 0., -1.,  0.,  0.,  0.,  1.]])
     """
+    instance(pair, "pair", KinematicPair)
     if pair.kind not in PAIR_FREEDOMS:
         raise ValueError(f"unknown pair type {pair.kind!r}; known: {sorted(PAIR_FREEDOMS)}")
     p = as_array(pair.point, "point", (3,))
@@ -1299,6 +1307,7 @@ def relative_mobility(pairs: Sequence[KinematicPair], *, tol: float = 1e-9) -> i
     ...                    KinematicPair("revolute", (0, 0, 50), (0, 0, 1))])
     1
     """
+    pairs = [instance(p, f"pairs[{k}]", KinematicPair) for k, p in enumerate(_sequence(pairs, "pairs"))]
     if len(pairs) == 0:
         return 6
     constraints = []

@@ -89,7 +89,7 @@ def reciprocal_product(wrench, twist) -> np.ndarray:
     """
     w = as_array(wrench, "wrench")
     t = as_array(twist, "twist")
-    if w.shape[-1] != t.shape[-1] or w.shape[-1] not in (3, 6):
+    if w.ndim == 0 or t.ndim == 0 or w.shape[-1] != t.shape[-1] or w.shape[-1] not in (3, 6):
         raise ValueError(f"wrench and twist must both end in 3 (planar) or 6 (spatial), got {w.shape} and {t.shape}")
     return np.einsum("...i,...i->...", w, t)
 

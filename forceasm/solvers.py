@@ -47,7 +47,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from forceasm.validation import as_array, positive
+from forceasm.validation import as_array, count, function, positive
 
 #: NLNEQ's constants (Appendix A): EPS, ERS, PREC, DELTA, STOP and the first FACTR.
 NLNEQ_CONSTANTS = {
@@ -142,6 +142,10 @@ def brown(
     >>> np.round(res.x, 5), res.converged_by, res.residual < 1e-5
     (array([1.41421, 1.41421]), 'residual', True)
     """
+    if component is not None:
+        function(component, "component")
+    elif fun is not None:
+        function(fun, "fun")
     x = [float(v) for v in as_array(x0, "x0", (None,))]
     n = len(x)
     if n == 0:
@@ -269,7 +273,8 @@ def deflate(fun: Callable, roots: Sequence, *, ord=np.inf) -> Callable:
     >>> float(g(np.array([-1.0]))[0]), float(g(np.array([3.0]))[0])
     (0.0, 4.0)
     """
-    known = [as_array(r, "root", (None,)) for r in roots]
+    function(fun, "fun")
+    known = [as_array(r, "root", (None,)) for r in _roots(roots)]
 
     def deflated(x):
         x = np.asarray(x, dtype=float)
@@ -281,6 +286,12 @@ def deflate(fun: Callable, roots: Sequence, *, ord=np.inf) -> Callable:
     return deflated
 
 
+def _roots(roots) -> list:
+    if isinstance(roots, (str, bytes)) or np.ndim(roots) == 0:
+        raise TypeError(f"roots must be a sequence of points (n,), got {type(roots).__name__}")
+    return list(roots)
+
+
 def deflate_component(component: Callable[[list, int], float], roots: Sequence, *, ord=np.inf) -> Callable:
     """:func:`deflate` for a one-equation-at-a-time ``component(x, i)`` as :func:`brown` takes.
 
@@ -288,7 +299,8 @@ def deflate_component(component: Callable[[list, int], float], roots: Sequence, 
     >>> g([-1.0], 0), g([3.0], 0)
     (0.0, 4.0)
     """
-    known = [np.asarray(r, dtype=float) for r in roots]
+    function(component, "component")
+    known = [as_array(r, "root", (None,)) for r in _roots(roots)]
 
     def deflated(x, i):
         scale = 1.0
@@ -322,8 +334,8 @@ def deflation_roots(
     >>> sorted(round(float(r.x[0]), 4) for r in roots)
     [-1.0, 1.0]
     """
-    if int(max_roots) != max_roots or max_roots < 1:
-        raise ValueError(f"max_roots must be a positive integer, got {max_roots!r}")
+    function(component, "component")
+    max_roots = count(max_roots, "max_roots", minimum=1, maximum=1000)
     positive(distinct_tol, "distinct_tol")
     found: list[BrownResult] = []
     for _ in range(int(max_roots)):
@@ -349,6 +361,7 @@ def central_difference_jacobian(fun: Callable, x, step=1e-6) -> np.ndarray:
     array([[3., 2.],
            [0., 6.]])
     """
+    function(fun, "fun")
     x = as_array(x, "x")
     step = as_array(step, "step")
     try:

@@ -45,7 +45,7 @@ import numpy as np
 from forceasm import data
 from forceasm import kinematics as kin
 from forceasm.conventions import skew
-from forceasm.validation import as_array
+from forceasm.validation import as_array, count, finite
 
 DATA_FILE = "simunovic1979/unimate5000.toml"
 _C = data.load(DATA_FILE)
@@ -694,6 +694,8 @@ def contact_samples(force, *, first_threshold: float = -50.0, keep_threshold: fl
     array([2, 3, 5])
     """
     f = as_array(force, "force", (None,))
+    first_threshold, keep_threshold = finite(first_threshold, "first_threshold"), finite(keep_threshold, "keep_threshold")
+    max_points = count(max_points, "max_points", minimum=1)
     if keep_threshold < first_threshold:
         raise ValueError("keep_threshold must not be below first_threshold (both are negative forces)")
     if max_points < 1:

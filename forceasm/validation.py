@@ -242,3 +242,18 @@ def seed(value, name: str = "seed") -> int:
 
 #: Sample counts above this are refused: the arrays alone would not fit in memory.
 MAX_SAMPLES = 10_000_000
+
+
+def function(value, name: str):
+    """``value`` if it is callable, else ``TypeError`` naming the argument.
+
+    >>> function(len, "fun") is len
+    True
+    >>> function(2.0, "fun")
+    Traceback (most recent call last):
+    ...
+    TypeError: fun must be callable, got float
+    """
+    if not callable(value):
+        raise TypeError(f"{name} must be callable, got {type(value).__name__}")
+    return value

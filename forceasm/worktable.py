@@ -46,7 +46,7 @@ from functools import lru_cache
 import numpy as np
 from scipy import optimize
 
-from forceasm import data
+from forceasm import data, validation
 from forceasm.conventions import (check_rotation, matrix_to_rodrigues, matrix_to_rotvec, rodrigues_to_matrix,
                                   rotvec_to_matrix)
 from forceasm.solvers import BrownResult, ConvergenceError, brown, deflation_roots
@@ -739,7 +739,7 @@ def root_census(legs, *, starts: int | None = None, seed: int | None = None, max
     legs = check_legs(as_array(legs, "legs", (6,)), geometry=g)
     n = count(data.value(DATA_FILE, "census_starts") if starts is None else starts, "starts", minimum=1,
               maximum=MAX_CENSUS_STARTS)
-    rng = np.random.default_rng(data.value(DATA_FILE, "census_seed") if seed is None else seed)
+    rng = np.random.default_rng(data.value(DATA_FILE, "census_seed") if seed is None else validation.seed(seed))
     bound = _rotation_bound(data.value(DATA_FILE, "census_max_rotation") if max_rotation_deg is None
                             else max_rotation_deg)
     x = _newton_batch(legs, rng.uniform(0.0, 2 * np.pi, size=(n, 6)), g)
@@ -1028,9 +1028,7 @@ def micro_movements(R_i, T_i, R_j, T_j, n: int):
     """
     R_i, R_j = check_rotation(R_i, "R_i"), check_rotation(R_j, "R_j")
     T_i, T_j = as_array(T_i, "T_i", (3,)), as_array(T_j, "T_j", (3,))
-    if int(n) != n or n < 1:
-        raise ValueError(f"n must be a positive integer, got {n!r}")
-    n = int(n)
+    n = count(n, "n", minimum=1, maximum=MAX_CENSUS_STARTS)
     R_ij = R_j @ R_i.T
     r = rotvec_to_matrix(matrix_to_rotvec(R_ij) / n)
     k = np.arange(n + 1)[:, None]
