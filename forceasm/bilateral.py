@@ -51,7 +51,7 @@ import numpy as np
 
 from forceasm.conventions import rodrigues_to_matrix, rotvec_to_matrix, skew, unskew
 from forceasm.solvers import brown
-from forceasm.validation import as_array, count, instance
+from forceasm.validation import as_array, count, instance, nonnegative, positive
 
 #: Relative threshold below which a vector, cross product or triple product counts as zero.
 DEGENERACY_TOL = 1e-9
@@ -167,6 +167,7 @@ def wrench_axis(force, moment, *, tol: float = 1e-12) -> WrenchAxis:
     >>> wrench_axis([0.0, 0.0, 0.0], [0.0, 3.0, 0.0]).is_couple
     True
     """
+    tol = nonnegative(tol, "tol")
     F = as_array(force, "force", (3,))
     M = as_array(moment, "moment", (3,))
     nF, nM = float(np.linalg.norm(F)), float(np.linalg.norm(M))
@@ -201,6 +202,7 @@ def geometric_information_count(force, moment, *, step: float = 1e-6) -> int:
     >>> geometric_information_count([0.0, 0.0, 0.0], [0.3, -0.2, 0.7])
     3
     """
+    step = positive(step, "step")
     w = np.concatenate([as_array(force, "force", (3,)), as_array(moment, "moment", (3,))])
     if not np.any(w):
         raise ValueError("force and moment are both zero")
@@ -349,6 +351,7 @@ def rotation_from_force_pairs(f1, f2, F1, F2, *, tol: float = CASE_TOL) -> Force
     >>> np.allclose(sol.R, Rz), np.allclose(sol.axis, [0, 0, 1]), round(sol.angle * 180 / np.pi, 9), sol.case
     (True, True, 90.0, '4.1.1.2(i)')
     """
+    tol = nonnegative(tol, "tol")
     f1 = as_array(f1, "f1", (3,))
     f2 = as_array(f2, "f2", (3,))
     F1 = as_array(F1, "F1", (3,))
@@ -452,6 +455,7 @@ def force_force(f1, m1, F1, M1, f2, m2, F2, M2, *, consistency_rtol: float | Non
     >>> np.allclose(R_est, R), np.allclose(t_est, t)
     (True, True)
     """
+    consistency_rtol = None if consistency_rtol is None else nonnegative(consistency_rtol, "consistency_rtol")
     if method == "combined":
         try:
             stacked = np.array([f1, m1, F1, M1, f2, m2, F2, M2], dtype=float)
@@ -767,6 +771,7 @@ def touch_force(points_hand, points_table, *, consistency_rtol: float | None = C
     >>> np.allclose(R_est, R), np.allclose(t_est, t)
     (True, True)
     """
+    consistency_rtol = None if consistency_rtol is None else nonnegative(consistency_rtol, "consistency_rtol")
     P1 = as_array(points_hand, "points_hand", (3, 3))
     P2 = as_array(points_table, "points_table", (3, 3))
     d1, D1 = P1[0] - P1[1], P1[0] - P1[2]
@@ -1232,6 +1237,7 @@ def bilateral_minimum_pairs(max_sum_freedoms: int = 60) -> int:
     >>> bilateral_minimum_pairs()
     2
     """
+    max_sum_freedoms = count(max_sum_freedoms, "max_sum_freedoms", minimum=1, maximum=10_000)
     top = _integer(max_sum_freedoms, "max_sum_freedoms", 1)
     return min(max(minimum_pairs(f), -(-f // 5)) for f in range(1, top + 1))
 
@@ -1307,6 +1313,7 @@ def relative_mobility(pairs: Sequence[KinematicPair], *, tol: float = 1e-9) -> i
     ...                    KinematicPair("revolute", (0, 0, 50), (0, 0, 1))])
     1
     """
+    tol = nonnegative(tol, "tol")
     pairs = [instance(p, f"pairs[{k}]", KinematicPair) for k, p in enumerate(_sequence(pairs, "pairs"))]
     if len(pairs) == 0:
         return 6

@@ -122,7 +122,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from forceasm.pegs import effective_length_ratio, in_sliding_region, wedging_possible, wedging_ratio
-from forceasm.validation import as_array
+from forceasm.validation import as_array, count
 
 __all__ = [
     "TILT_DIRECTIONS", "OUTCOMES", "MODES", "signed_tilt", "misses_chamfer",
@@ -131,6 +131,8 @@ __all__ = [
     "default_target_depth",
 ]
 
+#: :func:`profile` and :func:`predict_outcome` refuse more depth steps than this (the default is 240).
+MAX_DEPTH_STEPS = 100_000
 TILT_DIRECTIONS = ("towards", "away")
 OUTCOMES = ("inserted", "wedged", "jammed", "missed")
 SQRT2 = np.sqrt(2.0)
@@ -730,9 +732,7 @@ def _wedge_rule(rule):
 
 
 def _split_steps(n_steps):
-    n_steps = int(n_steps)
-    if n_steps < 20:
-        raise ValueError(f"n_steps must be at least 20, got {n_steps!r}")
+    n_steps = count(n_steps, "n_steps", minimum=20, maximum=MAX_DEPTH_STEPS)
     return n_steps // 2, n_steps - n_steps // 2 + 1
 
 

@@ -259,6 +259,7 @@ def detaching_cone_rays(W, tol: float = 1e-9) -> np.ndarray:
            [0., 1., 0.],
            [0., 0., 1.]])
     """
+    tol = nonnegative(tol, "tol")
     W = _wrench_matrix(W)
     n, m = W.shape
     rank = wrench_rank(W)
@@ -298,6 +299,7 @@ def is_accessible(W, tol: float = 1e-9) -> bool:
     >>> is_accessible([[1, 0, 0], [0, 1, 1], [-0.5, 0.5, 1]])   # Fig. 2: N fixels never hold a part in form closure
     True
     """
+    tol = nonnegative(tol, "tol")
     W = _wrench_matrix(W)
     n, m = W.shape
     if wrench_rank(W) < n:
@@ -324,6 +326,7 @@ def strong_accessibility(W, tol: float = 1e-9) -> StrongAccessibility:
     >>> round(strong_accessibility(np.eye(3)).margin, 6)
     1.0
     """
+    tol = nonnegative(tol, "tol")
     W = _wrench_matrix(W)
     n, m = W.shape
     cost = np.zeros(n + 1)
@@ -342,6 +345,7 @@ def classify_twist(W, twist, tol: float = 1e-12) -> list[str]:
     >>> classify_twist(np.eye(3), [1.0, 0.0, -1.0])
     ['repelling', 'reciprocal', 'contrary']
     """
+    tol = nonnegative(tol, "tol")
     W = _wrench_matrix(W)
     t = as_array(twist, "twist", (W.shape[0],))
     power = W.T @ t
@@ -455,6 +459,7 @@ def check_force_assembly(W, v0, A, tol: float = 0.0) -> ForceAssemblyCheck:
     >>> result.ok, result.worst_subset, round(result.worst_margin, 4)
     (False, (0, 1, 2), -9.8995)
     """
+    tol = nonnegative(tol, "tol")
     W, v0, A = _controller(W, v0, A)
     m = W.shape[1]
     nu = -W.T @ v0                      # approach rates, Eq. (59)
@@ -511,6 +516,7 @@ def check_sufficient(W, v0, A, strict: bool = False, rtol: float = 1e-9) -> Suff
     >>> check_sufficient(W, v0, A).ok, check_sufficient(W, v0, A, strict=True).ok
     (True, False)
     """
+    rtol = nonnegative(rtol, "rtol")
     W, v0, A = _controller(W, v0, A)
     require_deterministic(W)
     nominal = W.T @ v0

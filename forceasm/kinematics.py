@@ -34,7 +34,7 @@ from __future__ import annotations
 import numpy as np
 
 from forceasm.conventions import matrix_to_rotvec, rotvec_to_matrix, skew, unskew, wrench_adjoint
-from forceasm.validation import as_array
+from forceasm.validation import as_array, nonnegative
 
 #: below this angle (rad) the trigonometric coefficients use their Taylor series
 #: (error O(φ⁴) ≈ 1e-16); the thesis switches at 7e-3 rad (routines FITOA, DWDFI).
@@ -400,6 +400,7 @@ def compliance_center(C, *, rtol: float = 1e-8) -> np.ndarray:
     >>> compliance_center(Ch).round(12)                      # ...has its centre at +h from there
     array([0. , 0. , 0.5])
     """
+    rtol = nonnegative(rtol, "rtol")
     C = as_array(C, "C", (6, 6))
     try:
         M = np.linalg.solve(C[3:, 3:], C[3:, :3])

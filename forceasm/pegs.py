@@ -688,7 +688,7 @@ def direct_control_terms(principal, h1, f2, m3, radius) -> np.ndarray:
     array([0.2, 0.6])
     """
     h1, f2, m3 = (finite(v, name) for v, name in ((h1, "h1"), (f2, "f2"), (m3, "m3")))
-    c = _positive(principal, "principal")
+    c = _positive(as_array(principal, "principal", (6,)), "principal")
     radius = float(_positive(radius, "radius"))
     c1, c2, c6 = c[0], c[1], c[5]
     return np.array([c6 * (h1 * f2 - m3),

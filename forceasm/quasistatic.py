@@ -109,6 +109,7 @@ def fixture_from_polygon(vertices, fixel_points, fixel_normals, v0, A, tol: floa
     array([[0., 0.],
            [2., 0.]])
     """
+    tol = nonnegative(tol, "tol")
     V = as_array(vertices, "vertices", (None, 2))
     P = as_array(fixel_points, "fixel_points", (None, 2))
     N = as_array(fixel_normals, "fixel_normals", P.shape)
@@ -424,6 +425,7 @@ def sample_cone_poses(fixture: PlanarFixture, n: int, magnitude: float, seed: in
     >>> poses.shape, bool(np.all(gaps(example_fixture(), poses) >= 0))
     ((4, 3), True)
     """
+    gap_tol = nonnegative(gap_tol, "gap_tol")
     instance(fixture, "fixture", PlanarFixture)
     seed = validation.seed(seed)
     n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)

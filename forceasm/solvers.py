@@ -47,7 +47,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from forceasm.validation import as_array, count, function, positive
+from forceasm.validation import as_array, count, function, positive, real
 
 #: NLNEQ's constants (Appendix A): EPS, ERS, PREC, DELTA, STOP and the first FACTR.
 NLNEQ_CONSTANTS = {
@@ -154,8 +154,7 @@ def brown(
                       ("min_step", min_step), ("min_derivative", min_derivative),
                       ("first_step_factor", first_step_factor)):
         positive(val, name)
-    if int(max_iterations) != max_iterations or max_iterations < 1:
-        raise ValueError(f"max_iterations must be a positive integer, got {max_iterations!r}")
+    max_iterations = count(max_iterations, "max_iterations", minimum=1, maximum=100_000)
     if component is None:
         if fun is None:
             raise ValueError("give fun(x) -> (n,) or component(x, i) -> float")
@@ -273,6 +272,7 @@ def deflate(fun: Callable, roots: Sequence, *, ord=np.inf) -> Callable:
     >>> float(g(np.array([-1.0]))[0]), float(g(np.array([3.0]))[0])
     (0.0, 4.0)
     """
+    ord = _norm_order(ord)
     function(fun, "fun")
     known = [as_array(r, "root", (None,)) for r in _roots(roots)]
 
@@ -284,6 +284,13 @@ def deflate(fun: Callable, roots: Sequence, *, ord=np.inf) -> Callable:
         return np.asarray(fun(x), dtype=float) / scale
 
     return deflated
+
+
+def _norm_order(ord):
+    """``ord`` if it is a vector-norm order of ``np.linalg.norm``: a number ≥ 1 or ``inf``."""
+    if isinstance(ord, (str, bytes, bool)) or np.ndim(ord) != 0 or not real(ord, "ord") >= 1:
+        raise ValueError(f"ord must be a vector-norm order >= 1 or inf (np.linalg.norm), got {ord!r}")
+    return ord
 
 
 def _roots(roots) -> list:
@@ -299,6 +306,7 @@ def deflate_component(component: Callable[[list, int], float], roots: Sequence, 
     >>> g([-1.0], 0), g([3.0], 0)
     (0.0, 4.0)
     """
+    ord = _norm_order(ord)
     function(component, "component")
     known = [as_array(r, "root", (None,)) for r in _roots(roots)]
 

@@ -173,6 +173,7 @@ def screw_axis(twist, tol: float = 1e-12) -> ScrewAxis:
     >>> s.point + 0.0, s.direction, s.pitch
     (array([1., 0., 0.]), array([0., 0., 1.]), 0.5)
     """
+    tol = nonnegative(tol, "tol")
     t = as_array(twist, "twist", (6,))
     v, w = t[:3], t[3:]
     ww = float(w @ w)
@@ -297,13 +298,16 @@ def friction_design(fixture: BoxFixture, fraction: float, approach_rates=None,
 
     instance(fixture, "fixture", BoxFixture)
     fraction = _fraction(fraction, "fraction")   # a design below μ*
+    contact_force = positive(contact_force, "contact_force")
     W, T = fixture.W, fixture.W_tangent
+    nu = np.ones(W.shape[0]) if approach_rates is None else as_array(approach_rates, "approach_rates", (W.shape[0],))
+    if np.any(nu <= 0):
+        raise ValueError(f"approach_rates must be positive (v0 strictly inside V_o), got {nu}")
     mu_star = friction.max_characteristic_friction(W, T)
     mu = fraction * mu_star
     basis = friction.accommodation_basis_friction(W, T, mu)
     design = friction.max_dominance_design(W, basis)
-    nu = np.ones(W.shape[0]) if approach_rates is None else as_array(approach_rates, "approach_rates", (W.shape[0],))
-    A = design.A * np.max(np.linalg.solve(W.T @ design.A @ W, nu)) / positive(contact_force, "contact_force")
+    A = design.A * np.max(np.linalg.solve(W.T @ design.A @ W, nu)) / contact_force
     return FrictionDesign(v0=fixtures.nominal_velocity_basis(W) @ nu, A=A, mu_design=mu, mu_star=mu_star,
                           n_basis=len(basis), margin=design.margin)
 
@@ -490,6 +494,7 @@ def simulate_quasistatic_box(W, W_tangent, v0, A, mu, gaps, tol: float = 1e-9) -
     >>> simulate_quasistatic_box(box.W, box.W_tangent, v0, A, 0.0, [[0.1, 0.0, 0.2, 0.0, 0.1, 0.3]])
     ['assembled']
     """
+    tol = nonnegative(tol, "tol")
     W = fixtures.require_deterministic(W)
     n = W.shape[0]
     g_all = as_array(gaps, "gaps", (None, n))

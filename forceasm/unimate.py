@@ -45,7 +45,7 @@ import numpy as np
 from forceasm import data
 from forceasm import kinematics as kin
 from forceasm.conventions import skew
-from forceasm.validation import as_array, count, finite
+from forceasm.validation import as_array, count, finite, positive
 
 DATA_FILE = "simunovic1979/unimate5000.toml"
 _C = data.load(DATA_FILE)
@@ -185,6 +185,7 @@ def sb07(q, *, s6_mm: float = S6_SB07_MM) -> np.ndarray:
     >>> sb07(np.zeros(7))[:, 0]
     array([120.65, -15.88, 203.2 ])
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     q = as_array(q, "q", (..., 7))
     Q = [None] + [q[..., i] for i in range(7)]  # 1-based as in the listing
     A3, S7, A7, S6 = A3_MM, S7_MM, A7_MM, float(s6_mm)
@@ -284,6 +285,7 @@ def forward_kinematics(q, *, s6_mm: float = S6_SB07_MM) -> np.ndarray:
     >>> np.round(T[:3, 3], 2)
     array([-170.58, 1147.5 , -467.59])
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     q = check_joints(q)
     B = sb07(q, s6_mm=s6_mm)
     T = np.zeros(q.shape[:-1] + (4, 4))
@@ -300,6 +302,7 @@ def peg_pose(q, *, s6_mm: float = S6_SB07_MM) -> np.ndarray:
     >>> np.round(peg_pose(q)[:3, 3], 2)   # mm, shoulder coordinates
     array([-170.58, 1147.5 , -467.59])
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     T = forward_kinematics(q, s6_mm=s6_mm)
     T[..., :3, :3] = T[..., :3, :3] @ R_7_P
     return T
@@ -322,6 +325,7 @@ def drwde_joint(q, *, s6_mm: float = S6_DRWDE_MM) -> np.ndarray:
     >>> drwde_joint(q).shape
     (6, 7)
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     q = as_array(q, "q", (..., 7))
     Q4 = q[..., 3]
     A3, S7, A7, S6 = A3_MM, S7_MM, A7_MM, float(s6_mm)
@@ -469,6 +473,7 @@ def drwde(counts, *, s6_mm: float = S6_DRWDE_MM) -> np.ndarray:
     >>> J.shape, bool(np.allclose(J, drwde_joint(joints_from_encoders(np.zeros(7))) @ encoder_to_joint_matrix()))
     ((6, 7), True)
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     q = joints_from_encoders(counts)
     return drwde_joint(q, s6_mm=s6_mm) @ encoder_to_joint_matrix()
 
@@ -493,6 +498,7 @@ def joint_points(*, s6_mm: float = S6_SB07_MM) -> np.ndarray:
     >>> joint_points().shape
     (7, 3)
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     return np.array([[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0],
                      [A3_MM, 0, 0], [A3_MM, 0, 0], [A3_MM, -float(s6_mm), 0]], dtype=float)
 
@@ -524,6 +530,7 @@ def poe_screws(*, s6_mm: float = S6_SB07_MM) -> tuple[np.ndarray, np.ndarray]:
     >>> S[4] + 0.0   # the boom roll: ω = +z through (A3, 0, 0), so v = −ω × p = (0, −A3, 0)
     array([   0.  , -120.65,    0.  ,    0.  ,    0.  ,    1.  ])
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     return _poe(float(s6_mm))
 
 
@@ -553,6 +560,7 @@ def poe_forward_kinematics(q, *, s6_mm: float = S6_SB07_MM) -> np.ndarray:
     >>> bool(np.allclose(poe_forward_kinematics(q), forward_kinematics(q)))   # POE = the SB07 chain
     True
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     q = as_array(q, "q", (..., 7))
     S, M = poe_screws(s6_mm=s6_mm)
     T = np.broadcast_to(np.eye(4), q.shape[:-1] + (4, 4)).copy()
@@ -579,6 +587,7 @@ def space_jacobian(q, *, s6_mm: float = S6_SB07_MM) -> np.ndarray:
     >>> J.shape, int(np.linalg.matrix_rank(J))
     ((6, 7), 6)
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     q = as_array(q, "q", (..., 7))
     S, _ = poe_screws(s6_mm=s6_mm)
     J = np.empty(q.shape[:-1] + (6, 7))
@@ -602,6 +611,7 @@ def body_jacobian(q, *, frame: str = "7", s6_mm: float = S6_SB07_MM) -> np.ndarr
     >>> bool(np.allclose(Ad @ body_jacobian(q), space_jacobian(q)))   # J_s = Ad_T J_b
     True
     """
+    s6_mm = positive(s6_mm, "s6_mm")
     q = as_array(q, "q", (..., 7))
     T = poe_forward_kinematics(q, s6_mm=s6_mm)
     Jb = np.linalg.inv(_adjoint(T)) @ space_jacobian(q, s6_mm=s6_mm)
