@@ -82,3 +82,151 @@ def test_non_finite_scalars_are_refused(bad):
 def test_bad_counts_are_refused(n):
     with pytest.raises(ValueError, match="n_points"):
         bias.crb_2d_closed_form(n, 0.5, 0.1, 1e-4)
+
+
+# --------------------------------------------------------------------------- #
+# every public module: (call, exception, words the message must contain)
+# --------------------------------------------------------------------------- #
+
+W_HAT = np.array([[0.0, 1.0], [1.0, 0.0]])          # 1994 Example 1 tangents (W = I)
+Q0 = np.zeros(7)
+
+
+def _box():
+    return spatial.load_fixture_321()
+
+
+MODULE_CASES = {
+    # validation
+    "validation.count_bool": (lambda: validation.count(True, "n"), TypeError, ["n must be a non-negative integer"]),
+    "validation.choice": (lambda: validation.choice("x", "method", ("a", "b")), ValueError, ["method must be one of"]),
+    "validation.indices": (lambda: validation.indices([0, 0], "contacts", 3), ValueError, ["distinct"]),
+    "validation.function": (lambda: validation.function(1.0, "fun"), TypeError, ["fun must be callable"]),
+    # conventions
+    "conventions.reciprocal_scalar": (lambda: conventions.reciprocal_product(1.0, [0, 0, 1.0]), ValueError,
+                                      ["wrench and twist"]),
+    "conventions.rotation_tol": (lambda: conventions.check_rotation(I3, tol=-1), ValueError, ["tol"]),
+    "conventions.center_tol": (lambda: conventions.rotation_center([1.0, 0, 1.0], tol=float("nan")), ValueError,
+                               ["tol"]),
+    "conventions.axis_angle_nan": (lambda: conventions.axis_angle_to_matrix([0, 0, 1.0], float("nan")), ValueError,
+                                   ["angle"]),
+    # fixtures
+    "fixtures.rank_shape": (lambda: fixtures.wrench_rank([1.0, 2.0]), ValueError, ["W must have shape"]),
+    "fixtures.contacts_fraction": (lambda: fixtures.contact_forces(np.eye(3), -np.ones(3), np.eye(3), [0.5]),
+                                   ValueError, ["contacts"]),
+    "fixtures.accessible_tol": (lambda: fixtures.is_accessible(FIG2, tol=-1), ValueError, ["tol"]),
+    "fixtures.equal_force_string": (lambda: fixtures.equal_force_design(FIG2, approach_rate="1"), TypeError,
+                                    ["approach_rate must be a real number"]),
+    "fixtures.random_seed": (lambda: fixtures.random_fixture(3, seed=-1), ValueError, ["seed"]),
+    # friction
+    "friction.mu_string": (lambda: friction.friction_edges(np.eye(2), W_HAT, "0.2"), ValueError, ["mu"]),
+    "friction.counts_cap": (lambda: friction.combination_count_decomposed(4, 10**12), ValueError, ["n must be"]),
+    "friction.lift_nan": (lambda: friction.lift_edge([1.0, float("nan")], [1.0, 0.0]), ValueError, ["b_v"]),
+    "friction.rows": (lambda: friction.rescale_edges(np.eye(2), np.eye(2), [5]), ValueError, ["preferred_rows"]),
+    "friction.contact_tol": (lambda: friction.contact_motion(np.eye(2), W_HAT, [-1.0, -1.0], np.eye(2), 0.2, [0],
+                                                             tol=-1), ValueError, ["tol"]),
+    "friction.fixture_type": (lambda: friction.simulate_insertion_friction("fixture", 0.1, [[0, 0, 0]]), TypeError,
+                              ["fixture must be a PlanarFixture"]),
+    "friction.max_iter": (lambda: friction.max_min_eigenvalue_design(np.eye(2), [np.eye(2)], max_iter=0), ValueError,
+                          ["max_iter"]),
+    # quasistatic
+    "quasistatic.fixture_type": (lambda: quasistatic.gaps(None, [[0, 0, 0]]), TypeError, ["fixture"]),
+    "quasistatic.box_type": (lambda: quasistatic.spatial_gaps(1.0, I3[None], np.zeros((1, 3))), TypeError, ["box"]),
+    "quasistatic.screw_dt": (lambda: quasistatic.screw_step(np.zeros((1, 3)), np.zeros((1, 3)), float("nan")),
+                             ValueError, ["dt"]),
+    "quasistatic.lcp_shape": (lambda: quasistatic.solve_lcp(np.eye(2)[None], np.zeros((1, 3))), ValueError, ["q"]),
+    "quasistatic.sample_cap": (lambda: quasistatic.sample_cone_poses(_fixture(), 10**12, 0.03, 0), ValueError,
+                               ["n must be an integer <="]),
+    "quasistatic.redraw_cap": (lambda: quasistatic.sample_box_poses(_fixture(), 5, [50.0, 50.0, 3.0], 0), ValueError,
+                               ["rounds of redrawing"]),
+    "quasistatic.mode": (lambda: quasistatic.monte_carlo(_fixture(), [0.03], n=2, mode="grid"), ValueError, ["mode"]),
+    # spatial
+    "spatial.fraction": (lambda: spatial.friction_design(_box(), 1.5), ValueError, ["fraction"]),
+    "spatial.contact_force": (lambda: spatial.friction_design(_box(), 0.5, contact_force=float("nan")), ValueError,
+                              ["contact_force"]),
+    "spatial.mu": (lambda: spatial.contact_motion_box(_box().W, _box().W_tangent, np.zeros(6), np.eye(6), -0.1, []),
+                   ValueError, ["mu"]),
+    "spatial.screw_tol": (lambda: spatial.screw_axis([0, 0, 0, 0, 0, 1.0], tol=-1), ValueError, ["tol"]),
+    # solvers
+    "solvers.callable": (lambda: solvers.brown(1.0, [0.0]), TypeError, ["fun must be callable"]),
+    "solvers.max_iterations": (lambda: solvers.brown(lambda x: [x[0]], [1.0], max_iterations=float("inf")),
+                               ValueError, ["max_iterations"]),
+    "solvers.ord": (lambda: solvers.deflate(lambda x: x, [[0.0]], ord=0), ValueError, ["ord"]),
+    "solvers.roots": (lambda: solvers.deflate(lambda x: x, 1.0), TypeError, ["roots"]),
+    # kinematics
+    "kinematics.center_rtol": (lambda: kinematics.compliance_center(np.eye(6), rtol=-1), ValueError, ["rtol"]),
+    "kinematics.x_shape": (lambda: kinematics.xtob([1.0, 2.0]), ValueError, ["shape"]),
+    # bias
+    "bias.model_type": (lambda: bias.smooth_estimator(np.zeros((5, 3)), 1e-6, "planar", b0=np.zeros(3)), TypeError,
+                        ["model must be a ContactModel"]),
+    "bias.passes": (lambda: bias.recursive_estimator(np.zeros((5, 3)), 1e-6, bias.PlanarContactModel(0.012),
+                                                     b0=np.zeros(3), b0_cov=np.eye(3), iterations=10**9),
+                    ValueError, ["iterations"]),
+    "bias.theta_zero": (lambda: bias.contact_residual_fig_ii1(0.1, 0.1, 0.0, 1.0, 0.9), ValueError, ["theta"]),
+    "bias.clearance_string": (lambda: bias.contact_residual_2d([0.0, 0.1, 0.1], "0.01"), ValueError, ["c"]),
+    "bias.c46_cap": (lambda: bias.c46_polynomial_sum(10**12), ValueError, ["n must be an integer <="]),
+    "bias.minimum_measurements": (lambda: bias.minimum_measurements(float("nan")), ValueError, ["k_h"]),
+    # pegs
+    "pegs.contacts_type": (lambda: pegs.wedging_lp("AB"), TypeError, ["contacts must be a ContactSet"]),
+    "pegs.principal_shape": (lambda: pegs.direct_control_terms(1.0, 3.0, 0.1, 0.2, 1.0), ValueError, ["principal"]),
+    "pegs.nan_moment": (lambda: pegs.second_order_planar(np.eye(6), 1.0, 0.1, float("nan")), ValueError, ["m3"]),
+    "pegs.radii": (lambda: pegs.clearance_ratio(1.0, 2.0), ValueError, ["peg_radius"]),
+    # compliant_insertion
+    "compliant_insertion.steps": (lambda: compliant_insertion.predict_outcome(
+        peg_diameter=0.012, diametral_clearance=12e-6, chamfer_width=2.5e-3, lateral_stiffness=7500.0,
+        angular_stiffness=5.0, centre_height=0.025, lateral_error=1e-3, tilt=0.02, tilt_direction="towards", mu=0.1,
+        n_steps=10**12), ValueError, ["n_steps"]),
+    "compliant_insertion.diameter": (lambda: compliant_insertion.wedging_lambda(1e-3, -0.012, 0.1), ValueError,
+                                     ["peg_diameter"]),
+    # bilateral
+    "bilateral.pair_type": (lambda: bilateral.pair_freedom_twists("revolute"), TypeError, ["pair must be"]),
+    "bilateral.rng_type": (lambda: bilateral.synthetic_corner_contacts(I3, np.zeros(3), (1, 1, 1), 0), TypeError,
+                           ["rng"]),
+    "bilateral.switches_cap": (lambda: bilateral.sensor_space_size(10**12), ValueError, ["n_binary_switches"]),
+    "bilateral.axis_tol": (lambda: bilateral.wrench_axis([0, 0, 1.0], [0, 0, 0], tol=-1), ValueError, ["tol"]),
+    "bilateral.step": (lambda: bilateral.geometric_information_count([0, 0, 1.0], [0, 0, 0], step=0), ValueError,
+                       ["step"]),
+    # unimate
+    "unimate.s6": (lambda: unimate.forward_kinematics(unimate.joints_from_encoders(Q0), s6_mm=float("nan")),
+                   ValueError, ["s6_mm"]),
+    "unimate.joints_shape": (lambda: unimate.check_joints(np.zeros(6)), ValueError, ["q must have shape"]),
+    "unimate.max_points": (lambda: unimate.contact_samples([0, -60.0], max_points=0), ValueError, ["max_points"]),
+    # worktable
+    "worktable.census_cap": (lambda: worktable.root_census([300.0] * 6, starts=10**12), ValueError, ["starts"]),
+    "worktable.method": (lambda: worktable.forward_kinematics([300.0] * 6, method="newton"), ValueError, ["method"]),
+    "worktable.rotation_bound": (lambda: worktable.is_feasible(np.zeros(6), [300.0] * 6, max_rotation_deg=-5),
+                                 ValueError, ["max_rotation_deg"]),
+    "worktable.micro_cap": (lambda: worktable.micro_movements(I3, np.zeros(3), I3, np.zeros(3), 10**12), ValueError,
+                            ["n must be"]),
+    "worktable.legs_range": (lambda: worktable.forward_kinematics([300.0] * 5 + [400.0]), worktable.WorkspaceError,
+                             ["jack 6"]),
+    # wrist
+    "wrist.k": (lambda: wrist.compliance_matrix(30.0, 20.0, 0.0), ValueError, ["k must be"]),
+    "wrist.displacement": (lambda: wrist.ram_lengths(30.0, 20.0, [0.0] * 5), ValueError, ["displacement"]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(MODULE_CASES))
+def test_bad_input_is_refused_by_every_module(case):
+    _check(*MODULE_CASES[case])
+
+
+def test_every_public_module_has_a_case():
+    covered = {name.split(".")[0] for name in MODULE_CASES}
+    modules = {"bias", "bilateral", "compliant_insertion", "conventions", "fixtures", "friction", "kinematics", "pegs",
+               "quasistatic", "solvers", "spatial", "unimate", "validation", "worktable", "wrist"}
+    assert modules <= covered, modules - covered
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(allow_nan=True, allow_infinity=True).filter(lambda v: not (0 < v < 1)))
+def test_relative_tolerances_outside_zero_one_are_refused(rtol):
+    with pytest.raises(ValueError, match="rtol"):
+        fixtures.wrench_rank(FIG2, rtol=rtol)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.one_of(st.floats(max_value=0.0), st.just(float("nan")), st.just(float("inf"))))
+def test_non_positive_time_steps_are_refused(dt):
+    with pytest.raises(ValueError, match="dt"):
+        quasistatic.simulate_insertion(_fixture(), [[0.03, 0.01, 0.0]], dt=dt)
