@@ -520,7 +520,7 @@ def crb_2d_closed_form(n_points: int, rho: float, dphi: float, r: float, *, prin
     >>> closed['position'].round(4), round(closed['b6'], 4)
     (array([0.049 , 0.0548]), 0.098)
     """
-    N = float(count(n_points, "n_points", minimum=1))
+    N = positive(n_points, "n_points")   # any N > 0: the closed forms are continuous in N (Fig. II-2 draws them so)
     rho, dphi, r = positive(rho, "rho"), positive(dphi, "dphi"), positive(r, "r")
     lam1 = N * dphi**2 / (12 * r)
     lam2 = N * dphi**2 / (12 * (rho**2 + 1) * r) * (rho**2 * dphi**2 / 60 + 1)

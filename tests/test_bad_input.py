@@ -78,7 +78,7 @@ def test_non_finite_scalars_are_refused(bad):
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.integers(max_value=0) | st.floats(0.1, 0.9))
+@given(st.integers(max_value=0) | st.floats(max_value=0.0) | st.just(float("nan")))
 def test_bad_counts_are_refused(n):
     with pytest.raises(ValueError, match="n_points"):
         bias.crb_2d_closed_form(n, 0.5, 0.1, 1e-4)
