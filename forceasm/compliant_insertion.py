@@ -122,7 +122,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from forceasm.pegs import effective_length_ratio, in_sliding_region, wedging_possible, wedging_ratio
-from forceasm.validation import as_array
+from forceasm.validation import as_array, count
 
 __all__ = [
     "TILT_DIRECTIONS", "OUTCOMES", "MODES", "signed_tilt", "misses_chamfer",
@@ -131,6 +131,8 @@ __all__ = [
     "default_target_depth",
 ]
 
+#: :func:`profile` and :func:`predict_outcome` refuse more depth steps than this (the default is 240).
+MAX_DEPTH_STEPS = 100_000
 TILT_DIRECTIONS = ("towards", "away")
 OUTCOMES = ("inserted", "wedged", "jammed", "missed")
 SQRT2 = np.sqrt(2.0)
@@ -272,6 +274,7 @@ def wedging_lambda(contact_spacing, peg_diameter, mu):
     >>> round(float(wedging_lambda(0.6e-3, 0.012, 0.1)), 12)
     0.5
     """
+    peg_diameter = _check(peg_diameter, "peg_diameter", positive=True)
     return wedging_ratio(contact_spacing, np.asarray(peg_diameter) / 2, mu)
 
 
@@ -282,6 +285,7 @@ def wedging_condition(contact_spacing, peg_diameter, mu):
     >>> wedging_condition([1.19e-3, 1.21e-3], 0.012, 0.1)
     array([ True, False])
     """
+    peg_diameter = _check(peg_diameter, "peg_diameter", positive=True)
     return wedging_possible(contact_spacing, np.asarray(peg_diameter) / 2, mu)
 
 
@@ -295,6 +299,7 @@ def wrench_in_sliding_region(f1, f2, m3, peg_diameter, contact_spacing, mu):
     >>> bool(wrench_in_sliding_region(1.0, 0.0, 0.0, 0.012, 2.4e-3, 0.1))
     True
     """
+    f2, m3 = _check(f2, "f2"), _check(m3, "m3")
     f1 = _check(f1, "f1", positive=True)
     r = _check(peg_diameter, "peg_diameter", positive=True) / 2
     lam = wedging_lambda(contact_spacing, 2 * r, mu)
@@ -697,6 +702,11 @@ def profile(*, peg_diameter, diametral_clearance, chamfer_width, lateral_stiffne
             force_limit=100.0, n_steps=240, wedge_rule="sliding") -> Profile:
     """θ, y and the contact state against depth for one insertion (to plot beside a
     Drake trace).
+
+    >>> common = dict(peg_diameter=0.012, diametral_clearance=12e-6, chamfer_width=2.5e-3, lateral_stiffness=7500.0, angular_stiffness=5.0, mu=0.1, lateral_error=1e-3, tilt=np.radians(1.5))
+    >>> p = profile(centre_height=0.025, tilt_direction='towards', **common)
+    >>> p.outcome, len(p.depth)
+    ('inserted', 240)
     """
     cases, shape = _cases(peg_diameter, diametral_clearance, chamfer_width, lateral_stiffness,
                           angular_stiffness, centre_height, lateral_error, tilt, tilt_direction, mu,
@@ -722,9 +732,7 @@ def _wedge_rule(rule):
 
 
 def _split_steps(n_steps):
-    n_steps = int(n_steps)
-    if n_steps < 20:
-        raise ValueError(f"n_steps must be at least 20, got {n_steps!r}")
+    n_steps = count(n_steps, "n_steps", minimum=20, maximum=MAX_DEPTH_STEPS)
     return n_steps // 2, n_steps - n_steps // 2 + 1
 
 
@@ -735,6 +743,12 @@ def predict_outcome(*, peg_diameter, diametral_clearance, chamfer_width, lateral
     docstring, phases 1–4); a string for scalar input, an array of strings shaped like
     the broadcast parameters otherwise (vectorised: one pass over the depths for every
     case).
+
+    >>> common = dict(peg_diameter=0.012, diametral_clearance=12e-6, chamfer_width=2.5e-3, lateral_stiffness=7500.0, angular_stiffness=5.0, mu=0.1, lateral_error=1e-3, tilt=np.radians(1.5))
+    >>> str(predict_outcome(centre_height=0.025, tilt_direction='towards', **common))
+    'inserted'
+    >>> str(predict_outcome(centre_height=0.025, tilt_direction='away', **common))   # tilted the wrong way: wedges
+    'wedged'
     """
     cases, shape = _cases(peg_diameter, diametral_clearance, chamfer_width, lateral_stiffness,
                           angular_stiffness, centre_height, lateral_error, tilt, tilt_direction, mu,

@@ -60,10 +60,13 @@ import numpy as np
 from scipy.optimize import linprog
 
 from forceasm.conventions import rotation_center, transform_accommodation
-from forceasm.validation import as_array
+from forceasm import validation
+from forceasm.validation import as_array, count, fraction, indices, nonnegative, positive
 
 #: Relative singular-value threshold below which a wrench matrix counts as rank deficient.
 RANK_RTOL = 1e-9
+#: :func:`random_fixture` gives up after this many draws (the default bound needs a few).
+RANDOM_FIXTURE_MAX_DRAWS = 10_000
 
 
 class NotDeterministicError(ValueError):
@@ -156,14 +159,35 @@ def _square(M, name: str, n: int) -> np.ndarray:
 
 
 def singular_values(W) -> np.ndarray:
-    """Singular values of ``W``, largest first; the smallest measures how deterministic it is."""
+    """Singular values of ``W``, largest first; the smallest measures how deterministic it is.
+
+    >>> singular_values([[1, 0, 0], [0, 1, 1], [-0.5, 0.5, 1]]).round(4)             # Fig. 2
+    array([1.8212, 1.0563, 0.2599])
+    >>> singular_values([[1, 0.707, 0], [0, 0.707, 1], [-1, 0, 1]]).round(4)          # Fig. 3: one is 0
+    array([1.7321, 1.4141, 0.    ])
+    """
     return np.linalg.svd(_wrench_matrix(W), compute_uv=False)
 
 
 def wrench_rank(W, rtol: float = RANK_RTOL) -> int:
-    """Numerical rank of ``W``: singular values above ``rtol`` times the largest."""
+    """Numerical rank of ``W``: singular values above ``rtol`` times the largest.
+
+    The threshold is relative, so the rank does not depend on the units of ``W``
+    (a zero ``W`` has rank 0).
+
+    >>> wrench_rank([[1, 0, 0], [0, 1, 1], [-0.5, 0.5, 1]])              # Fig. 2
+    3
+    >>> wrench_rank(1e-200 * np.array([[1, 0, 0], [0, 1, 1], [-0.5, 0.5, 1]]))
+    3
+    >>> wrench_rank([[1, 0.707, 0], [0, 0.707, 1], [-1, 0, 1]])          # Fig. 3
+    2
+    """
     s = singular_values(W)
-    return int(np.sum(s > rtol * max(s[0], 1.0)))
+    return _rank(s, fraction(rtol, "rtol"))
+
+
+def _rank(s: np.ndarray, rtol: float) -> int:
+    return int(np.sum(s > rtol * s[0]))
 
 
 def free_twist(W) -> np.ndarray:
@@ -171,6 +195,9 @@ def free_twist(W) -> np.ndarray:
 
     For the Fig. 3 fixture it is the rotation about the point (1, 1) where all three
     lines of action meet.
+
+    >>> free_twist([[1, 0.707, 0], [0, 0.707, 1], [-1, 0, 1]]).round(4)   # Fig. 3: rotation about (1, 1)
+    array([-0.5774,  0.5774, -0.5774])
     """
     W = _wrench_matrix(W)
     _, _, vt = np.linalg.svd(W.T)
@@ -195,6 +222,11 @@ def require_deterministic(W, rtol: float = RANK_RTOL) -> np.ndarray:
 
     The design method of §VI needs ``m = N`` fixels with ``rank W = N``. The error
     names the rank and the twist the fixture leaves free.
+
+    >>> require_deterministic([[1, 0.707, 0], [0, 0.707, 1], [-1, 0, 1]])
+    Traceback (most recent call last):
+    ...
+    forceasm.fixtures.NotDeterministicError: W has rank 2 < N = 3: the fixture does not constrain the twist [-0.5774  0.5774 -0.5774] (Wᵀt = 0, Eq. 4)
     """
     W = _wrench_matrix(W)
     n, m = W.shape
@@ -227,6 +259,7 @@ def detaching_cone_rays(W, tol: float = 1e-9) -> np.ndarray:
            [0., 1., 0.],
            [0., 0., 1.]])
     """
+    tol = nonnegative(tol, "tol")
     W = _wrench_matrix(W)
     n, m = W.shape
     rank = wrench_rank(W)
@@ -240,7 +273,7 @@ def detaching_cone_rays(W, tol: float = 1e-9) -> np.ndarray:
     for rows in itertools.combinations(range(m), n - 1):
         sub = W[:, rows].T
         _, s, vt = np.linalg.svd(sub)
-        if np.sum(s > RANK_RTOL * max(s[0], 1.0)) != n - 1:
+        if _rank(s, RANK_RTOL) != n - 1:
             continue
         d = vt[-1]
         for cand in (d, -d):
@@ -262,7 +295,11 @@ def is_accessible(W, tol: float = 1e-9) -> bool:
 
     Solved as the LP ``max 1ᵀWᵀd`` over ``Wᵀd ≥ 0, −1 ≤ d ≤ 1`` (a rank-deficient ``W``
     is always accessible: its free twist detaches nothing and violates nothing).
+
+    >>> is_accessible([[1, 0, 0], [0, 1, 1], [-0.5, 0.5, 1]])   # Fig. 2: N fixels never hold a part in form closure
+    True
     """
+    tol = nonnegative(tol, "tol")
     W = _wrench_matrix(W)
     n, m = W.shape
     if wrench_rank(W) < n:
@@ -289,6 +326,7 @@ def strong_accessibility(W, tol: float = 1e-9) -> StrongAccessibility:
     >>> round(strong_accessibility(np.eye(3)).margin, 6)
     1.0
     """
+    tol = nonnegative(tol, "tol")
     W = _wrench_matrix(W)
     n, m = W.shape
     cost = np.zeros(n + 1)
@@ -307,6 +345,7 @@ def classify_twist(W, twist, tol: float = 1e-12) -> list[str]:
     >>> classify_twist(np.eye(3), [1.0, 0.0, -1.0])
     ['repelling', 'reciprocal', 'contrary']
     """
+    tol = nonnegative(tol, "tol")
     W = _wrench_matrix(W)
     t = as_array(twist, "twist", (W.shape[0],))
     power = W.T @ t
@@ -373,10 +412,7 @@ def _regular(M: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
 
 
 def _contact_tuple(contacts, m: int) -> tuple[int, ...]:
-    C = tuple(int(i) for i in contacts)
-    if len(set(C)) != len(C) or any(i < 0 or i >= m for i in C):
-        raise ValueError(f"contacts must be distinct fixel indices in 0..{m - 1}, got {tuple(contacts)}")
-    return tuple(sorted(C))
+    return tuple(sorted(indices(contacts, "contacts", m, "fixel indices")))
 
 
 @dataclass(frozen=True)
@@ -423,6 +459,7 @@ def check_force_assembly(W, v0, A, tol: float = 0.0) -> ForceAssemblyCheck:
     >>> result.ok, result.worst_subset, round(result.worst_margin, 4)
     (False, (0, 1, 2), -9.8995)
     """
+    tol = nonnegative(tol, "tol")
     W, v0, A = _controller(W, v0, A)
     m = W.shape[1]
     nu = -W.T @ v0                      # approach rates, Eq. (59)
@@ -479,6 +516,7 @@ def check_sufficient(W, v0, A, strict: bool = False, rtol: float = 1e-9) -> Suff
     >>> check_sufficient(W, v0, A).ok, check_sufficient(W, v0, A, strict=True).ok
     (True, False)
     """
+    rtol = nonnegative(rtol, "rtol")
     W, v0, A = _controller(W, v0, A)
     require_deterministic(W)
     nominal = W.T @ v0
@@ -499,6 +537,11 @@ def leading_minors(W, A) -> np.ndarray:
     (27) is ``−w₁ᵀAw₁ < 0``, (39) ``det[[w₁ᵀAw₁, w₁ᵀAw₂], [w₂ᵀAw₁, w₂ᵀAw₂]] > 0`` and
     (45) ``det(WᵀAW) > 0``; together they make the design matrix positive definite
     (Sylvester's test, symmetric case).
+
+    >>> W = wrench_matrix([[1, 3], [0, 1], [2, 0]], [[1, -1], [1, 0], [0, 1]])   # the §VII fixture
+    >>> v0, A = design_admittance(W)
+    >>> leading_minors(W, A).round(6)   # α* = I: all minors 1
+    array([1., 1., 1.])
     """
     W = _wrench_matrix(W)
     A = _square(A, "A", W.shape[0])
@@ -566,6 +609,12 @@ def condition_matrix(W) -> np.ndarray:
     So ``(Gᵀ vec A)_(i,j) = −w_iᵀAw_i`` on the diagonal conditions (27), (30), (33)
     and ``w_iᵀAw_j`` off it (28), (29), …; row order and signs are the paper's.
     Equals ``S · kron(Wᵀ, Wᵀ)`` with ``S`` the signs of footnote 7.
+
+    >>> condition_matrix(np.eye(2)) + 0.0
+    array([[-1.,  0.,  0.,  0.],
+           [ 0.,  1.,  0.,  0.],
+           [ 0.,  0.,  1.,  0.],
+           [ 0.,  0.,  0., -1.]])
     """
     W = require_deterministic(W)
     return _sign_vector(W.shape[0])[:, None] * np.kron(W.T, W.T)
@@ -577,13 +626,24 @@ def accommodation_basis(W) -> np.ndarray:
     Computed in closed form, ``B_A = −kron(B_v, B_v) S``: ``A_k = b_vi b_viᵀ`` for
     ``i = j`` and ``−b_vi b_vjᵀ`` otherwise (rank one; non-symmetric off the
     diagonal). ``Gᵀ b_Ak = −e_k``: one condition of (47) strict, the rest equalities.
+
+    >>> accommodation_basis(np.eye(2)) + 0.0
+    array([[ 1.,  0.,  0.,  0.],
+           [ 0., -1.,  0.,  0.],
+           [ 0.,  0., -1.,  0.],
+           [ 0.,  0.,  0.,  1.]])
     """
     Bv = nominal_velocity_basis(W)
     return -np.kron(Bv, Bv) * _sign_vector(Bv.shape[0])[None, :]
 
 
 def basis_matrices(W) -> np.ndarray:
-    """The basis accommodation matrices ``A_1 … A_N²`` (un-strung columns of ``B_A``), shape ``(N², N, N)``."""
+    """The basis accommodation matrices ``A_1 … A_N²`` (un-strung columns of ``B_A``), shape ``(N², N, N)``.
+
+    >>> basis_matrices(np.eye(2))[1] + 0.0   # A_2 = −b_v1 b_v2ᵀ
+    array([[ 0., -1.],
+           [ 0.,  0.]])
+    """
     BA = accommodation_basis(W)
     n = BA.shape[0]
     side = int(round(np.sqrt(n)))
@@ -608,7 +668,11 @@ def design_matrix(alpha) -> np.ndarray:
 
 
 def design_coefficients(alpha_star) -> np.ndarray:
-    """Inverse of :func:`design_matrix`: the coefficients ``α`` of a design matrix ``α*``."""
+    """Inverse of :func:`design_matrix`: the coefficients ``α`` of a design matrix ``α*``.
+
+    >>> design_coefficients(design_matrix([1, 2, 0, 0, 1, 0, 0, 0, 1]))
+    array([1., 2., 0., 0., 1., 0., 0., 0., 1.])
+    """
     M = as_array(alpha_star, "alpha_star", (None, None))
     return -_sign_vector(M.shape[0]) * string_out(M)
 
@@ -622,6 +686,15 @@ def design_admittance(W, nu=None, alpha=None) -> tuple[np.ndarray, np.ndarray]:
     conditions and zero elsewhere (``α* = I``, §VII.B). Then ``WᵀAW = α*`` and
     ``A = B_v α* B_vᵀ``. Raises :class:`NotDeterministicError` for a non-square or
     rank-deficient ``W`` and ``ValueError`` for ``nu``/``alpha`` outside their cones.
+
+    >>> W = wrench_matrix([[1, 3], [0, 1], [2, 0]], [[1, -1], [1, 0], [0, 1]])   # the §VII fixture
+    >>> v0, A = design_admittance(W)
+    >>> v0.round(4)
+    array([ 0.4142, -3.8284,  1.4142])
+    >>> (W.T @ A @ W).round(12) + 0.0   # = α* = I
+    array([[1., 0., 0.],
+           [0., 1., 0.],
+           [0., 0., 1.]])
     """
     W = require_deterministic(W)
     n = W.shape[0]
@@ -639,18 +712,28 @@ def design_admittance(W, nu=None, alpha=None) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"the design matrix α* of alpha must be positive definite (Eq. 58); "
                          f"its symmetric part has eigenvalue {min_eig:.4g}")
     Bv = -np.linalg.inv(W.T)
-    return Bv @ nu, Bv @ alpha_star @ Bv.T
+    with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+        v0, A = Bv @ nu, Bv @ alpha_star @ Bv.T
+    if not (np.all(np.isfinite(v0)) and np.all(np.isfinite(A))):
+        raise ValueError(f"W is too badly scaled for the design: v0 and A overflow (W⁻ᵀ has entries up to "
+                         f"{np.abs(Bv).max():.3g}); rescale the fixture's lengths")
+    return v0, A
 
 
 def equal_force_design(W, approach_rate: float = 1.0, contact_force: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Eq. (61): ``ν = β·1`` and a diagonal ``α* = (β/h) I``, so every contact force in every state equals ``h``.
 
     ``approach_rate`` is β (the rate at which each gap closes), ``contact_force`` is h.
+
+    >>> W = wrench_matrix([[1, 3], [0, 1], [2, 0]], [[1, -1], [1, 0], [0, 1]])   # the §VII fixture
+    >>> v0, A = equal_force_design(W, approach_rate=2.0, contact_force=0.5)
+    >>> (-W.T @ v0).round(12), (W.T @ A @ W).round(12) + 0.0
+    (array([2., 2., 2.]), array([[4., 0., 0.],
+           [0., 4., 0.],
+           [0., 0., 4.]]))
     """
     W = require_deterministic(W)
-    beta, h = float(approach_rate), float(contact_force)
-    if not (np.isfinite(beta) and beta > 0 and np.isfinite(h) and h > 0):
-        raise ValueError(f"approach_rate and contact_force must be finite and positive, got {approach_rate}, {contact_force}")
+    beta, h = positive(approach_rate, "approach_rate"), positive(contact_force, "contact_force")
     n = W.shape[0]
     alpha = -np.minimum(_sign_vector(n), 0.0) * beta / h
     return design_admittance(W, nu=np.full(n, beta), alpha=alpha)
@@ -680,7 +763,12 @@ def normal_form(A) -> tuple[np.ndarray, np.ndarray]:
 
 
 def basis_rotation_centers(W) -> list[tuple[np.ndarray | None, str]]:
-    """Rotation centre and sense of each nominal-velocity basis twist ``b_vi`` (the "vertices" of Fig. 8)."""
+    """Rotation centre and sense of each nominal-velocity basis twist ``b_vi`` (the "vertices" of Fig. 8).
+
+    >>> W = wrench_matrix([[1, 3], [0, 1], [2, 0]], [[1, -1], [1, 0], [0, 1]])   # the §VII fixture
+    >>> [(None if c is None else c.round(4), s) for c, s in basis_rotation_centers(W)]
+    [(array([2., 1.]), 'CCW'), (array([2., 2.]), 'CW'), (array([3., 1.]), 'CCW')]
+    """
     Bv = nominal_velocity_basis(W)
     if Bv.shape[0] != 3:
         raise ValueError("rotation centres are defined for planar (N = 3) fixtures only")
@@ -692,19 +780,29 @@ def basis_rotation_centers(W) -> list[tuple[np.ndarray | None, str]]:
 # --------------------------------------------------------------------------- #
 
 
-def random_fixture(dim: int, seed: int, min_singular_value: float = 0.1) -> np.ndarray:
+def random_fixture(dim: int, seed: int, min_singular_value: float = 0.1, *,
+                   max_draws: int = RANDOM_FIXTURE_MAX_DRAWS) -> np.ndarray:
     """A random minimum deterministic fixture: ``N`` fixels at points in ``[−1, 1]^d``, random unit normals.
 
     ``dim`` is 3 (planar) or 6 (spatial). Redraws until the smallest singular value of
-    ``W`` is at least ``min_singular_value``, so that results are well conditioned.
+    ``W`` is at least ``min_singular_value``, so that results are well conditioned;
+    ``ValueError`` after ``max_draws`` draws without one.
+
+    >>> W = random_fixture(3, seed=0)
+    >>> W.shape, is_deterministic(W), bool(singular_values(W)[-1] >= 0.1)
+    ((3, 3), True, True)
     """
     if dim not in (3, 6):
-        raise ValueError(f"dim must be 3 (planar) or 6 (spatial), got {dim}")
-    rng = np.random.default_rng(seed)
+        raise ValueError(f"dim must be 3 (planar) or 6 (spatial), got {dim!r}")
+    min_singular_value = nonnegative(min_singular_value, "min_singular_value")
+    max_draws = count(max_draws, "max_draws", minimum=1)
+    rng = np.random.default_rng(validation.seed(seed))
     space = 2 if dim == 3 else 3
-    while True:
+    for _ in range(max_draws):
         points = rng.uniform(-1, 1, (dim, space))
         directions = rng.normal(size=(dim, space))
         W = wrench_matrix(points, directions)
         if singular_values(W)[-1] >= min_singular_value:
             return W
+    raise ValueError(f"no fixture with smallest singular value >= min_singular_value = {min_singular_value:g} "
+                     f"in max_draws = {max_draws} draws; ask for a smaller one")

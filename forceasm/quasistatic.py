@@ -66,10 +66,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from forceasm import fixtures
-from forceasm.validation import as_array, positive
+from forceasm import fixtures, validation
+from forceasm.validation import (MAX_SAMPLES, MAX_TIME_STEPS, as_array, choice, count, finite, instance, nonnegative,
+                                 positive, time_steps)
 
 STATUSES = ("inserted", "timeout", "slid_off", "no_lcp_solution")
+#: The rejection samplers give up after this many rounds of redrawing (each round draws n poses).
+MAX_REDRAW_ROUNDS = 1000
 
 
 @dataclass(frozen=True)
@@ -100,7 +103,13 @@ def fixture_from_polygon(vertices, fixel_points, fixel_normals, v0, A, tol: floa
 
     Each fixel must lie on an edge of the outline whose inward normal is its force
     direction; ``ValueError`` names the fixel otherwise.
+
+    >>> f = fixture_from_polygon([[0, 0], [2, 0], [2, 1], [0, 1]], [[1, 0], [0, 0.5], [2, 0.5]], [[0, 1], [1, 0], [-1, 0]], np.zeros(3), np.eye(3))
+    >>> f.face_segments[0]
+    array([[0., 0.],
+           [2., 0.]])
     """
+    tol = nonnegative(tol, "tol")
     V = as_array(vertices, "vertices", (None, 2))
     P = as_array(fixel_points, "fixel_points", (None, 2))
     N = as_array(fixel_normals, "fixel_normals", P.shape)
@@ -129,7 +138,12 @@ def fixture_from_polygon(vertices, fixel_points, fixel_normals, v0, A, tol: floa
 
 
 def example_fixture(nu=None, alpha=None) -> PlanarFixture:
-    """The §VII fixture on the chosen workpiece of ``data/schimmels1992/fixture.toml``, with the designed ``(v0, A)``."""
+    """The §VII fixture on the chosen workpiece of ``data/schimmels1992/fixture.toml``, with the designed ``(v0, A)``.
+
+    >>> fixture = example_fixture()
+    >>> np.round(fixture.v0, 4), fixture.fixel_points.shape
+    (array([ 0.4142, -3.8284,  1.4142]), (3, 2))
+    """
     from forceasm import data
 
     geometry = data.load("schimmels1992/fixture.toml")
@@ -150,7 +164,13 @@ def _rotations(theta: np.ndarray) -> np.ndarray:
 
 
 def gaps(fixture: PlanarFixture, poses) -> np.ndarray:
-    """Signed gaps ``g_i(q)`` (n, m) of every fixel at poses ``(n, 3)``; ≥ 0 apart, < 0 penetrating."""
+    """Signed gaps ``g_i(q)`` (n, m) of every fixel at poses ``(n, 3)``; ≥ 0 apart, < 0 penetrating.
+
+    >>> gaps(example_fixture(), [[0.0, 0.0, 0.0], [0.03, 0.01, 0.0]]).round(4)
+    array([[0.    , 0.    , 0.    ],
+           [0.0141, 0.03  , 0.01  ]])
+    """
+    instance(fixture, "fixture", PlanarFixture)
     q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
     R = _rotations(q[:, 2])
     a = fixture.fixel_points                       # contact points at q*, body frame
@@ -161,7 +181,14 @@ def gaps(fixture: PlanarFixture, poses) -> np.ndarray:
 
 
 def wrench_matrices(fixture: PlanarFixture, poses) -> np.ndarray:
-    """``W(q)`` (n, 3, m) at poses ``(n, 3)``: columns ``[R n_i; p_i × R n_i]``."""
+    """``W(q)`` (n, 3, m) at poses ``(n, 3)``: columns ``[R n_i; p_i × R n_i]``.
+
+    >>> wrench_matrices(example_fixture(), [[0.0, 0.0, 0.0]])[0].round(4)   # W of 1992 §VII at q*
+    array([[ 0.7071,  1.    ,  0.    ],
+           [-0.7071,  0.    ,  1.    ],
+           [-2.8284, -1.    ,  2.    ]])
+    """
+    instance(fixture, "fixture", PlanarFixture)
     q = as_array(poses, "poses", (..., 3)).reshape(-1, 3)
     normals = fixture.face_normals @ np.swapaxes(_rotations(q[:, 2]), 1, 2)
     p = fixture.fixel_points[None]
@@ -183,7 +210,15 @@ def screw_step(poses: np.ndarray, twists: np.ndarray, dt: float) -> np.ndarray:
 
     A body point ``r`` obeys ``ṙ = v + ω ẑ × r``, so after ``dt``
     ``r′ = R(ωdt) r + [sin(ωdt)/ω I + (1 − cos ωdt)/ω J] v``, ``J = [[0, −1], [1, 0]]``.
+
+    >>> screw_step(np.zeros((1, 3)), np.array([[0.0, 0.0, np.pi / 2]]), 1.0).round(12)   # a quarter turn in place
+    array([[0.        , 0.        , 1.57079633]])
+    >>> screw_step(np.zeros((1, 3)), np.array([[1.0, -2.0, 1.0]]), np.pi).round(12)   # half a turn about (2, 1)
+    array([[4.        , 2.        , 3.14159265]])
     """
+    poses = as_array(poses, "poses", (None, 3))
+    twists = as_array(twists, "twists", poses.shape)
+    dt = finite(dt, "dt")
     v, w = twists[:, :2], twists[:, 2]
     angle = w * dt
     s1 = dt * np.sinc(angle / np.pi)                              # sin(ωdt)/ω
@@ -201,7 +236,15 @@ def solve_lcp(M: np.ndarray, q: np.ndarray, tol: float = 1e-12) -> tuple[np.ndar
     ``M_CC z_C = −q_C``, kept if ``z_C ≥ 0`` and ``(Mz + q)_C̄ ≥ 0``. Returns
     ``(z, solved)``; the solution is unique for a P-matrix ``M`` (the designed
     ``dt·α*`` near q*), otherwise the one with the fewest contacts is returned.
+
+    >>> z, solved = solve_lcp(np.eye(2)[None], np.array([[-1.0, 2.0]]))
+    >>> z, solved
+    (array([[1., 0.]]), array([ True]))
     """
+    M = as_array(M, "M", (None, None, None))
+    q = as_array(q, "q", M.shape[:2])
+    _square_batch(M)
+    tol = nonnegative(tol, "tol")
     n, m = q.shape
     z = np.zeros((n, m))
     solved = np.all(q >= -tol, axis=1)            # C = ∅
@@ -259,17 +302,24 @@ class InsertionResult:
 
 
 def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, max_time: float = 1.0,
-                       gap_tol: float = 1e-12, record: bool = False) -> InsertionResult:
+                       gap_tol: float = 1e-12, record: bool = False, *,
+                       max_steps: int = MAX_TIME_STEPS) -> InsertionResult:
     """Quasi-static LCP time stepping of Eq. (13) from each initial pose ``(n, 3)`` (or one ``(3,)``).
 
     ``dt`` and ``max_time`` in s; ``gap_tol`` (length unit) is how closed every gap must
     be, before and after a step with all fixels pushing, for a trial to count as inserted.
+    ``ValueError`` if ``max_time/dt`` exceeds ``max_steps`` steps.
     Initial poses must not penetrate (every gap ≥ −gap_tol) and every fixel must face its
     segment; ``ValueError`` names the offending trials otherwise.
+
+    >>> r = simulate_insertion(example_fixture(), [[0.03, 0.01, 0.0]])
+    >>> str(r.status[0]), r.contact_order[0], np.round(r.final_forces[0], 6)
+    ('inserted', array([2, 0, 1]), array([1., 1., 1.]))
     """
+    instance(fixture, "fixture", PlanarFixture)
     q = as_array(initial_poses, "initial_poses", (..., 3)).reshape(-1, 3).copy()
-    dt = positive(dt, "dt")
-    max_time = positive(max_time, "max_time")
+    dt, max_time, steps = time_steps(dt, max_time, max_steps=max_steps)
+    gap_tol = nonnegative(gap_tol, "gap_tol")
     n, m = q.shape[0], fixture.fixel_points.shape[0]
     g0 = gaps(fixture, q)
     bad = np.flatnonzero(np.any(g0 < -gap_tol, axis=1))
@@ -290,7 +340,6 @@ def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, 
     was_active = np.zeros((n, m), dtype=bool)
     hist = {"time": [0.0], "poses": [q.copy()], "forces": [np.zeros((n, m))], "gaps": [g0]} if record else None
 
-    steps = int(np.ceil(max_time / dt))
     for step in range(steps):
         idx = np.flatnonzero(running)
         if idx.size == 0:
@@ -355,7 +404,12 @@ def simulate_insertion(fixture: PlanarFixture, initial_poses, dt: float = 1e-3, 
 
 
 def pose_from_twist(fixture: PlanarFixture, twists) -> np.ndarray:
-    """Pose reached from q* by moving along the world-origin twist ``d`` for unit time (Eq. 7, ``q = q* + d δt``)."""
+    """Pose reached from q* by moving along the world-origin twist ``d`` for unit time (Eq. 7, ``q = q* + d δt``).
+
+    >>> pose_from_twist(example_fixture(), [[0.0, 0.0, 0.1]]).round(6)
+    array([[0. , 0. , 0.1]])
+    """
+    instance(fixture, "fixture", PlanarFixture)
     d = as_array(twists, "twists", (..., 3)).reshape(-1, 3)
     return screw_step(np.zeros_like(d), d, 1.0)
 
@@ -366,12 +420,20 @@ def sample_cone_poses(fixture: PlanarFixture, n: int, magnitude: float, seed: in
 
     First-order gaps are ``Wᵀd = λ·magnitude/‖d‖ ≥ 0``; finite rotation can still make
     a few poses penetrate. Those are redrawn; returns ``(poses (n, 3), redrawn)``.
+
+    >>> poses, redrawn = sample_cone_poses(example_fixture(), 4, 0.03, seed=0)
+    >>> poses.shape, bool(np.all(gaps(example_fixture(), poses) >= 0))
+    ((4, 3), True)
     """
+    gap_tol = nonnegative(gap_tol, "gap_tol")
+    instance(fixture, "fixture", PlanarFixture)
+    seed = validation.seed(seed)
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     positive(magnitude, "magnitude")
     rng = np.random.default_rng(seed)
     Bv = fixtures.nominal_velocity_basis(fixture.wrench_matrix)
     out, redrawn = [], 0
-    while sum(len(o) for o in out) < n:
+    for _ in _redraw_rounds("magnitude", magnitude, lambda: sum(len(o) for o in out) < n):
         lam = rng.exponential(size=(n, Bv.shape[1]))
         d = -lam @ Bv.T
         d *= magnitude / np.linalg.norm(d, axis=1, keepdims=True)
@@ -386,18 +448,48 @@ def sample_box_poses(fixture: PlanarFixture, n: int, half_widths, seed: int) -> 
     """Uniform random poses in ``|x|, |y|, |θ| ≤ half_widths`` (length, length, rad), keeping the non-penetrating ones.
 
     Returns ``(poses (n, 3), rejected)``.
+
+    >>> poses, rejected = sample_box_poses(example_fixture(), 4, [0.05, 0.05, 0.02], seed=0)
+    >>> poses.shape, bool(np.all(np.abs(poses) <= [0.05, 0.05, 0.02]))
+    ((4, 3), True)
     """
+    instance(fixture, "fixture", PlanarFixture)
+    seed = validation.seed(seed)
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     h = as_array(half_widths, "half_widths", (3,))
     if np.any(h <= 0):
         raise ValueError(f"half_widths must be positive, got {h}")
     rng = np.random.default_rng(seed)
     out, rejected = [], 0
-    while sum(len(o) for o in out) < n:
+    for _ in _redraw_rounds("half_widths", h, lambda: sum(len(o) for o in out) < n):
         poses = rng.uniform(-h, h, size=(4 * n, 3))
         ok = np.all(gaps(fixture, poses) >= 0, axis=1) & _faces_ok(fixture, poses)
         rejected += int(np.sum(~ok))
         out.append(poses[ok])
     return np.concatenate(out)[:n], rejected
+
+
+def _box(box):
+    """``box`` if it is a :class:`forceasm.spatial.BoxFixture`, else ``TypeError``."""
+    from forceasm.spatial import BoxFixture
+
+    return instance(box, "box", BoxFixture)
+
+
+def _square_batch(M: np.ndarray) -> None:
+    if M.shape[1] != M.shape[2]:
+        raise ValueError(f"M must be a stack of square matrices (n, m, m), got {M.shape}")
+
+
+def _redraw_rounds(name: str, value, wanted):
+    """Rounds of a rejection sampler while ``wanted()``; ``ValueError`` after :data:`MAX_REDRAW_ROUNDS`."""
+    for k in range(MAX_REDRAW_ROUNDS):
+        if not wanted():
+            return
+        yield k
+    if wanted():
+        raise ValueError(f"fewer than the wanted poses survive {MAX_REDRAW_ROUNDS} rounds of redrawing: at "
+                         f"{name} = {value} nearly every pose penetrates the fixture; ask for a smaller {name}")
 
 
 def _faces_ok(fixture: PlanarFixture, poses: np.ndarray) -> np.ndarray:
@@ -412,9 +504,16 @@ def monte_carlo(fixture: PlanarFixture, magnitudes, n: int = 1000, seed: int = 0
     ``mode="cone"`` samples Eq. (7) errors of norm ``magnitude`` (:func:`sample_cone_poses`);
     ``mode="box"`` samples poses uniformly in ``±magnitude`` (x, y) and ``±magnitude/2`` rad
     (:func:`sample_box_poses`). Returns one summary dict per magnitude.
+
+    >>> row = monte_carlo(example_fixture(), [0.03], n=20)[0]
+    >>> row['success_rate'], row['trials']
+    (1.0, 20)
     """
-    if mode not in ("cone", "box"):
-        raise ValueError(f"mode must be 'cone' or 'box', got {mode!r}")
+    instance(fixture, "fixture", PlanarFixture)
+    seed = validation.seed(seed)
+    choice(mode, "mode", ("cone", "box"))
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
+    magnitudes = as_array(magnitudes, "magnitudes")
     rows = []
     for k, mag in enumerate(np.atleast_1d(np.asarray(magnitudes, dtype=float))):
         if mode == "cone":
@@ -449,8 +548,14 @@ def monte_carlo(fixture: PlanarFixture, magnitudes, n: int = 1000, seed: int = 0
 
 
 def spatial_rotations(rotvecs) -> np.ndarray:
-    """Rotation matrices (n, 3, 3) of rotation vectors (n, 3) (Rodrigues' formula, vectorised)."""
-    phi = np.asarray(rotvecs, dtype=float).reshape(-1, 3)
+    """Rotation matrices (n, 3, 3) of rotation vectors (n, 3) (Rodrigues' formula, vectorised).
+
+    >>> spatial_rotations([[0.0, 0.0, np.pi / 2]]).round(12)
+    array([[[ 0., -1.,  0.],
+            [ 1.,  0.,  0.],
+            [ 0.,  0.,  1.]]])
+    """
+    phi = as_array(rotvecs, "rotvecs", (..., 3)).reshape(-1, 3)
     theta = np.linalg.norm(phi, axis=1)
     K = _skew_batch(phi)
     s1 = np.sinc(theta / np.pi)                               # sin θ / θ
@@ -466,14 +571,28 @@ def _skew_batch(v: np.ndarray) -> np.ndarray:
 
 
 def spatial_rotvecs(R: np.ndarray) -> np.ndarray:
-    """Rotation vectors (n, 3) of rotation matrices (n, 3, 3)."""
+    """Rotation vectors (n, 3) of rotation matrices (n, 3, 3).
+
+    >>> spatial_rotvecs(spatial_rotations([[0.1, 0.2, 0.3]])).round(12)
+    array([[0.1, 0.2, 0.3]])
+    """
+    R = as_array(R, "R", (..., 3, 3))
     from scipy.spatial.transform import Rotation
 
     return Rotation.from_matrix(R).as_rotvec().reshape(-1, 3)
 
 
 def spatial_gaps(box, R, p) -> np.ndarray:
-    """Signed gaps (n, m) of a :class:`forceasm.spatial.BoxFixture` at poses ``R`` (n, 3, 3), ``p`` (n, 3)."""
+    """Signed gaps (n, m) of a :class:`forceasm.spatial.BoxFixture` at poses ``R`` (n, 3, 3), ``p`` (n, 3).
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> box = load_fixture_321()
+    >>> spatial_gaps(box, np.eye(3)[None], np.array([[0.0, 0.0, 0.01]])).round(6)   # lifted 0.01: the three base fixels open
+    array([[0.01, 0.01, 0.01, 0.  , 0.  , 0.  ]])
+    """
+    box = _box(box)
+    R = as_array(R, "R", (None, 3, 3))
+    p = as_array(p, "p", (R.shape[0], 3))
     a = box.points
     face = np.einsum("nab,mb->nma", R, a) + p[:, None, :]
     normals = np.einsum("nab,mb->nma", R, box.normals)
@@ -481,7 +600,15 @@ def spatial_gaps(box, R, p) -> np.ndarray:
 
 
 def spatial_wrench_matrices(box, R) -> np.ndarray:
-    """``W(q)`` (n, 6, m): columns ``[R n_i; p_i × R n_i]``."""
+    """``W(q)`` (n, 6, m): columns ``[R n_i; p_i × R n_i]``.
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> box = load_fixture_321()
+    >>> np.allclose(spatial_wrench_matrices(box, np.eye(3)[None])[0], box.W)
+    True
+    """
+    box = _box(box)
+    R = as_array(R, "R", (None, 3, 3))
     normals = np.einsum("nab,mb->nma", R, box.normals)
     torque = np.cross(box.points[None], normals)
     return np.concatenate([normals, torque], axis=-1).transpose(0, 2, 1)
@@ -492,7 +619,14 @@ def spatial_feet_on_faces(box, R, p) -> np.ndarray:
 
     In body coordinates ``Rᵀ(p_i − p)`` the in-face coordinates must stay within the box
     ``[0, a] × [0, b] × [0, c]``; the coordinate along the normal is the gap, not checked here.
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> spatial_feet_on_faces(load_fixture_321(), np.eye(3)[None], np.zeros((1, 3)))
+    array([[ True,  True,  True,  True,  True,  True]])
     """
+    box = _box(box)
+    R = as_array(R, "R", (None, 3, 3))
+    p = as_array(p, "p", (R.shape[0], 3))
     local = np.einsum("nba,nmb->nma", R, box.points[None] - p[:, None, :])
     inside = (local >= -1e-12) & (local <= box.size + 1e-12)
     inside[:, np.arange(len(box.points)), box.normal_axes(box.normals)] = True
@@ -504,7 +638,15 @@ def spatial_screw_step(R: np.ndarray, p: np.ndarray, twists: np.ndarray, dt: flo
 
     World points obey ``ẋ = v + ω × x``, so ``x′ = E x + J v`` with ``E = exp([ω]× dt)`` and
     ``J = dt (I + (1 − cos θ)/θ² [φ]× + (θ − sin θ)/θ³ [φ]×²)``, ``φ = ω dt``, ``θ = |φ|``.
+
+    >>> R, p = spatial_screw_step(np.eye(3)[None], np.zeros((1, 3)), np.array([[0.0, -1.0, 0.0, 0.0, 0.0, 1.0]]), np.pi)
+    >>> p.round(12)   # half a turn about the z axis through (1, 0, 0)
+    array([[2., 0., 0.]])
     """
+    R = as_array(R, "R", (None, 3, 3))
+    p = as_array(p, "p", (R.shape[0], 3))
+    twists = as_array(twists, "twists", (R.shape[0], 6))
+    dt = finite(dt, "dt")
     v, w = twists[:, :3], twists[:, 3:]
     phi = w * dt
     theta = np.linalg.norm(phi, axis=1)
@@ -519,14 +661,26 @@ def spatial_screw_step(R: np.ndarray, p: np.ndarray, twists: np.ndarray, dt: flo
 
 
 def spatial_pose_from_twist(twists) -> np.ndarray:
-    """Poses (n, 6) reached from q* along world-origin twists ``d`` (n, 6) in unit time (1992 Eq. 7)."""
+    """Poses (n, 6) reached from q* along world-origin twists ``d`` (n, 6) in unit time (1992 Eq. 7).
+
+    >>> spatial_pose_from_twist([[0.01, 0.0, 0.0, 0.0, 0.0, 0.0]]).round(12)
+    array([[0.01, 0.  , 0.  , 0.  , 0.  , 0.  ]])
+    """
     d = as_array(twists, "twists", (..., 6)).reshape(-1, 6)
     R, p = spatial_screw_step(np.broadcast_to(np.eye(3), (len(d), 3, 3)).copy(), np.zeros((len(d), 3)), d, 1.0)
     return np.concatenate([p, spatial_rotvecs(R)], axis=1)
 
 
 def sample_spatial_cone_twists(W, n: int, magnitude: float, seed: int) -> np.ndarray:
-    """Detaching twists ``d = −B_v λ`` (λ_i ~ Exp(1)) of norm ``magnitude`` (1992 Eq. 7), shape (n, 6)."""
+    """Detaching twists ``d = −B_v λ`` (λ_i ~ Exp(1)) of norm ``magnitude`` (1992 Eq. 7), shape (n, 6).
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> d = sample_spatial_cone_twists(load_fixture_321().W, 3, 0.02, seed=0)
+    >>> np.linalg.norm(d, axis=1).round(12), bool(np.all(d @ load_fixture_321().W >= 0))
+    (array([0.02, 0.02, 0.02]), True)
+    """
+    seed = validation.seed(seed)
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     positive(magnitude, "magnitude")
     rng = np.random.default_rng(seed)
     Bv = fixtures.nominal_velocity_basis(W)
@@ -538,9 +692,17 @@ def sample_spatial_cone_poses(box, n: int, magnitude: float, seed: int) -> tuple
     """Initial poses (n, 6) from :func:`sample_spatial_cone_twists`, redrawing those finite motion makes penetrate.
 
     Returns ``(poses, twists, redrawn)``.
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> poses, twists, redrawn = sample_spatial_cone_poses(load_fixture_321(), 3, 0.02, seed=0)
+    >>> poses.shape, twists.shape
+    ((3, 6), (3, 6))
     """
+    box = _box(box)
+    seed = validation.seed(seed)
+    n = count(n, "n", minimum=1, maximum=MAX_SAMPLES)
     poses, twists, redrawn, k = [], [], 0, 0
-    while sum(len(x) for x in poses) < n:
+    for _ in _redraw_rounds("magnitude", magnitude, lambda: sum(len(x) for x in poses) < n):
         d = sample_spatial_cone_twists(box.W, n, magnitude, seed + 7919 * k)
         q = spatial_pose_from_twist(d)
         R = spatial_rotations(q[:, 3:])
@@ -558,7 +720,16 @@ def solve_lcp_warm(M: np.ndarray, q: np.ndarray, guess: np.ndarray, tol: float =
     All guesses are solved in one batch of identity-padded systems; the problems whose
     guess is not a solution go through the enumeration. Same result as :func:`solve_lcp`
     whenever the solution is unique (a P-matrix ``M``).
+
+    >>> z, solved = solve_lcp_warm(np.eye(2)[None], np.array([[-1.0, 2.0]]), np.array([[True, False]]))
+    >>> z, solved
+    (array([[1., 0.]]), array([ True]))
     """
+    M = as_array(M, "M", (None, None, None))
+    q = as_array(q, "q", M.shape[:2])
+    _square_batch(M)
+    guess = as_array(guess, "guess", q.shape, dtype=bool)
+    tol = nonnegative(tol, "tol")
     n, m = q.shape
     block = guess[:, :, None] & guess[:, None, :]
     padded = np.where(block, M, np.eye(m)[None])
@@ -577,7 +748,7 @@ def solve_lcp_warm(M: np.ndarray, q: np.ndarray, guess: np.ndarray, tol: float =
 
 
 def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_time: float = 1.0,
-                               gap_tol: float = 1e-12) -> InsertionResult:
+                               gap_tol: float = 1e-12, *, max_steps: int = MAX_TIME_STEPS) -> InsertionResult:
     """EXTENSION: :func:`simulate_insertion` for a spatial box fixture (frictionless, N = 6, 2^6 contact sets).
 
     ``box`` is a :class:`forceasm.spatial.BoxFixture`, ``(v0, A)`` the Eq. (13) controller
@@ -587,11 +758,20 @@ def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_
     penetrate, :func:`solve_lcp_warm`) and moves along
     the twist by an exact screw motion. Same statuses and fields as
     :func:`simulate_insertion` (``final_poses`` (n, 6)); no ``record``.
+
+    >>> from forceasm.spatial import load_fixture_321
+    >>> box = load_fixture_321()
+    >>> v0, A = box.equal_force_design()
+    >>> r = simulate_insertion_spatial(box, v0, A, [[0.0, 0.0, 0.01, 0.0, 0.0, 0.0]])
+    >>> str(r.status[0]), np.round(r.final_forces[0], 6)
+    ('inserted', array([1., 1., 1., 1., 1., 1.]))
     """
+    box = _box(box)
     q = as_array(initial_poses, "initial_poses", (..., 6)).reshape(-1, 6)
     v0 = as_array(v0, "v0", (6,))
     A = as_array(A, "A", (6, 6))
-    dt, max_time = positive(dt, "dt"), positive(max_time, "max_time")
+    dt, max_time, steps = time_steps(dt, max_time, max_steps=max_steps)
+    gap_tol = nonnegative(gap_tol, "gap_tol")
     n, m = q.shape[0], box.points.shape[0]
     R, p = spatial_rotations(q[:, 3:]), q[:, :3].copy()
     g0 = spatial_gaps(box, R, p)
@@ -609,7 +789,7 @@ def simulate_insertion_spatial(box, v0, A, initial_poses, dt: float = 1e-3, max_
     peak = np.zeros(n)
     lost = np.zeros(n, dtype=int)
     was_active = np.zeros((n, m), dtype=bool)
-    for step in range(int(np.ceil(max_time / dt))):
+    for step in range(steps):
         idx = np.flatnonzero(running)
         if idx.size == 0:
             break

@@ -47,7 +47,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from forceasm.validation import as_array, positive
+from forceasm.validation import as_array, count, function, positive, real
 
 #: NLNEQ's constants (Appendix A): EPS, ERS, PREC, DELTA, STOP and the first FACTR.
 NLNEQ_CONSTANTS = {
@@ -142,6 +142,10 @@ def brown(
     >>> np.round(res.x, 5), res.converged_by, res.residual < 1e-5
     (array([1.41421, 1.41421]), 'residual', True)
     """
+    if component is not None:
+        function(component, "component")
+    elif fun is not None:
+        function(fun, "fun")
     x = [float(v) for v in as_array(x0, "x0", (None,))]
     n = len(x)
     if n == 0:
@@ -150,12 +154,17 @@ def brown(
                       ("min_step", min_step), ("min_derivative", min_derivative),
                       ("first_step_factor", first_step_factor)):
         positive(val, name)
-    if int(max_iterations) != max_iterations or max_iterations < 1:
-        raise ValueError(f"max_iterations must be a positive integer, got {max_iterations!r}")
+    max_iterations = count(max_iterations, "max_iterations", minimum=1, maximum=100_000)
     if component is None:
         if fun is None:
             raise ValueError("give fun(x) -> (n,) or component(x, i) -> float")
         f_vec = fun
+        m = np.shape(f_vec(np.asarray(x)))
+        if m != (n,):
+            # Brown's method eliminates one variable per equation: any equation beyond
+            # the n-th would be silently ignored, a missing one is an IndexError.
+            raise ValueError(f"fun must return {n} equations for {n} unknowns (the length of x0), "
+                             f"got shape {m}")
 
         def component(xs, i):
             return float(np.asarray(f_vec(np.asarray(xs)), dtype=float)[i])
@@ -263,7 +272,9 @@ def deflate(fun: Callable, roots: Sequence, *, ord=np.inf) -> Callable:
     >>> float(g(np.array([-1.0]))[0]), float(g(np.array([3.0]))[0])
     (0.0, 4.0)
     """
-    known = [as_array(r, "root", (None,)) for r in roots]
+    ord = _norm_order(ord)
+    function(fun, "fun")
+    known = [as_array(r, "root", (None,)) for r in _roots(roots)]
 
     def deflated(x):
         x = np.asarray(x, dtype=float)
@@ -275,9 +286,29 @@ def deflate(fun: Callable, roots: Sequence, *, ord=np.inf) -> Callable:
     return deflated
 
 
+def _norm_order(ord):
+    """``ord`` if it is a vector-norm order of ``np.linalg.norm``: a number ≥ 1 or ``inf``."""
+    if isinstance(ord, (str, bytes, bool)) or np.ndim(ord) != 0 or not real(ord, "ord") >= 1:
+        raise ValueError(f"ord must be a vector-norm order >= 1 or inf (np.linalg.norm), got {ord!r}")
+    return ord
+
+
+def _roots(roots) -> list:
+    if isinstance(roots, (str, bytes)) or np.ndim(roots) == 0:
+        raise TypeError(f"roots must be a sequence of points (n,), got {type(roots).__name__}")
+    return list(roots)
+
+
 def deflate_component(component: Callable[[list, int], float], roots: Sequence, *, ord=np.inf) -> Callable:
-    """:func:`deflate` for a one-equation-at-a-time ``component(x, i)`` as :func:`brown` takes."""
-    known = [np.asarray(r, dtype=float) for r in roots]
+    """:func:`deflate` for a one-equation-at-a-time ``component(x, i)`` as :func:`brown` takes.
+
+    >>> g = deflate_component(lambda x, i: x[0] ** 2 - 1.0, [[1.0]])
+    >>> g([-1.0], 0), g([3.0], 0)
+    (0.0, 4.0)
+    """
+    ord = _norm_order(ord)
+    function(component, "component")
+    known = [as_array(r, "root", (None,)) for r in _roots(roots)]
 
     def deflated(x, i):
         scale = 1.0
@@ -306,9 +337,13 @@ def deflation_roots(
     ``distinct_tol`` in the uniform norm), or after ``max_roots`` roots.
 
     Returns the roots in the order found (the first is the plain Brown root).
+
+    >>> roots = deflation_roots(lambda x, i: x[0] ** 2 - 1.0, [0.5])   # x² = 1 from 0.5
+    >>> sorted(round(float(r.x[0]), 4) for r in roots)
+    [-1.0, 1.0]
     """
-    if int(max_roots) != max_roots or max_roots < 1:
-        raise ValueError(f"max_roots must be a positive integer, got {max_roots!r}")
+    function(component, "component")
+    max_roots = count(max_roots, "max_roots", minimum=1, maximum=1000)
     positive(distinct_tol, "distinct_tol")
     found: list[BrownResult] = []
     for _ in range(int(max_roots)):
@@ -334,8 +369,16 @@ def central_difference_jacobian(fun: Callable, x, step=1e-6) -> np.ndarray:
     array([[3., 2.],
            [0., 6.]])
     """
-    x = np.asarray(x, dtype=float)
-    steps = np.broadcast_to(np.asarray(step, dtype=float), x.shape)
+    function(fun, "fun")
+    x = as_array(x, "x")
+    step = as_array(step, "step")
+    try:
+        steps = np.broadcast_to(step, x.shape)
+    except ValueError as exc:
+        raise ValueError(f"step must be a scalar or one step per component of x {x.shape}, "
+                         f"got shape {step.shape}") from exc
+    if np.any(steps <= 0):
+        raise ValueError(f"step must be positive, got {step}")
     cols = []
     for i in range(x.size):
         e = np.zeros_like(x)

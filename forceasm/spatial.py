@@ -38,7 +38,7 @@ import numpy as np
 
 from forceasm import fixtures
 from forceasm.conventions import skew, unskew
-from forceasm.validation import as_array, positive
+from forceasm.validation import as_array, fraction as _fraction, indices, instance, nonnegative, positive
 
 DATA_321 = "schimmels1992/fixture_321.toml"
 
@@ -115,7 +115,12 @@ class BoxFixture:
 
 
 def load_fixture_321(relpath: str = DATA_321) -> BoxFixture:
-    """The chosen 3-2-1 fixture of ``data/schimmels1992/fixture_321.toml``."""
+    """The chosen 3-2-1 fixture of ``data/schimmels1992/fixture_321.toml``.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> box.size, box.points.shape, bool(fixtures.is_deterministic(box.W))
+    (array([4., 3., 2.]), (6, 3), True)
+    """
     from forceasm import data
 
     d = data.load(relpath)
@@ -130,7 +135,13 @@ def inscribed_tangents(fixture: BoxFixture) -> tuple[np.ndarray, float]:
     ``±t1 ± t2`` of unit tangents (circumscribed about the Coulomb circle of radius μ).
     With the tangents turned by 45° and μ scaled by 1/√2, its edges are ``±μ t1``,
     ``±μ t2`` of the original tangents: the pyramid inscribed in the circle.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> T, scale = inscribed_tangents(box)
+    >>> T.shape, round(float(scale), 6)   # 1/√2: the inscribed pyramid
+    ((2, 6, 6), 0.707107)
     """
+    instance(fixture, "fixture", BoxFixture)
     t1, t2 = fixture.tangents, fixture.second_tangents
     r1 = (t1 + t2) / np.sqrt(2.0)
     r2 = np.cross(fixture.normals, r1)
@@ -162,6 +173,7 @@ def screw_axis(twist, tol: float = 1e-12) -> ScrewAxis:
     >>> s.point + 0.0, s.direction, s.pitch
     (array([1., 0., 0.]), array([0., 0., 1.]), 0.5)
     """
+    tol = nonnegative(tol, "tol")
     t = as_array(twist, "twist", (6,))
     v, w = t[:3], t[3:]
     ww = float(w @ w)
@@ -178,6 +190,11 @@ def refer_accommodation(A, point) -> np.ndarray:
 
     The twist at ``c`` is ``t_c = T t`` with ``T = [[I, −[c]×], [0, I]]`` and the wrench
     ``w = Tᵀ w_c``, so ``t_c = T A Tᵀ w_c`` (the spatial form of 1992 Eq. 62).
+
+    >>> refer_accommodation(np.eye(6), [0.0, 0.0, 1.0])[:3, 3:] + 0.0   # coupling −[c]× appears at c
+    array([[ 0.,  1.,  0.],
+           [-1.,  0.,  0.],
+           [ 0.,  0.,  0.]])
     """
     A = as_array(A, "A", (6, 6))
     c = as_array(point, "point", (3,))
@@ -271,18 +288,26 @@ def friction_design(fixture: BoxFixture, fraction: float, approach_rates=None,
     conditions (Eqs. 1–4, App. A), so A is scaled to make the largest frictionless
     full-contact force ``(WᵀAW)⁻¹ν`` equal ``contact_force`` — the force level of the
     1992 equal-force design with h = 1.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> d = friction_design(box, 0.5)
+    >>> round(d.mu_design / d.mu_star, 12), d.n_basis, bool(d.margin > 0)
+    (0.5, 549, True)
     """
     from forceasm import friction
 
-    if not 0 < fraction < 1:
-        raise ValueError(f"fraction must lie in (0, 1) (a design below μ*), got {fraction}")
+    instance(fixture, "fixture", BoxFixture)
+    fraction = _fraction(fraction, "fraction")   # a design below μ*
+    contact_force = positive(contact_force, "contact_force")
     W, T = fixture.W, fixture.W_tangent
+    nu = np.ones(W.shape[0]) if approach_rates is None else as_array(approach_rates, "approach_rates", (W.shape[0],))
+    if np.any(nu <= 0):
+        raise ValueError(f"approach_rates must be positive (v0 strictly inside V_o), got {nu}")
     mu_star = friction.max_characteristic_friction(W, T)
     mu = fraction * mu_star
     basis = friction.accommodation_basis_friction(W, T, mu)
     design = friction.max_dominance_design(W, basis)
-    nu = np.ones(W.shape[0]) if approach_rates is None else as_array(approach_rates, "approach_rates", (W.shape[0],))
-    A = design.A * np.max(np.linalg.solve(W.T @ design.A @ W, nu)) / positive(contact_force, "contact_force")
+    A = design.A * np.max(np.linalg.solve(W.T @ design.A @ W, nu)) / contact_force
     return FrictionDesign(v0=fixtures.nominal_velocity_basis(W) @ nu, A=A, mu_design=mu, mu_star=mu_star,
                           n_basis=len(basis), margin=design.margin)
 
@@ -293,9 +318,17 @@ def provable_friction(W, W_tangent, v0, A, upper: float, tol: float = 1e-5) -> f
     Assumes the μ at which the conditions hold form an interval ``[0, μ_NS)`` (the
     friction cones grow with μ; tests/test_spatial.py checks it on a grid for the 3-2-1
     designs). ``upper`` must fail (e.g. μ*).
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> v0, A = box.equal_force_design()
+    >>> from forceasm.friction import max_characteristic_friction
+    >>> mu = provable_friction(box.W, box.W_tangent, v0, A, max_characteristic_friction(box.W, box.W_tangent))
+    >>> bool(0 < mu < max_characteristic_friction(box.W, box.W_tangent))
+    True
     """
     from forceasm import friction
 
+    upper, tol = positive(upper, "upper"), positive(tol, "tol")
     if friction.check_force_assembly_friction(W, W_tangent, v0, A, upper).ok:
         raise ValueError(f"the design still passes at upper = {upper}; raise it")
     lo, hi = 0.0, float(upper)
@@ -345,14 +378,21 @@ def contact_motion_box(W, W_tangent, v0, A, mu, contacts, tol: float = 1e-9) -> 
     whether the contacts can exert the wrench ``−A⁻¹v0`` (an LP). Otherwise every
     combination is solved in one batch per separation pattern, fewest separations first,
     and the first consistent one is returned.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> v0, A = box.equal_force_design()
+    >>> m = contact_motion_box(box.W, box.W_tangent, v0, A, 0.0, [0, 1, 2])
+    >>> m.status
+    'moving'
     """
     W = fixtures.require_deterministic(W)
     n = W.shape[0]
     H = as_array(W_tangent, "W_tangent", (2, n, n))
     v0 = as_array(v0, "v0", (n,))
     A = as_array(A, "A", (n, n))
-    mu = float(mu)
-    C = tuple(sorted(int(i) for i in contacts))
+    mu = nonnegative(mu, "mu")
+    tol = nonnegative(tol, "tol")
+    C = tuple(sorted(indices(contacts, "contacts", n, "fixel indices")))
     if len(C) == n:
         return BoxContactMotion("assembled", np.zeros(n), 0)
     scale = max(np.linalg.norm(v0), 1.0)
@@ -448,7 +488,13 @@ def simulate_quasistatic_box(W, W_tangent, v0, A, mu, gaps, tol: float = 1e-9) -
     N) are the initial first-order distances ``Wᵀd ≥ 0`` to the fixels, ``ġ = Wᵀt``, and in
     each contact state the twist of :func:`contact_motion_box` (cached per state) holds
     until the next gap closes. Outcomes: :data:`BOX_OUTCOMES`.
+
+    >>> box = load_fixture_321()   # data/schimmels1992/fixture_321.toml
+    >>> v0, A = box.equal_force_design()
+    >>> simulate_quasistatic_box(box.W, box.W_tangent, v0, A, 0.0, [[0.1, 0.0, 0.2, 0.0, 0.1, 0.3]])
+    ['assembled']
     """
+    tol = nonnegative(tol, "tol")
     W = fixtures.require_deterministic(W)
     n = W.shape[0]
     g_all = as_array(gaps, "gaps", (None, n))
