@@ -1412,12 +1412,19 @@ def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True,
                 all(_cache_path(t, settings, False).is_file() for t in trials) for trials in per_cell]
         cells = [c for c, ok in zip(cells, done) if ok]
         per_cell = [trials for trials, ok in zip(per_cell, done) if ok]
-    flat = [t for trials in per_cell for t in trials]
+    # Run the cells the claims rest on first, so that an interrupted sweep has tabulated them.
+    first = {group: rank for rank, group in enumerate(("unimate", "drill_press", "twin", "rigid"))}
+    order = sorted(range(len(cells)), key=lambda i: first.get(cells[i].group, len(first)))
+    flat = [t for i in order for t in per_cell[i]]
     if escalate:
         results, escalated = run_trials_valid(flat, settings, executor=executor, cached=cached)
     else:
         results = (run_trials_cached if cached else run_trials)(flat, settings, executor=executor)
         escalated = [False] * len(results)
+    ends = np.cumsum([len(per_cell[i]) for i in order])
+    by_cell = {i: slice(end - len(per_cell[i]), end) for i, end in zip(order, ends)}
+    results = [r for i in range(len(cells)) for r in results[by_cell[i]]]
+    escalated = [e for i in range(len(cells)) for e in escalated[by_cell[i]]]
     rows, summary, start = [], [], 0
     for cell, trials in zip(cells, per_cell):
         mine, redone = results[start:start + len(trials)], escalated[start:start + len(trials)]
