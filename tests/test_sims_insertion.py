@@ -222,3 +222,26 @@ def test_refinement_settings_are_checked():
         replace(SETTINGS, initial_pose="floating")
     with pytest.raises(ValueError, match="tilt_direction"):
         ins.TrialSpace((0.01, 0.01), (0.02, 0.02), (1e-5, 1e-5), (0, 1e-3), (0, 0), (0.1, 0.1), tilt_direction="up")
+
+
+def test_validity_ladder_redoes_only_the_runs_over_the_bound_at_the_escalated_settings(monkeypatch):
+    """run_trials_valid: a valid first run is kept; an invalid one is replaced by its redo at the stiffer contact."""
+    blank = ins.TrialResult(None, "", False, *[0.0] * 8, (), 0.0, 0.0, 0.0)
+    stiff = ins.escalated_settings(SETTINGS)
+    assert stiff.contact_stiffness_N_per_m == 10 * SETTINGS.contact_stiffness_N_per_m
+    assert stiff.fine_time_step_s < SETTINGS.fine_time_step_s and stiff.time_step_s == SETTINGS.time_step_s
+    calls = []
+
+    def fake_run(trials, settings, executor=None):
+        calls.append((len(trials), settings.contact_stiffness_N_per_m))
+        stiffer = settings == stiff
+        return [replace(blank, trial=t, valid=stiffer or i == 0, outcome="wedged" if stiffer else "inserted")
+                for i, t in enumerate(trials)]
+
+    trials = [small_trial(), small_trial(friction=0.1), small_trial(friction=0.2)]
+    monkeypatch.setattr(ins, "run_trials", fake_run)
+    results, escalated = ins.run_trials_valid(trials, SETTINGS, cached=False)
+    assert calls == [(3, SETTINGS.contact_stiffness_N_per_m), (2, stiff.contact_stiffness_N_per_m)]
+    assert escalated == [False, True, True]
+    assert [r.outcome for r in results] == ["inserted", "wedged", "wedged"] and all(r.valid for r in results)
+    assert [r.trial for r in results] == trials

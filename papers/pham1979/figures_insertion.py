@@ -19,16 +19,16 @@ from forceasm.ledger import MIN_TRIALS, StaleResults
 from forceasm.registry import figure
 from papers.pham1979 import recipes_insertion as ri
 
-DATA = ["pham1979/insertion.toml"]
+DATA = ["pham1979/insertion.toml", "pham1979/insertion_validity.toml"]
 _QS_NOTE = ("Blue 'QS a/b' under each count: the planar quasi-static prediction for the cell's parameters "
             "(forceasm.compliant_insertion, tilt in the plane of the lateral error) under the sliding / Whitney "
             "wedge rule; ✓ inserted, w wedged, j jammed, m missed. ")
 _SWEEP_NOTE = ("From the committed full sweep (data/pham1979/results/insertion_*.csv, "
-               "`python -m forceasm sweep insertion`, 30 trials per cell); each cell: inserted/valid, "
-               "j/w/m = jammed/wedged/missed, 'inv' = runs flagged by the penetration bound (not counted); "
-               "* = fewer than 30 valid runs: a smoke test, not a result; '(all K/N)' = inserted over every run, invalid "
-               "ones included (not a result: shown because the invalid runs are not a random subset, README); "
-               "cells not yet run are blank.")
+               "`python -m forceasm sweep insertion`, 33 trials per cell); each cell: inserted/valid, "
+               "j/w/m = jammed/wedged/missed, 'inv' = runs still over the penetration bound after their redo at "
+               "10× stiffer contact and a 0.01 ms impact step (the validity ladder, insertion_validity.toml; not "
+               "counted); * = fewer than 30 valid runs: a smoke test, not a result; '(all K/N)' = inserted over "
+               "every run, invalid ones included (not a result); cells not yet run are blank.")
 
 
 def _stale_figure(exc: Exception):
@@ -128,7 +128,7 @@ def _direction_maps(group: str, x: str, y: str, xlabel: str, ylabel: str, **fmt)
         caption="Simulated success over the printed ranges: peg diameter 12/25/50 mm (length 2D) × diametral "
                 "clearance 12/24 µm (rows) × initial tilt 1.5°/2.5° × lateral error 1/2 mm (columns); tilt "
                 "direction uniform; device b = 40 mm with the work table's h/b, 7.5 N/mm lateral, 5.4 N·m/rad "
-                "in tilt; O at the peg's root; μ = 0.05. " + _SWEEP_NOTE, data=DATA)
+                "in tilt; O at the peg's root; μ = 0.05. " + _SWEEP_NOTE, data=DATA, claims=["INS-drill-press-tilt"])
 def ins_drill_press():
     try:
         cells = _cells("drill_press")
@@ -183,7 +183,7 @@ def ins_mu_tilt():
                 "press ranges pooled and split by the peg's lean relative to the hole axis, the Unimate 2000B "
                 "repeat (±1.0 mm per axis, with and without the drill-press tilts), the pistons at ±1.2 mm, the "
                 "twin pegs and the rigid baseline (platform welded to the flange). Dotted line: the 0.8 lower "
-                "bound an outcome claim needs to pass. " + _SWEEP_NOTE, data=DATA)
+                "bound an outcome claim needs to pass. " + _SWEEP_NOTE, data=DATA, claims=["INS-*"])
 def ins_outcomes():
     rows = [("drill press, pooled (INS-drill-press-tilt)", ri.drill_press_tilt_success),
             ("drill press, leaning towards", ri.drill_press_success_towards),
@@ -259,10 +259,9 @@ def ins_traces():
         caption="Success (k/n of valid runs, 95 % Wilson interval) of the two engines on the identical 30 trials of "
                 "each headline cell (forceasm.sims.insertion.HEADLINE_CELLS): MuJoCo 4.1 at 2·10⁻⁵ s, discrete integrator, "
                 "solref 2·dt, elliptic cone (data/pham1979/insertion_mujoco.toml). Bars: Drake (green), MuJoCo (blue). "
-                "The engines agree on every untilted trial; on tilted ones MuJoCo, whose contact is about 100× "
-                "stiffer, wedges where Drake inserts (README). From data/pham1979/results/mujoco_cells.csv and the "
+                "Drake's runs over the penetration bound are redone at 10× stiffer contact, as in its sweep (README). From data/pham1979/results/mujoco_cells.csv and the "
                 "Drake sweep tables (the same first 30 trials of each cell). * = fewer than 30 valid runs: a smoke test, "
-                "not a result (Drake's invalid runs are wedged pegs pressed hard and snapping pegs, README).",
+                "not a result (README).",
         data=DATA + ["pham1979/insertion_mujoco.toml"])
 def ins_engines():
     from forceasm import results
