@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Callable, Iterator, Sequence
 
 def code_digest(source: str, stop_at: str | None = None) -> str:
-    """The syntax tree of ``source`` as text, for a results hash: without docstrings, cut before ``stop_at``.
+    r"""The syntax tree of ``source`` as text, for a results hash: without docstrings, cut before ``stop_at``.
 
     Editing prose or comments leaves it unchanged; editing code changes it. Imports from
     this package are written as from ``sims`` (its name in the repository before it moved
