@@ -1282,56 +1282,69 @@ def run_trials_cached(trials: list[Trial], settings: SimSettings | None = None, 
 VALIDITY_FILE = "pham1979/insertion_validity.toml"
 
 
-def escalated_settings(settings: SimSettings | None = None) -> SimSettings:
-    """``settings`` with the stiffer contact and finer impact step a run over the bound is redone with.
+def escalated_settings(settings: SimSettings | None = None, rung: int = 0) -> SimSettings:
+    """``settings`` with the stiffer contact and finer impact step of the validity ladder's ``rung``.
 
-    The values and their reasons are in ``data/pham1979/insertion_validity.toml``.
+    The rungs and their reasons are in ``data/pham1979/insertion_validity.toml``.
 
     >>> s = escalated_settings()
     >>> s.contact_stiffness_N_per_m, s.fine_time_step_s, s.time_step_s
     (10000000000.0, 1e-05, 0.002)
+    >>> escalated_settings(rung=1).contact_stiffness_N_per_m
+    100000000000.0
     """
     settings = settings_from_data() if settings is None else settings
     d = fdata.load(VALIDITY_FILE)
-    return replace(settings, contact_stiffness_N_per_m=d["escalated_contact_stiffness"],
-                   fine_time_step_s=d["escalated_fine_time_step"])
+    rungs = len(d["escalated_contact_stiffness"])
+    if int(rung) != rung or not 0 <= rung < rungs:
+        raise ValueError(f"rung must be an integer in [0, {rungs}), got {rung!r}")
+    return replace(settings, contact_stiffness_N_per_m=d["escalated_contact_stiffness"][rung],
+                   fine_time_step_s=d["escalated_fine_time_step"][rung])
+
+
+def ladder_rungs() -> int:
+    """How many redos the validity ladder has (``data/pham1979/insertion_validity.toml``)."""
+    return len(fdata.load(VALIDITY_FILE)["escalated_contact_stiffness"])
 
 
 def run_trials_valid(trials: list[Trial], settings: SimSettings | None = None, *,
-                     executor: Executor | None = None, cached: bool = True) -> tuple[list[TrialResult], list[bool]]:
-    """Run ``trials``; redo each run over the penetration bound once at :func:`escalated_settings`.
+                     executor: Executor | None = None, cached: bool = True) -> tuple[list[TrialResult], list[int]]:
+    """Run ``trials``; redo each run over the penetration bound up the rungs of :func:`escalated_settings`.
 
-    Returns ``(results, escalated)``: a redone trial's result is its second run (valid or
-    not), and ``escalated[i]`` says which. The bound is the model's rigidity test — a run
-    whose contacts sank more than 10 % of the radial clearance has simulated a softer hole
-    than the one drawn — so the redo asks the same trial of a stiffer contact rather than
-    dropping it: dropping would bias the rates, since wedged pegs (whose two contacts carry
-    ≈ F/2μ) break the bound far more often than free ones. Both attempts use the cache of
-    :func:`run_trials_cached` when ``cached``.
+    Returns ``(results, escalated)``: a trial's result is its last run (valid or not) and
+    ``escalated[i]`` how many redos it took (0 when its first run was valid). The bound is
+    the model's rigidity test — a run whose contacts sank more than 10 % of the radial
+    clearance has simulated a softer hole than the one drawn — so the redo asks the same
+    trial of a stiffer contact rather than dropping it: dropping would bias the rates, since
+    wedged pegs (whose two contacts carry ≈ F/2μ) break the bound far more often than free
+    ones. Every run uses the cache of :func:`run_trials_cached` when ``cached``.
     """
     settings = settings_from_data() if settings is None else settings
     runner = run_trials_cached if cached else run_trials
     results = list(runner(trials, settings, executor=executor))
-    redo = [i for i, r in enumerate(results) if not r.valid]
-    escalated = [False] * len(results)
-    if redo:
-        again = runner([trials[i] for i in redo], escalated_settings(settings), executor=executor)
+    escalated = [0] * len(results)
+    for rung in range(ladder_rungs()):
+        redo = [i for i, r in enumerate(results) if not r.valid]
+        if not redo:
+            break
+        again = runner([trials[i] for i in redo], escalated_settings(settings, rung), executor=executor)
         for i, result in zip(redo, again):
-            results[i], escalated[i] = result, True
+            results[i], escalated[i] = result, rung + 1
     return results, escalated
 
 
 def _is_complete(trials: list[Trial], settings: SimSettings) -> bool:
-    """Whether every trial's result, and its redo when over the bound, is in the cache."""
+    """Whether every trial's result, and each redo it needs, is in the cache."""
     import pickle
 
-    stiff = escalated_settings(settings)
+    ladder = [settings] + [escalated_settings(settings, rung) for rung in range(ladder_rungs())]
     for trial in trials:
-        path = _cache_path(trial, settings, False)
-        if not path.is_file():
-            return False
-        if not pickle.loads(path.read_bytes()).valid and not _cache_path(trial, stiff, False).is_file():
-            return False
+        for rung_settings in ladder:
+            path = _cache_path(trial, rung_settings, False)
+            if not path.is_file():
+                return False
+            if pickle.loads(path.read_bytes()).valid:
+                break
     return True
 
 
@@ -1371,7 +1384,7 @@ def sweep_hash() -> str:
     import inspect
 
     digest = hashlib.sha256(model_hash().encode())
-    for func in (escalated_settings, run_trials_valid):
+    for func in (escalated_settings, ladder_rungs, run_trials_valid):
         digest.update(sweeps.code_digest(inspect.getsource(func)).encode())
     digest.update(repr(sorted(fdata.load(VALIDITY_FILE).items())).encode())
     return digest.hexdigest()[:16]
@@ -1420,7 +1433,7 @@ def sweep(*, full: bool, executor: Executor | None = None, cached: bool = True,
         if trials:
             summary.append({"cell": cell.name, "group": cell.group, **dict(cell.keys), **success_rate(mine),
                             **{o: sum(r.outcome == o for r in mine if r.valid) for o in OUTCOMES},
-                            "escalated": sum(redone)})
+                            "escalated": sum(e > 0 for e in redone)})
     return pd.DataFrame(rows), pd.DataFrame(summary)
 
 

@@ -25,8 +25,8 @@ _QS_NOTE = ("Blue 'QS a/b' under each count: the planar quasi-static prediction 
             "wedge rule; ✓ inserted, w wedged, j jammed, m missed. ")
 _SWEEP_NOTE = ("From the committed full sweep (data/pham1979/results/insertion_*.csv, "
                "`python -m forceasm sweep insertion`, 33 trials per cell); each cell: inserted/valid, "
-               "j/w/m = jammed/wedged/missed, 'inv' = runs still over the penetration bound after their redo at "
-               "10× stiffer contact and a 0.01 ms impact step (the validity ladder, insertion_validity.toml; not "
+               "j/w/m = jammed/wedged/missed, 'inv' = runs still over the penetration bound after their redos at "
+               "10× and 100× stiffer contact (the validity ladder, insertion_validity.toml; not "
                "counted); * = fewer than 30 valid runs: a smoke test, not a result; '(all K/N)' = inserted over "
                "every run, invalid ones included (not a result); cells not yet run are blank.")
 
