@@ -141,6 +141,7 @@ def test_success_rate_counts_valid_runs_with_wilson_interval():
     (dict(tilt_rad=math.radians(40)), "tilt_rad"),
     (dict(compliance_offset_m=0.05), "compliance_offset_m"),
     (dict(friction=math.nan), "friction"),
+    (dict(stroke="belief"), "stroke"),
 ])
 def test_bad_trials_raise(changes, message):
     with pytest.raises(ValueError, match=message):
@@ -180,6 +181,22 @@ def test_hanging_start_has_the_trial_misalignment():
     # The 1.5 kg peg sags 0.3° on the soft device; hanging removes that to second order.
     assert errors["rest"][0] > math.radians(0.1) and errors["rest"][1] > 1e-4
     assert errors["hanging"][0] < 0.02 * errors["rest"][0] and errors["hanging"][1] < 0.02 * errors["rest"][1]
+
+
+@pytest.mark.parametrize("wrist", [None, WRIST], ids=["rigid", "compliant"])
+def test_the_stroke_follows_the_hole_axis_or_the_peg_axis(wrist):
+    """stroke 'peg' drives the flange along the peg's misaligned axis, 'hole' down the hole axis; both start at rest."""
+    trial = small_trial(tilt_rad=math.radians(2.0), tilt_azimuth_rad=0.7, wrist=wrist)
+    for stroke in ins.STROKES:
+        model, simulator, ctx = ins_model._initialised_simulator(replace(trial, stroke=stroke), SETTINGS)
+        start = model.plant.EvalBodyPoseInWorld(ctx, model.flange)
+        simulator.AdvanceTo(0.05)  # 0.5 mm of the stroke, before the peg meets the chamfer
+        end = model.plant.EvalBodyPoseInWorld(ctx, model.flange)
+        moved = end.translation() - start.translation()
+        axis = start.rotation().matrix()[:, 2] if stroke == "peg" else np.array([0.0, 0.0, 1.0])
+        assert np.linalg.norm(np.cross(moved, axis)) < 1e-3 * np.linalg.norm(moved)  # along the axis
+        assert moved @ axis < 0  # downwards
+        assert np.allclose(end.rotation().matrix(), start.rotation().matrix(), atol=1e-9)
 
 
 def test_tilt_direction_is_relative_to_the_lateral_error():

@@ -172,12 +172,12 @@ def misaligned_trial(e0_mm, delta, hand: str = "rigid", settings: ins.SimSetting
     believed mouth centre and the peg axis on the believed axis (the peg's upper end leans
     towards −δ). The rigid hand's trial starts from the tip offset its stroke along the
     believed axis reaches at the target depth L, ``e0 + L δ`` (:func:`mating_trial`); a
-    compliant hand's starts from ``e0`` with the tilt δ, driven down the true axis
-    (``mating_compliant.toml``, entry ``compliant_stroke``, says what that leaves out).
+    compliant hand's starts from ``e0`` with the tilt δ and is driven along the believed
+    axis (``Trial.stroke = "peg"``, ``mating_compliant.toml`` entry ``compliant_stroke``).
 
     >>> t = misaligned_trial([1.0, 0.0], [0.0, 0.01], "compliant, O at the tip")
-    >>> round(t.lateral_error_m[0] * 1e3, 3), round(t.tilt_rad, 3), t.compliance_offset_m, t.wrist is None
-    (1.0, 0.01, 0.0, False)
+    >>> round(t.lateral_error_m[0] * 1e3, 3), round(t.tilt_rad, 3), t.compliance_offset_m, t.wrist is None, t.stroke
+    (1.0, 0.01, 0.0, False, 'peg')
     >>> round(misaligned_trial([1.0, 0.0], [0.0, 0.01]).lateral_error_m[1] * 1e3, 3)   # rigid: e0 + L delta
     0.376
     """
@@ -195,9 +195,9 @@ def misaligned_trial(e0_mm, delta, hand: str = "rigid", settings: ins.SimSetting
                       wrist=None if height is None else compliant_wrist(), label=label)
     if height is None:
         end = 1e-3 * e0_mm + ins.target_depth_m(trial, settings) * delta
-    else:
-        end = 1e-3 * e0_mm
-    return replace(trial, lateral_error_m=(float(end[0]), float(end[1])))
+        return replace(trial, lateral_error_m=(float(end[0]), float(end[1])))
+    return replace(trial, lateral_error_m=(float(e0_mm[0]) * 1e-3, float(e0_mm[1]) * 1e-3),
+                   stroke=str(_c("compliant_stroke")))
 
 
 def mating_trial(centre_error_mm, axis_error, settings: ins.SimSettings | None = None, *,

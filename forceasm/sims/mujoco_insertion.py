@@ -197,6 +197,9 @@ def model_xml(trial: ins.Trial, settings: MujocoSettings) -> tuple[str, dict]:
     """The MJCF text of one trial and the facts the observer needs (start, travel, gains)."""
     import mujoco
 
+    if trial.stroke != "hole":
+        raise ValueError(f"trial.stroke = {trial.stroke!r}: the MuJoCo model drives the flange down the hole axis "
+                         "only (stroke 'hole'); the Drake model has the peg-axis stroke")
     s = settings.scenario
     dt = settings.time_step_s
     depth = ins.target_depth_m(trial, s) + 2 * s.min_target_depth_m

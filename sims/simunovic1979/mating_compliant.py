@@ -67,7 +67,7 @@ def belief_cells() -> list[tuple[str, str, int]]:
     """``(hand, belief, seeds)`` of the beliefs study (``mating_compliant.toml``, entry ``belief_cells``).
 
     >>> belief_cells()[0]
-    ('compliant, O at the tip', 'nominal hole (no estimate)', 100)
+    ('compliant, O at the tip', 'nominal hole (no estimate)', 200)
     """
     cells = []
     for hand, belief, seeds in _c("belief_cells"):

@@ -49,7 +49,8 @@ them and writes ``data/pham1979/results/insertion_trials.csv`` and ``insertion_c
 """
 
 
-from forceasm.sims.insertion.trial import (CONTACT_FILE, DATA_FILE, LANDED_FILE, OUTCOMES, WRIST_MODELS, SimSettings,
+from forceasm.sims.insertion.trial import (CONTACT_FILE, DATA_FILE, LANDED_FILE, OUTCOMES, STROKES, WRIST_MODELS,
+                                           SimSettings,
                                            Trial, TrialResult, halved_steps, landed_wrist, settings_from_data,
                                            target_depth_m,
                                            wrist_for_stiffness, wrist_from_data)
@@ -59,7 +60,7 @@ from forceasm.sims.insertion.sampling import (TILT_DIRECTIONS, TrialSpace, direc
                                               sample_trials, stopped_by, success_rate)
 from forceasm.sims.wrist import WristDesign, stiffness_matrix_si
 
-__all__ = ["CONTACT_FILE", "DATA_FILE", "LANDED_FILE", "OUTCOMES", "TILT_DIRECTIONS", "WRIST_MODELS", "SimSettings", "Trial",
+__all__ = ["CONTACT_FILE", "DATA_FILE", "LANDED_FILE", "OUTCOMES", "STROKES", "TILT_DIRECTIONS", "WRIST_MODELS", "SimSettings", "Trial",
            "TrialResult", "TrialSpace", "WristDesign", "build_model", "direction_of", "engine_version",
            "first_chamfer_contact", "halved_steps", "hole_pieces", "landed_wrist", "plant_config", "results_frame", "run_trial",
            "run_trials", "sample_trials", "settings_from_data", "stiffness_matrix_si", "stopped_by", "success_rate", "target_depth_m",

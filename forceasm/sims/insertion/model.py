@@ -6,7 +6,7 @@ See :mod:`forceasm.sims.insertion` for the model's description.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -100,6 +100,7 @@ class _Model:
     trajectory_end_s: float
     wrist_instance: object = None
     sag: np.ndarray | None = None  # [δp; δθ] of the platform about O under gravity, body frame
+    stroke_axis: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))  # the slide's axis, world
 
 
 def build_model(trial: Trial, settings: SimSettings) -> _Model:
@@ -162,10 +163,14 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
         R_rest, p_O = R_start, p_start
     # Flange and platform body frames coincide at rest, origin at O, z up the peg axis.
     X_W_rest = RigidTransform(RotationMatrix(R_rest), p_O)
+    # The robot's path: a slide along the stroke direction through O's start, its coordinate
+    # O's height at the start; the flange keeps the rest orientation along it.
+    R_stroke = R_start if trial.stroke == "peg" else np.eye(3)
+    z0 = p_O[2]
     slide_parent = plant.AddFrame(FixedOffsetFrame(
-        "robot_path", plant.world_frame(), RigidTransform([p_O[0], p_O[1], 0.0])))
+        "robot_path", plant.world_frame(), RigidTransform(RotationMatrix(R_stroke), p_O - R_stroke @ [0.0, 0.0, z0])))
     flange_child = plant.AddFrame(FixedOffsetFrame(
-        "flange_slide", flange.body_frame(), RigidTransform(RotationMatrix(R_rest)).inverse()))
+        "flange_slide", flange.body_frame(), RigidTransform(RotationMatrix(R_rest.T @ R_stroke))))
     slide = plant.AddJoint(PrismaticJoint("robot_z", slide_parent, flange_child, [0.0, 0.0, 1.0]))
     actuator = plant.AddJointActuator("robot_z_drive", slide)
     actuator.set_controller_gains(PdControllerGains(p=settings.flange_pd_gains[0], d=settings.flange_pd_gains[1]))
@@ -182,16 +187,16 @@ def build_model(trial: Trial, settings: SimSettings) -> _Model:
         rest = builder.AddSystem(ConstantVectorSource(np.zeros(12)))
         builder.Connect(rest.get_output_port(), plant.get_desired_state_input_port(wrist_instance))
 
-    travel = tip_start[2] + target_depth_m(trial, settings) + settings.overtravel_m
+    # the vertical travel to the target depth and beyond, along the stroke
+    travel = (tip_start[2] + target_depth_m(trial, settings) + settings.overtravel_m) / R_stroke[2, 2]
     t_end = travel / settings.approach_speed_m_per_s
-    z0 = p_O[2]
     reference = PiecewisePolynomial.FirstOrderHold(
         [0.0, t_end], np.array([[z0, z0 - travel], [-settings.approach_speed_m_per_s] * 2]))
     source = builder.AddSystem(TrajectorySource(reference))
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(default_model_instance()))
     diagram = builder.Build()
     return _Model(diagram, plant, peg, platform, flange, slide, geometry_kind, X_W_rest, z0, t_end, wrist_instance,
-                  sag)
+                  sag, R_stroke[:, 2])
 
 
 def _static_sag(trial: Trial, settings: SimSettings, R_rest: np.ndarray) -> np.ndarray:
@@ -215,10 +220,10 @@ def _static_sag(trial: Trial, settings: SimSettings, R_rest: np.ndarray) -> np.n
     return np.linalg.solve(K_body, np.concatenate([force_body, torque_body]))
 
 
-def _spatial_velocity_down(settings: SimSettings):
+def _spatial_velocity_down(settings: SimSettings, stroke_axis: np.ndarray):
     from pydrake.multibody.math import SpatialVelocity
 
-    return SpatialVelocity(np.zeros(3), np.array([0.0, 0.0, -settings.approach_speed_m_per_s]))
+    return SpatialVelocity(np.zeros(3), -settings.approach_speed_m_per_s * np.asarray(stroke_axis))
 
 
 def _initialised_simulator(trial: Trial, settings: SimSettings):
@@ -240,5 +245,5 @@ def _initialised_simulator(trial: Trial, settings: SimSettings):
         R = X_rest.rotation().matrix() @ rotvec_to_matrix(sag[3:])
         p = X_rest.translation() + X_rest.rotation().matrix() @ sag[:3]
         plant.SetFreeBodyPose(ctx, model.platform, RigidTransform(RotationMatrix(R), p))
-        plant.SetFreeBodySpatialVelocity(ctx, model.platform, _spatial_velocity_down(settings))
+        plant.SetFreeBodySpatialVelocity(ctx, model.platform, _spatial_velocity_down(settings, model.stroke_axis))
     return model, simulator, ctx

@@ -18,6 +18,8 @@ LANDED_FILE = "pham1979/insertion_landed.toml"
 #: The contact stiffness of every insertion run, from Hertz for the steel parts (:mod:`forceasm.contact`).
 CONTACT_FILE = "pham1979/contact.toml"
 OUTCOMES = ("inserted", "jammed", "wedged", "missed")
+#: Directions of the robot's stroke (:class:`Trial`): down the hole axis, or along the peg's misaligned axis.
+STROKES = ("hole", "peg")
 #: "rams": six explicit LinearSpringDamper rams (Eq. 6.2); "joints": the device linearised
 #: about O on six implicitly integrated PD joints (Eq. 6.3), see :func:`forceasm.sims.wrist.add_joint_wrist`.
 WRIST_MODELS = ("rams", "joints")
@@ -93,7 +95,10 @@ class Trial:
     ``twin_spacing_m > 0`` carries two such pegs on the platform, their axes that far
     apart along the platform's x axis on either side of O, into two holes the same
     distance apart (Ch. 7: "twin pegs into twin holes"); the lateral error is that of
-    the point midway between them.
+    the point midway between them. ``stroke`` is the direction the robot drives the
+    flange: ``"hole"`` down the hole axis (the drill press of §6.4, a robot that knows the
+    hole's axis), ``"peg"`` along the peg's misaligned axis (a robot that takes its belief
+    of the hole axis, the peg's axis, for the true one: Simunovic's mating, App. E).
     """
 
     peg_diameter_m: float
@@ -107,6 +112,7 @@ class Trial:
     wrist: WristDesign | None
     label: str = ""
     twin_spacing_m: float = 0.0
+    stroke: str = "hole"
 
     def __post_init__(self):
         positive(self.peg_diameter_m, "peg_diameter_m")
@@ -120,6 +126,8 @@ class Trial:
         nonnegative(self.friction, "friction")
         nonnegative(self.compliance_offset_m, "compliance_offset_m")
         nonnegative(self.twin_spacing_m, "twin_spacing_m")
+        if self.stroke not in STROKES:
+            raise ValueError(f"stroke must be one of {STROKES}, got {self.stroke!r}")
         if self.compliance_offset_m > self.peg_length_m:
             raise ValueError(
                 f"compliance_offset_m ({self.compliance_offset_m} m) must not exceed peg_length_m "
