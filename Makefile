@@ -12,7 +12,7 @@ STAMP   := $(VENV)/.installed
 PAPERS  := schimmels1992 schimmels1994 simunovic1979 pham1979
 LIB     := $(shell find forceasm sims -name '*.py' -o -name '*.mplstyle')
 
-.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-unimate sweep-unimate-relinearized sweep-unimate-drift sweep-simunovic-mating sweep-simunovic-mating-compliant sweep-simunovic-mating-information sweep-worktable sweep-fixture-drake sweep-fixture-321 sweep-insertion-mujoco sweep-insertion-engines sweep-wrist-sensitivity sweep-wrist-unimate sweep-wrist-region-grid sweep-wrist-design sweep-wrist-design-plate unimate-experiment
+.PHONY: all test reproduce bench claims clean lock sweep sweep-fixtures sweep-friction sweep-insertion sweep-bias sweep-unimate sweep-unimate-relinearized sweep-unimate-drift sweep-simunovic-mating sweep-simunovic-mating-compliant sweep-simunovic-mating-information sweep-worktable sweep-fixture-drake sweep-fixture-321 sweep-insertion-mujoco sweep-insertion-engines sweep-wrist-sensitivity sweep-wrist-unimate sweep-wrist-region-grid sweep-wrist-design sweep-wrist-design-plate sweep-wrist-design-plate-family unimate-experiment
 .DELETE_ON_ERROR:
 .SECONDEXPANSION:
 
@@ -117,6 +117,9 @@ sweep-wrist-design: $(STAMP)
 
 sweep-wrist-design-plate: $(STAMP)
 	$(PY) -m forceasm sweep wrist-design-plate --workers 1
+
+sweep-wrist-design-plate-family: $(STAMP)
+	$(PY) -m forceasm sweep wrist-design-plate-family
 
 sweep-insertion-mujoco: $(STAMP)
 	$(PY) -m forceasm sweep insertion-mujoco

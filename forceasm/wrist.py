@@ -623,6 +623,28 @@ def _failure_text(task: Task, points, row: dict) -> str:
     return "; ".join(lines)
 
 
+def device_dimensions(lateral_stiffness, angular_stiffness, *, force_limit, axial_travel=DEFAULT_AXIAL_TRAVEL,
+                      b_bounds=None) -> tuple[float, float, float]:
+    """``(b, h, k)`` of the Fig. 6.5 device with a given lateral and tilt stiffness about O (Eq. 6.3).
+
+    Eq. 6.3 fixes ``h = √(3 K_θ/K_x)``; ``b`` is the widest platform up to ``√2 h``
+    (translational isotropy) whose axial stiffness ``S_zz = 2h²K_x/b²`` passes the push
+    ``force_limit`` within ``axial_travel`` (m), clipped to ``b_bounds`` (default
+    :data:`DEFAULT_B_BOUNDS`); ``k`` then gives ``K_x = 3b²k/(b² + h²)``. The rule of
+    :func:`design`, for any stiffness pair.
+
+    >>> b, h, k = device_dimensions(5000.0, 39.17, force_limit=300.0)
+    >>> round(b * 1e3, 1), round(h * 1e3, 1), round(k)   # mm, mm, N/m: the Plate 6.1 design
+    (62.6, 153.3, 11667)
+    """
+    kx = positive(lateral_stiffness, "lateral_stiffness")
+    h = math.sqrt(3 * positive(angular_stiffness, "angular_stiffness") / kx)
+    axial_min = positive(force_limit, "force_limit") / positive(axial_travel, "axial_travel")  # N/m
+    b_lo, b_hi = _bounds(b_bounds, "b_bounds", DEFAULT_B_BOUNDS)
+    b = float(np.clip(min(math.sqrt(2.0) * h, h * math.sqrt(2 * kx / axial_min)), b_lo, b_hi))
+    return b, h, kx * (b * b + h * h) / (3 * b * b)
+
+
 def design(*, peg_diameter, peg_length, diametral_clearance, chamfer_width, mu, lateral_error, tilt,
            chamfer_angle=math.pi / 4, peg_chamfer_width=0.0, force_limit=100.0, lateral_stiffness=None,
            b_bounds=None, h_bounds=None, centre_height_bounds=None, axial_travel=DEFAULT_AXIAL_TRAVEL) -> Design:
@@ -741,10 +763,8 @@ def design(*, peg_diameter, peg_length, diametral_clearance, chamfer_width, mu, 
     # the stiffest robust device; else the largest margin, the stiffer on a tie (hs ascending)
     best = int(np.flatnonzero(robust)[-1]) if robust.any() else int(np.lexsort((np.arange(hs.size), margin))[-1])
     peak = found["peak_force"].max(axis=1)
-    h = float(hs[best])
-    axial_min = task.force_limit / positive(axial_travel, "axial_travel")  # N/m: the push within the travel
-    b = float(np.clip(min(math.sqrt(2.0) * h, h * math.sqrt(2 * kx / axial_min)), b_lo, b_hi))
-    k = kx * (b * b + h * h) / (3 * b * b)  # Eq. 6.3: S_xx = 3b²k/ℓ0²
+    b, h, k = device_dimensions(kx, kx * hs[best] ** 2 / 3, force_limit=task.force_limit, axial_travel=axial_travel,
+                                b_bounds=(b_lo, b_hi))
     S = stiffness_matrix(b, h, k)  # Eq. 6.3 is homogeneous: m and N/m give N/m, N and N·m/rad
     region = tuple(RegionPoint(*points[i], str(found["outcome"][best, i]), float(found["min_lambda"][best, i]),
                                float(found["peak_force"][best, i]),

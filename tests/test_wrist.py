@@ -90,3 +90,23 @@ def test_bad_shapes_raise():
         wrist.displacement_under_wrench([1.0, 2.0, 3.0], 30.0, 20.0, 2.0)
     with pytest.raises(ValueError, match="matrix"):
         wrist.coupling_norm(np.eye(3))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(100.0, 1e5), st.floats(0.5, 500.0), st.floats(10.0, 1000.0))
+def test_device_dimensions_give_the_stiffness_asked_and_pass_the_push_within_the_travel(kx, kt, push):
+    """Eq. 6.3 about O: S_xx = K_x, S_θxθx = K_θ; the axial stiffness passes the push within 5 mm unless b is clipped."""
+    b, h, k = wrist.device_dimensions(kx, kt, force_limit=push, b_bounds=(1e-6, 10.0))
+    S = wrist.stiffness_matrix(b, h, k)
+    assert S[0, 0] == pytest.approx(kx, rel=1e-9) and S[3, 3] == pytest.approx(kt, rel=1e-9)
+    assert S[2, 2] >= push / wrist.DEFAULT_AXIAL_TRAVEL * (1 - 1e-9) and b <= math.sqrt(2) * h * (1 + 1e-12)
+
+
+@pytest.mark.parametrize("changes, name", [(dict(lateral_stiffness=0.0), "lateral_stiffness"),
+                                           (dict(angular_stiffness=-1.0), "angular_stiffness"),
+                                           (dict(force_limit=math.nan), "force_limit"),
+                                           (dict(axial_travel=0.0), "axial_travel")])
+def test_device_dimensions_refuse_bad_input(changes, name):
+    args = dict(lateral_stiffness=5000.0, angular_stiffness=39.0, force_limit=300.0) | changes
+    with pytest.raises(ValueError, match=name):
+        wrist.device_dimensions(**args)

@@ -132,3 +132,87 @@ def wd_small():
         claims=["EXT-wrist-design-pin*"])
 def wd_pin():
     return _task_figure("pin")
+
+
+@figure("wd-plate-tilt-1p5", title="Wrist design for the Plate 6.1 peg with the tilt bound at 1.5°",
+        caption=_CAPTION + "Task: data/pham1979/wrist_design.toml plate_tilt_1p5_task (the commercial RCC is not run "
+        "on the Plate 6.1 tasks).",
+        data={study.DATA_FILE: ["plate_tilt_1p5_task", "trials_per_task"], study.RCC_FILE: ["centre_height", "b"]},
+        claims=["EXT-wrist-design-plate-tilt-1p5*"])
+def wd_plate_tilt_1p5():
+    return _task_figure("plate_tilt_1p5")
+
+
+@figure("wd-plate-tilt-1", title="Wrist design for the Plate 6.1 peg with the tilt bound at 1.0°",
+        caption=_CAPTION + "Task: data/pham1979/wrist_design.toml plate_tilt_1_task (the commercial RCC is not run "
+        "on the Plate 6.1 tasks).",
+        data={study.DATA_FILE: ["plate_tilt_1_task", "trials_per_task"], study.RCC_FILE: ["centre_height", "b"]},
+        claims=["EXT-wrist-design-plate-tilt-1*"])
+def wd_plate_tilt_1():
+    return _task_figure("plate_tilt_1")
+
+
+@figure("wd-plate-region", title="Where the designed device meets 95 % on the Plate 6.1 peg: the tilt bound, "
+        "and the device family on the hardest corners",
+        caption="Left: Drake insertions (k/n with the 95 % Wilson interval) of the device forceasm.wrist.design "
+        "chose for the Plate 6.1 peg (50.00 into 50.02 mm, up to 2 mm in any lean, μ = 0.05, 300 N) at each tilt "
+        "bound, and of the thesis' device on the same trials; the dashed line is the issue's 95 %. Right: 60 "
+        "devices of Pham's family (lateral stiffness × height of O above the tip × tilt stiffness, each built by "
+        "forceasm.wrist.device_dimensions) on the two hardest trials of the 2.5° task — the full tilt with no "
+        "lateral error (upper half of each cell) and the full error and tilt leaning away (lower half); colour: "
+        "the Drake outcome. Tables: wrist_design_plate_{trials,summary}.csv and wrist_design_plate_family.csv.",
+        data={study.DATA_FILE: ["plate_task", "plate_tilt_1p5_task", "plate_tilt_1_task", "family_lateral_stiffness",
+                                "family_centre_heights", "family_tilt_stiffness", "family_corners"]},
+        claims=["EXT-wrist-design-plate*"])
+def wd_plate_region():
+    from forceasm import ROOT
+    from forceasm.ledger import SuccessRate
+    from forceasm.results import committed_table
+
+    try:
+        trials = task_tables("plate")[0]
+        family = committed_table(ROOT / "data" / study.FAMILY_TABLE)[1]
+    except StaleResults as exc:
+        return _stale_figure(exc)
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(13.5, 4.8), gridspec_kw={"width_ratios": [1, 1.6]})
+    bounds = {name: math.degrees(study.task_arguments(name)["tilt"]) for name in study.PLATE_ORDER}
+    rows = []
+    for which, offset, colour in (("designed", -0.03, "tab:blue"), ("nominal", 0.03, "tab:grey")):
+        for name, bound in bounds.items():
+            mine = trials[(trials["task"] == name) & (trials["device"] == which)]
+            if mine.empty:
+                continue
+            r = SuccessRate(int((mine["outcome"] == "inserted").sum()), len(mine))
+            low, high = r.wilson()
+            ax.errorbar(bound + offset, r.rate, yerr=[[r.rate - low], [high - r.rate]], fmt="o", color=colour,
+                        capsize=3, label=which if name == study.PLATE_ORDER[0] else None)
+            ax.annotate(f"{r.k}/{r.n}", (bound + offset, r.rate), textcoords="offset points",
+                        xytext=(6 if which == "nominal" else -34, -4), fontsize=7, color=colour)
+            rows.append({"device": which, "tilt_bound_deg": bound, "k": r.k, "n": r.n, "low": low, "high": high})
+    ax.axhline(0.95, color="black", ls="--", lw=0.8)
+    ax.set(xlabel="tilt bound of the task (deg); lateral error bound 2 mm", ylabel="inserted in Drake",
+           ylim=(0, 1.05), xticks=sorted(bounds.values()))
+    ax.legend(fontsize=8, loc="lower left")
+    corners = list(dict.fromkeys(family["corner"]))
+    devices = family[family["corner"] == corners[0]]
+    row_keys = list(dict.fromkeys(zip(devices["lateral_stiffness_N_per_m"], devices["centre_height_m"])))
+    tilts = sorted(devices["tilt_stiffness_N_m_per_rad"].unique())
+    for c, corner in enumerate(corners):
+        mine = family[family["corner"] == corner]
+        for _, r in mine.iterrows():
+            i = row_keys.index((r["lateral_stiffness_N_per_m"], r["centre_height_m"]))
+            j = tilts.index(r["tilt_stiffness_N_m_per_rad"])
+            bx.add_patch(plt.Rectangle((j - 0.45, i - 0.45 + 0.45 * (1 - c)), 0.9, 0.44,
+                                       color=COLOURS[OUTCOMES.index(r["outcome"])]))
+    bx.set(xlim=(-0.6, len(tilts) - 0.4), ylim=(-0.6, len(row_keys) - 0.4), xticks=range(len(tilts)),
+           xticklabels=[f"{t:g}" for t in tilts], yticks=range(len(row_keys)),
+           yticklabels=[f"{kx * 1e-3:g} N/mm, O {L * 1e3:.1f} mm" for kx, L in row_keys],
+           xlabel="tilt stiffness about O (N·m/rad)")
+    bx.tick_params(axis="y", labelsize=7)
+    bx.set_title("upper half: full tilt, no error; lower half: full error and tilt, leaning away", fontsize=8)
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in COLOURS]
+    bx.legend(handles, OUTCOMES, fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
+    fig.tight_layout()
+    import pandas as pd
+
+    return fig, {"rates": pd.DataFrame(rows), "family": family}

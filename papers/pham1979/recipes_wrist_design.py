@@ -57,6 +57,26 @@ def plate_nominal() -> SuccessRate:
     return rate("plate", "nominal")
 
 
+def plate_tilt_1p5_designed() -> SuccessRate:
+    """The Plate 6.1 peg with the tilt bound at 1.5° (the drill-press range's lower end), its designed device."""
+    return rate("plate_tilt_1p5", "designed")
+
+
+def plate_tilt_1p5_nominal() -> SuccessRate:
+    """The same trials with the thesis' device, the peg at its root."""
+    return rate("plate_tilt_1p5", "nominal")
+
+
+def plate_tilt_1_designed() -> SuccessRate:
+    """The Plate 6.1 peg with the tilt bound at 1.0°, its designed device."""
+    return rate("plate_tilt_1", "designed")
+
+
+def plate_tilt_1_nominal() -> SuccessRate:
+    """The same trials with the thesis' device, the peg at its root."""
+    return rate("plate_tilt_1", "nominal")
+
+
 def small_designed() -> SuccessRate:
     """The 12 × 25 mm peg at 12 µm with the drill-press misalignment, the designed device."""
     return rate("small", "designed")

@@ -333,6 +333,7 @@ def _belief_claims():
 globals().update(_belief_claims())
 rigid_agreement = partial(agreement, RIGID)
 tip_belief_agreement = partial(belief_agreement, TIP)
+root_belief_agreement = partial(belief_agreement, ROOT)
 tip_agreement = partial(agreement, TIP)
 root_agreement = partial(agreement, ROOT)
 

@@ -1,7 +1,8 @@
 """Issue 25: Pham's device designed for a task (:func:`forceasm.wrist.design`), tried in Drake.
 
 - scenario: the three tasks of ``data/pham1979/wrist_design.toml`` (the Plate 6.1 peg and the
-  12 × 25 mm peg at 12 µm with the §6.4 drill-press misalignment, and a 6 mm pin of ours), at
+  12 × 25 mm peg at 12 µm with the §6.4 drill-press misalignment, and a 6 mm pin of ours; the
+  Plate 6.1 peg also at two smaller tilt bounds, 1.5° and 1.0°, :data:`PLATE_ORDER`), at
   the insertion study's Hertz contact (``contact.toml`` through
   :func:`forceasm.sims.insertion.settings_from_data`) with the task's chamfer and push;
 - cells and sampling: per task, :func:`forceasm.sims.wrist_design.validation_trials` of the designed
@@ -23,7 +24,8 @@
   keeps its finished tasks;
 - tables: ``data/pham1979/results/wrist_design_trials.csv`` and ``wrist_design_summary.csv``
   (``python -m forceasm sweep wrist-design``: the 12 mm peg and the 6 mm pin), and
-  ``wrist_design_plate_{trials,summary}.csv`` (``sweep wrist-design-plate``: the Plate 6.1 peg);
+  ``wrist_design_plate_{trials,summary}.csv`` (``sweep wrist-design-plate``: the Plate 6.1 peg at
+  each tilt bound);
 - canaries: beside each table (:data:`TRIALS_CANARIES`: :func:`replay_row` re-runs a checked trial at
   its cell's refinement and at half those steps, both outcomes pinned; :data:`SUMMARY_CANARIES`:
   :func:`replay_summary` re-counts a row from the trials table).
@@ -39,8 +41,8 @@ from typing import NamedTuple
 from forceasm import data as fdata
 from forceasm import wrist
 from forceasm.sims import sweeps, wrist_design
-from forceasm.sims.insertion import (OUTCOMES, direction_of, engine_version, halved_steps, run_trials, stopped_by,
-                                     wrist_for_stiffness, wrist_from_data)
+from forceasm.sims.insertion import (OUTCOMES, WristDesign, direction_of, engine_version, halved_steps, run_trials,
+                                     stopped_by, wrist_for_stiffness, wrist_from_data)
 from sims.pham1979.insertion import DRAKE_TOLERANCE_WHY, TRIAL_COLUMNS, _trial_cost, cell_summary, run_cells
 from sims.registry import CanarySpec, Sweep
 
@@ -50,8 +52,9 @@ TRIALS_TABLE = "pham1979/results/wrist_design_trials.csv"
 SUMMARY_TABLE = "pham1979/results/wrist_design_summary.csv"
 #: The tasks of ``sweep wrist-design``, cheapest first.
 ORDER = ("small", "pin")
-#: The Plate 6.1 task has a sweep of its own (its 50 mm runs cost 2–6 CPU s each).
-PLATE_ORDER = ("plate",)
+#: The Plate 6.1 task has a sweep of its own (its 50 mm runs cost 2–6 CPU s each): the task at
+#: §6.4's full drill-press misalignment, then at smaller tilt bounds (where the verdict turns).
+PLATE_ORDER = ("plate", "plate_tilt_1p5", "plate_tilt_1")
 PLATE_TRIALS_TABLE = "pham1979/results/wrist_design_plate_trials.csv"
 PLATE_SUMMARY_TABLE = "pham1979/results/wrist_design_plate_summary.csv"
 PLATE_TABLES = (PLATE_TRIALS_TABLE, PLATE_SUMMARY_TABLE)
@@ -60,7 +63,7 @@ DEVICES = ("designed", "nominal", "commercial")
 #: task: stiff in tilt with its centre at the tip, it wedges the 50 mm peg at the 300 N limit after
 #: 1–3 min of fine steps a run, ≈ 1.5 CPU-h for its 60 runs and checks, which did not fit the session
 #: that ran the sweep (its first 38 runs inserted 22).
-TASK_DEVICES = {"plate": ("designed", "nominal")}
+TASK_DEVICES = {name: ("designed", "nominal") for name in PLATE_ORDER}
 #: The counts a summary row carries (and its canary re-counts).
 SUMMARY_COUNTS = ("n", "inserted", *OUTCOMES[1:], "checked", "agreeing", "refinement")
 
@@ -188,6 +191,88 @@ SUMMARY_CANARIES = CanarySpec("sims.pham1979.wrist_design:replay_summary", ("tas
                               1e-9, "counts: exact", outcome=None, rows=3)
 
 
+# --------------------------------------------------------------------------- #
+# the device family on the Plate 6.1 task's hardest corners
+# --------------------------------------------------------------------------- #
+
+FAMILY_TABLE = "pham1979/results/wrist_design_plate_family.csv"
+#: index of each corner of ``family_corners`` among the plate task's validation trials
+FAMILY_CORNER_INDEX = {"full tilt, no lateral error": 3, "full error and tilt, leaning away": 0}
+
+
+def family_devices() -> list[tuple[float, float, float]]:
+    """``(lateral N/m, centre height m, tilt N·m/rad)`` of every device of the family (``wrist_design.toml``).
+
+    >>> len(family_devices()), family_devices()[0]
+    (60, (500.0, 0.0, 1.0))
+    """
+    return [(float(kx), float(L), float(kt)) for kx in fdata.value(DATA_FILE, "family_lateral_stiffness")
+            for L in fdata.value(DATA_FILE, "family_centre_heights") for kt in fdata.value(DATA_FILE, "family_tilt_stiffness")]
+
+
+def family_cells():
+    """``(cells, trials, settings)``: one cell per corner of ``family_corners``, one trial per device."""
+    device, settings, trials = task_trials("plate", 6)
+    damping = fdata.load("pham1979/insertion.toml")["ram_damping_ratio"]
+    cells_, per_cell = [], []
+    for corner in fdata.value(DATA_FILE, "family_corners"):
+        base = trials["designed"][FAMILY_CORNER_INDEX[corner]]
+        mine = []
+        for i, (kx, L, kt) in enumerate(family_devices()):
+            b, h, k = wrist.device_dimensions(kx, kt, force_limit=device.task.force_limit)
+            mine.append(replace(base, wrist=WristDesign(b, h, k, damping * k), compliance_offset_m=L,
+                                label=f"plate-family:{corner}#{i}"))
+        cells_.append(TaskCell(f"plate-family:{corner}", "plate", corner))
+        per_cell.append(mine)
+    return cells_, per_cell, settings
+
+
+def run_family(*, executor=None, progress: bool = False) -> list[dict]:
+    """Every device of the family on each corner, under the convergence check; one row per run."""
+    cells_, trials, settings = family_cells()
+    done = run_cells(cells_, trials, settings, executor=executor, progress=progress)
+    rows = []
+    for cell, (results, half, refinement) in zip(cells_, done):
+        at = halved_steps(settings, refinement)
+        for i, (r, (kx, L, kt)) in enumerate(zip(results, family_devices())):
+            rows.append({"corner": cell.device, "index": i, "lateral_stiffness_N_per_m": kx, "centre_height_m": L,
+                         "tilt_stiffness_N_m_per_rad": kt, "outcome": r.outcome, "depth_m": r.depth_m,
+                         "peak_force_N": r.peak_force_N, "final_tilt_rad": r.final_tilt_rad,
+                         "max_penetration_decided_m": r.max_penetration_decided_m, "simulated_s": r.simulated_s,
+                         "stopped_by": stopped_by(r, at.force_limit_N), "refinement": refinement,
+                         "outcome_half": half.get(i, "")})
+    return rows
+
+
+def replay_family_row(key: dict) -> dict:
+    """Canary of the family table: device ``key["index"]`` on ``key["corner"]`` at its refinement and at half those steps."""
+    cells_, trials, settings = family_cells()
+    names = [c.device for c in cells_]
+    if key["corner"] not in names:
+        raise ValueError(f"corner must be one of {names}, got {key['corner']!r}")
+    trial = trials[names.index(key["corner"])][int(key["index"])]
+    at = halved_steps(settings, int(key["refinement"]))
+    inline = sweeps.InlineExecutor()
+    result = run_trials([trial], at, executor=inline)[0]
+    half = run_trials([trial], halved_steps(at), executor=inline)[0]
+    return result.row() | {"stopped_by": stopped_by(result, at.force_limit_N), "outcome_half": half.outcome}
+
+
+FAMILY_CANARIES = CanarySpec("sims.pham1979.wrist_design:replay_family_row", ("corner", "index", "refinement"),
+                             (*TRIAL_COLUMNS, "stopped_by", "outcome_half"), 1e-6, DRAKE_TOLERANCE_WHY,
+                             cost=lambda t: t["simulated_s"] * 2.0 ** t["refinement"]
+                             + 1e6 * (t["outcome_half"].fillna("") == ""))
+
+
+def _run_family(job) -> None:
+    import pandas as pd
+
+    table = pd.DataFrame(run_family(executor=job.executor, progress=True))
+    job.write(FAMILY_TABLE, table, engine=engine_version(), canaries=FAMILY_CANARIES)
+    print(table.pivot_table(index=["lateral_stiffness_N_per_m", "centre_height_m"], columns=["corner", "tilt_stiffness_N_m_per_rad"],
+                            values="outcome", aggfunc="first").to_string())
+
+
 def _sweep(tasks, tables):
     def size(_trials_per_cell) -> str:
         n = fdata.value(DATA_FILE, "trials_per_task")
@@ -214,6 +299,11 @@ def _sweep(tasks, tables):
 SWEEPS = (Sweep("wrist-design", "issue 25: designed vs the thesis' device vs a commercial RCC, 12 mm peg and 6 mm pin "
                 "(Drake) -> data/pham1979/results/wrist_design_*.csv", *_sweep(ORDER, (TRIALS_TABLE, SUMMARY_TABLE)),
                 uses_executor=True, takes_limit=True),
-          Sweep("wrist-design-plate", "issue 25: the designed and the thesis' device on the Plate 6.1 peg (Drake) -> "
+          Sweep("wrist-design-plate", "issue 25: the designed and the thesis' device on the Plate 6.1 peg, tilt bounds 2.5°, 1.5°, 1.0° (Drake) -> "
                 "data/pham1979/results/wrist_design_plate_*.csv", *_sweep(PLATE_ORDER, PLATE_TABLES),
-                uses_executor=True, takes_limit=True))
+                uses_executor=True, takes_limit=True),
+          Sweep("wrist-design-plate-family", "issue 25: 60 devices of Pham's family (lateral × O height × tilt "
+                "stiffness) on the Plate 6.1 task's two hardest corners (Drake) -> "
+                "data/pham1979/results/wrist_design_plate_family.csv",
+                lambda _: f"{2 * len(family_devices())} Drake trials (2 corners × {len(family_devices())} devices) and "
+                "the convergence checks", _run_family, uses_executor=True))
