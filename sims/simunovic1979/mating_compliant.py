@@ -5,7 +5,7 @@
   ``misaligned_trial``, ``predicted_outcome``) on the rigid mating's parts, contact and stroke
   (``mating.toml``);
 - cells, beliefs study (:func:`belief_sweep`): each hand × belief of :data:`BELIEFS` (the rigid
-  study's four and "drift-filter centre, nominal axis"); sampling: the first seeds of each cell (``belief_cells``) of the Monte
+  study's four and "drift-filter centre, nominal axis"); sampling: the seeds of each cell (``belief_cells``, all 200) of the Monte
   Carlo seeds for a compliant hand, every seed for the rigid hand's new belief (the rigid hand's
   other four are ``mating_trials.csv``); a lost estimate is not simulated (it counts as failed);
 - cells, information study (:func:`information_sweep`): one per hand; sampling: a scrambled Halton
