@@ -113,7 +113,7 @@ _CAPTION = ("The task's misalignment region, lateral error × tilt with the lean
 @figure("wd-plate", title="Wrist design for the Plate 6.1 peg, 50.00 into 50.02 mm (drill-press misalignment, §6.4)",
         caption=_CAPTION + "Task: data/pham1979/wrist_design.toml plate_task.",
         data={study.DATA_FILE: ["plate_task", "trials_per_task"], study.RCC_FILE: ["centre_height", "b"]},
-        claims=["EXT-wrist-design-plate*"])
+        claims=["EXT-wrist-design-plate", "EXT-wrist-design-plate-nominal"])
 def wd_plate():
     return _task_figure("plate")
 
@@ -134,6 +134,15 @@ def wd_pin():
     return _task_figure("pin")
 
 
+@figure("wd-plate-tilt-2", title="Wrist design for the Plate 6.1 peg with the tilt bound at 2.0°",
+        caption=_CAPTION + "Task: data/pham1979/wrist_design.toml plate_tilt_2_task (the commercial RCC is not run "
+        "on the Plate 6.1 tasks).",
+        data={study.DATA_FILE: ["plate_tilt_2_task", "trials_per_task"], study.RCC_FILE: ["centre_height", "b"]},
+        claims=["EXT-wrist-design-plate-tilt-2*"])
+def wd_plate_tilt_2():
+    return _task_figure("plate_tilt_2")
+
+
 @figure("wd-plate-tilt-1p5", title="Wrist design for the Plate 6.1 peg with the tilt bound at 1.5°",
         caption=_CAPTION + "Task: data/pham1979/wrist_design.toml plate_tilt_1p5_task (the commercial RCC is not run "
         "on the Plate 6.1 tasks).",
@@ -147,7 +156,7 @@ def wd_plate_tilt_1p5():
         caption=_CAPTION + "Task: data/pham1979/wrist_design.toml plate_tilt_1_task (the commercial RCC is not run "
         "on the Plate 6.1 tasks).",
         data={study.DATA_FILE: ["plate_tilt_1_task", "trials_per_task"], study.RCC_FILE: ["centre_height", "b"]},
-        claims=["EXT-wrist-design-plate-tilt-1*"])
+        claims=["EXT-wrist-design-plate-tilt-1", "EXT-wrist-design-plate-tilt-1-nominal"])
 def wd_plate_tilt_1():
     return _task_figure("plate_tilt_1")
 
@@ -161,7 +170,8 @@ def wd_plate_tilt_1():
         "forceasm.wrist.device_dimensions) on the two hardest trials of the 2.5° task — the full tilt with no "
         "lateral error (upper half of each cell) and the full error and tilt leaning away (lower half); colour: "
         "the Drake outcome. Tables: wrist_design_plate_{trials,summary}.csv and wrist_design_plate_family.csv.",
-        data={study.DATA_FILE: ["plate_task", "plate_tilt_1p5_task", "plate_tilt_1_task", "family_lateral_stiffness",
+        data={study.DATA_FILE: ["plate_task", "plate_tilt_2_task", "plate_tilt_1p5_task", "plate_tilt_1_task",
+                                "family_lateral_stiffness",
                                 "family_centre_heights", "family_tilt_stiffness", "family_corners"]},
         claims=["EXT-wrist-design-plate*"])
 def wd_plate_region():

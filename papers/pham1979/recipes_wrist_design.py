@@ -57,6 +57,16 @@ def plate_nominal() -> SuccessRate:
     return rate("plate", "nominal")
 
 
+def plate_tilt_2_designed() -> SuccessRate:
+    """The Plate 6.1 peg with the tilt bound at 2.0° (inside the drill-press range), its designed device."""
+    return rate("plate_tilt_2", "designed")
+
+
+def plate_tilt_2_nominal() -> SuccessRate:
+    """The same trials with the thesis' device, the peg at its root."""
+    return rate("plate_tilt_2", "nominal")
+
+
 def plate_tilt_1p5_designed() -> SuccessRate:
     """The Plate 6.1 peg with the tilt bound at 1.5° (the drill-press range's lower end), its designed device."""
     return rate("plate_tilt_1p5", "designed")
