@@ -700,6 +700,12 @@ def design(*, peg_diameter, peg_length, diametral_clearance, chamfer_width, mu, 
     Whitney λ ≈ 0.1–0.2 (on the 12 mm task at 15 N/mm: 6.25 N·m/rad wedged 14 of 60 pegs,
     44 N·m/rad 6; the margin, the lateral rule and the axial rule were chosen on that task's
     Drake trials, the pin and Plate 6.1 tasks of ``sims/pham1979/wrist_design.py`` test them).
+    **Checked in Drake** (``sims/pham1979/wrist_design.py``, 60 trials a task at the Hertz
+    contact): the 12 mm task 58/60, the 6 mm pin 59/60, the Plate 6.1 peg (50 mm at 20 µm,
+    ≤ 2 mm) 60/60 at tilt bounds of 1.0° and 1.5° but 49/60 at 2.0° and 32/60 at 2.5°, where the
+    quasi-static check passes devices Drake wedges and no device of a 60-device family inserts
+    both hardest trials. For a large peg in a tight hole with more than about 1.5° of tilt,
+    validate the design (:func:`forceasm.sims.wrist_design.validate`) before trusting it.
     The worst-case Whitney λ (the margin to wedging) and the push at the worst point
     (the margin to jamming, ``force_limit/peak_force``) are reported, not optimised: neither
     separated the devices Drake inserts from those it wedges. A task no grid device does

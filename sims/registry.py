@@ -98,7 +98,8 @@ class CanarySpec:
     ``replay`` is the study's ``'module:function'`` that recomputes one row from its ``key``
     columns; ``columns`` are the values compared (floats within ``tolerance``, relative).
     The rows (at most 3) span the values of ``outcome`` (the cheapest row of each, by
-    ``cost`` of a row, lower first); ``select(frame)`` replaces that rule with explicit
+    ``cost`` of a row, lower first; a row of infinite cost is never chosen, even as the only
+    row of its outcome); ``select(frame)`` replaces that rule with explicit
     ``(key, expected)`` pairs where a row is not one replay (a table of aggregates).
     """
 
@@ -140,11 +141,17 @@ def canary_rows(frame, spec: CanarySpec) -> list[tuple[dict, dict]]:
     >>> spec = CanarySpec("m:f", ("k",), ("outcome", "x"), 0.0, "exact", cost=lambda t: -t["k"])
     >>> [key["k"] for key, _ in canary_rows(t, spec)]
     [4, 3, 2]
+    >>> never_c = CanarySpec("m:f", ("k",), ("outcome", "x"), 0.0, "exact", cost=lambda t: t["k"].where(t["k"] != 4, float("inf")))
+    >>> [key["k"] for key, _ in canary_rows(t, never_c)]   # row 4 (the only "c") has infinite cost
+    [1, 2]
     """
     if spec.select is not None:
         return list(spec.select(frame))[:spec.rows]
-    order = frame.index if spec.cost is None else spec.cost(frame).sort_values(kind="stable").index
-    ranked = frame.loc[order]
+    if spec.cost is None:
+        ranked = frame
+    else:
+        cost = spec.cost(frame).astype(float)
+        ranked = frame.loc[cost[cost < float("inf")].sort_values(kind="stable").index]
     if spec.outcome is None:
         chosen = ranked.head(spec.rows)
     elif spec.cost is not None:  # the cheapest row of each outcome, the cheapest outcomes first

@@ -201,7 +201,8 @@ def wd_plate_region():
             rows.append({"device": which, "tilt_bound_deg": bound, "k": r.k, "n": r.n, "low": low, "high": high})
     ax.axhline(0.95, color="black", ls="--", lw=0.8)
     ax.set(xlabel="tilt bound of the task (deg); lateral error bound 2 mm", ylabel="inserted in Drake",
-           ylim=(0, 1.05), xticks=sorted(bounds.values()))
+           ylim=(0, 1.05), xlim=(min(bounds.values()) - 0.35, max(bounds.values()) + 0.35),
+           xticks=sorted(bounds.values()))
     ax.legend(fontsize=8, loc="lower left")
     corners = list(dict.fromkeys(family["corner"]))
     devices = family[family["corner"] == corners[0]]

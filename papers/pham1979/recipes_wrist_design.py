@@ -115,3 +115,22 @@ def pin_nominal() -> SuccessRate:
 def pin_commercial() -> SuccessRate:
     """The same trials with the commercial RCC."""
     return rate("pin", "commercial")
+
+
+def family_table() -> pd.DataFrame:
+    """The committed device-family table (``sweep wrist-design-plate-family``); :class:`StaleResults` when missing."""
+    return committed_table(ROOT / "data" / study.FAMILY_TABLE)[1]
+
+
+def family_inserting_both() -> int:
+    """Devices of the family (of 60) that insert both of the Plate 6.1 task's hardest trials in Drake."""
+    table = family_table()
+    per_device = table.assign(ok=table["outcome"] == "inserted").groupby("index")["ok"].all()
+    return int(per_device.sum())
+
+
+def family_inserting_each() -> list[int]:
+    """Devices of the family inserting each hard trial: the full tilt with no error, the full error and tilt leaning away."""
+    table = family_table()
+    return [int(((table["corner"] == corner) & (table["outcome"] == "inserted")).sum())
+            for corner in ("full tilt, no lateral error", "full error and tilt, leaning away")]

@@ -344,7 +344,8 @@ def _trial_cost(frame):
     """Drake CPU of a canary row, roughly: the peg's size times the simulated time, twice for twin pegs, three
     times for the half-step rerun; rows without a half-step outcome are never chosen (both outcomes are pinned)."""
     base = frame["peg_diameter_m"] * frame["peg_length_m"] * frame["simulated_s"] * (1 + (frame["twin_spacing_m"] > 0))
-    return 3 * base * 2.0 ** frame["refinement"] + 1e6 * (frame["outcome_half"].fillna("") == "")
+    unchecked = (frame["outcome_half"].fillna("") == "").to_numpy()
+    return (3 * base * 2.0 ** frame["refinement"]).where(~unchecked, math.inf)
 
 
 TRIALS_CANARIES = CanarySpec("sims.pham1979.insertion:replay_trial", ("cell", "label", "refinement"),

@@ -26,6 +26,11 @@
   (``python -m forceasm sweep wrist-design``: the 12 mm peg and the 6 mm pin), and
   ``wrist_design_plate_{trials,summary}.csv`` (``sweep wrist-design-plate``: the Plate 6.1 peg at
   each tilt bound);
+- the device family (``sweep wrist-design-plate-family``, :func:`run_family`): 60 devices of the
+  Fig. 6.5 family (``family_lateral_stiffness`` × ``family_centre_heights`` × ``family_tilt_stiffness``,
+  each built by :func:`forceasm.wrist.device_dimensions`) on the Plate 6.1 task's two hardest
+  trials (``family_corners``), one cell per corner under the same convergence rule;
+  table ``wrist_design_plate_family.csv``;
 - canaries: beside each table (:data:`TRIALS_CANARIES`: :func:`replay_row` re-runs a checked trial at
   its cell's refinement and at half those steps, both outcomes pinned; :data:`SUMMARY_CANARIES`:
   :func:`replay_summary` re-counts a row from the trials table).
@@ -261,8 +266,8 @@ def replay_family_row(key: dict) -> dict:
 
 FAMILY_CANARIES = CanarySpec("sims.pham1979.wrist_design:replay_family_row", ("corner", "index", "refinement"),
                              (*TRIAL_COLUMNS, "stopped_by", "outcome_half"), 1e-6, DRAKE_TOLERANCE_WHY,
-                             cost=lambda t: t["simulated_s"] * 2.0 ** t["refinement"]
-                             + 1e6 * (t["outcome_half"].fillna("") == ""))
+                             cost=lambda t: (t["simulated_s"] * 2.0 ** t["refinement"]).where(
+                                 t["outcome_half"].fillna("") != "", math.inf))
 
 
 def _run_family(job) -> None:
