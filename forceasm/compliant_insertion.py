@@ -118,6 +118,7 @@ root of a 25 mm peg, μ = 0.1:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -311,19 +312,24 @@ class _Cases:
     target: np.ndarray
     force_limit: np.ndarray
 
-    @property
+    @cached_property
     def centre_rest(self):
         return self.e0 - self.L * np.sin(self.theta0)
 
-    def spring(self, y, theta):
-        """Lateral spring force at O and the support's generalised force on θ."""
-        force = -self.kx * (y - self.L * np.sin(theta) - self.centre_rest)
-        return force, -self.kt * (theta - self.theta0) - self.L * np.cos(theta) * force
+    # The methods below take ``trig = (cos θ, sin θ)`` when the caller has it (the solvers'
+    # residuals evaluate them many times at one θ); the values are the same either way.
 
-    def gap_coefficients(self, k, theta, z):
+    def spring(self, y, theta, trig=None):
+        """Lateral spring force at O and the support's generalised force on θ."""
+        cos, sin = (np.cos(theta), np.sin(theta)) if trig is None else trig
+        force = -self.kx * (y - self.L * sin - self.centre_rest)
+        return force, -self.kt * (theta - self.theta0) - self.L * cos * force
+
+    def gap_coefficients(self, k, theta, z, trig=None):
         """Gap of feature ``k`` as ``a y + b`` (exact in θ)."""
         _, kind, s = _FEATURES[k]
-        r, R, cos, sin = self.r, self.R, np.cos(theta), np.sin(theta)
+        r, R = self.r, self.R
+        cos, sin = (np.cos(theta), np.sin(theta)) if trig is None else trig
         if kind == "chamfer":  # corner (s r, 0) on the chamfer s·y = R − z
             return -s / SQRT2 + 0 * theta, (R - z + s * r * sin - r * cos) / SQRT2
         if kind == "bore":
@@ -344,8 +350,9 @@ class _Cases:
             return corner_z >= 0
         return self.edge_height(s, y, theta, z) >= 0
 
-    def edge_height(self, s, y, theta, z):
-        return -(s * self.R - y) * np.sin(theta) + z * np.cos(theta)
+    def edge_height(self, s, y, theta, z, trig=None):
+        cos, sin = (np.cos(theta), np.sin(theta)) if trig is None else trig
+        return -(s * self.R - y) * sin + z * cos
 
     def wall_gap(self, s, y, theta, z):
         """Gap of corner ``A_s`` to its side's wall (chamfer or bore, free above the top)."""
@@ -355,7 +362,7 @@ class _Cases:
         chamfer = (self.R - corner_z - s * corner_y) / SQRT2
         return np.where(corner_z >= 0, bore, np.where(corner_z >= -self.w, chamfer, -self.w - corner_z))
 
-    def force_direction(self, k, theta):
+    def force_direction(self, k, theta, trig=None):
         """Force on the peg per unit normal force ``(c_y, c_z)``, friction opposing the slide in."""
         _, kind, s = _FEATURES[k]
         mu = self.mu
@@ -363,15 +370,17 @@ class _Cases:
             return -s * (1 - mu) / SQRT2 + 0 * theta, -(1 + mu) / SQRT2 + 0 * theta
         if kind == "bore":
             return -s + 0 * theta, -mu + 0 * theta
-        cos, sin = np.cos(theta), np.sin(theta)
+        cos, sin = (np.cos(theta), np.sin(theta)) if trig is None else trig
         return -s * cos - mu * sin, s * sin - mu * cos
 
-    def tilt_arm(self, k, y, theta, z):
-        """Generalised force on θ per unit normal force, the push through O included."""
+    def tilt_arm(self, k, y, theta, z, trig=None, direction=None):
+        """Generalised force on θ per unit normal force, the push through O included
+        (``direction``: :meth:`force_direction` at θ, when the caller has it)."""
         _, kind, s = _FEATURES[k]
-        cy, cz = self.force_direction(k, theta)
-        cos, sin = np.cos(theta), np.sin(theta)
-        h = self.edge_height(s, y, theta, z) if kind == "edge" else 0.0
+        trig = (np.cos(theta), np.sin(theta)) if trig is None else trig
+        cy, cz = self.force_direction(k, theta, trig) if direction is None else direction
+        cos, sin = trig
+        h = self.edge_height(s, y, theta, z, trig) if kind == "edge" else 0.0
         body_s = s * self.r
         return cy * (-body_s * sin - h * cos) + cz * (-body_s * cos + h * sin) - cz * self.L * sin
 
@@ -379,15 +388,15 @@ class _Cases:
 def _newton(residual, theta, steps=_NEWTON_STEPS, step=1e-8):
     """Vectorised scalar Newton (central-difference slope, refreshed every third
     step: a chord method between); nan where it does not converge."""
-    for iteration in range(steps):
-        value = residual(theta)
-        if iteration % 3 == 0:
-            slope = (residual(theta + step) - value) / step
-        with np.errstate(divide="ignore", invalid="ignore"):
-            delta = np.clip(value / slope, -0.05, 0.05)
-        theta = theta - delta
-        if not np.any(np.abs(delta) > 1e-12):
-            break
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for iteration in range(steps):
+            value = residual(theta)
+            if iteration % 3 == 0:
+                slope = (residual(theta + step) - value) / step
+            delta = np.minimum(np.maximum(value / slope, -0.05), 0.05)  # np.clip, without its overhead
+            theta = theta - delta
+            if not (np.abs(delta) > 1e-12).any():
+                break
     value = residual(theta)
     ok = np.isfinite(theta) & (np.abs(theta) < 0.6) & (np.abs(value) <= 1e-7 * (1 + 1e-4 * np.abs(slope)))
     return np.where(ok, theta, np.nan)
@@ -396,12 +405,13 @@ def _newton(residual, theta, steps=_NEWTON_STEPS, step=1e-8):
 def _solve_single(cases, k, z, guess):
     """One-point contact on feature ``k``: (y, θ, N)."""
     def state(theta):
-        a, b = cases.gap_coefficients(k, theta, z)
+        trig = (np.cos(theta), np.sin(theta))
+        a, b = cases.gap_coefficients(k, theta, z, trig)
         y = -b / a
-        force, moment = cases.spring(y, theta)
-        cy, _ = cases.force_direction(k, theta)
-        normal = -force / cy
-        return y, normal, moment + normal * cases.tilt_arm(k, y, theta, z)
+        force, moment = cases.spring(y, theta, trig)
+        direction = cases.force_direction(k, theta, trig)
+        normal = -force / direction[0]
+        return y, normal, moment + normal * cases.tilt_arm(k, y, theta, z, trig, direction)
 
     theta = _newton(lambda t: state(t)[2], guess)
     y, normal, _ = state(theta)
@@ -412,8 +422,9 @@ def _solve_pair(cases, i, j, z, guess):
     """Two-point contact on features ``i`` and ``j``: geometry gives (y, θ), the two
     balances the normal forces."""
     def geometry(theta):
-        ai, bi = cases.gap_coefficients(i, theta, z)
-        aj, bj = cases.gap_coefficients(j, theta, z)
+        trig = (np.cos(theta), np.sin(theta))
+        ai, bi = cases.gap_coefficients(i, theta, z, trig)
+        aj, bj = cases.gap_coefficients(j, theta, z, trig)
         return -bi / ai, aj * (-bi / ai) + bj
 
     # Start from the small-angle root of the closure equation, then polish.

@@ -134,31 +134,22 @@ def wd_pin():
     return _task_figure("pin")
 
 
-@figure("wd-plate-tilt-2", title="Wrist design for the Plate 6.1 peg with the tilt bound at 2.0°",
-        caption=_CAPTION + "Task: data/pham1979/wrist_design.toml plate_tilt_2_task (the commercial RCC is not run "
-        "on the Plate 6.1 tasks).",
-        data={study.DATA_FILE: ["plate_tilt_2_task", "trials_per_task"], study.RCC_FILE: ["centre_height", "b"]},
-        claims=["EXT-wrist-design-plate-tilt-2*"])
-def wd_plate_tilt_2():
-    return _task_figure("plate_tilt_2")
+def _register_plate_tilt_figure(name: str) -> None:
+    """The figure of one smaller-tilt Plate 6.1 task of :data:`sims.pham1979.wrist_design.PLATE_ORDER`."""
+    tag = name.replace("_", "-")
+    bound = math.degrees(study.task_arguments(name)["tilt"])
+
+    @figure(f"wd-{tag}", title=f"Wrist design for the Plate 6.1 peg with the tilt bound at {bound:.1f}°",
+            caption=_CAPTION + f"Task: data/pham1979/wrist_design.toml {name}_task (the commercial RCC is not run "
+            "on the Plate 6.1 tasks).",
+            data={study.DATA_FILE: [f"{name}_task", "trials_per_task"], study.RCC_FILE: ["centre_height", "b"]},
+            claims=[f"EXT-wrist-design-{tag}", f"EXT-wrist-design-{tag}-nominal"])
+    def recipe():
+        return _task_figure(name)
 
 
-@figure("wd-plate-tilt-1p5", title="Wrist design for the Plate 6.1 peg with the tilt bound at 1.5°",
-        caption=_CAPTION + "Task: data/pham1979/wrist_design.toml plate_tilt_1p5_task (the commercial RCC is not run "
-        "on the Plate 6.1 tasks).",
-        data={study.DATA_FILE: ["plate_tilt_1p5_task", "trials_per_task"], study.RCC_FILE: ["centre_height", "b"]},
-        claims=["EXT-wrist-design-plate-tilt-1p5*"])
-def wd_plate_tilt_1p5():
-    return _task_figure("plate_tilt_1p5")
-
-
-@figure("wd-plate-tilt-1", title="Wrist design for the Plate 6.1 peg with the tilt bound at 1.0°",
-        caption=_CAPTION + "Task: data/pham1979/wrist_design.toml plate_tilt_1_task (the commercial RCC is not run "
-        "on the Plate 6.1 tasks).",
-        data={study.DATA_FILE: ["plate_tilt_1_task", "trials_per_task"], study.RCC_FILE: ["centre_height", "b"]},
-        claims=["EXT-wrist-design-plate-tilt-1", "EXT-wrist-design-plate-tilt-1-nominal"])
-def wd_plate_tilt_1():
-    return _task_figure("plate_tilt_1")
+for _name in study.PLATE_ORDER[1:]:
+    _register_plate_tilt_figure(_name)
 
 
 @figure("wd-plate-region", title="Where the designed device meets 95 % on the Plate 6.1 peg: the tilt bound, "
