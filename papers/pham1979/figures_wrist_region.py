@@ -98,8 +98,9 @@ def ins_region_maps():
             ax.set_yscale("log")
         ax.set_title(", ".join(f"{k} = {rr.format_value(k, v)}" for k, v in fixed.items()) or "others nominal",
                      fontsize=8)
-    axes[0][0].legend(fontsize=7, loc="upper left")
+    fig.subplots_adjust(bottom=0.2)  # room for the legend below the maps, where it hides no Drake run
     fig.colorbar(mesh, ax=axes[0].tolist(), label="P(inserted)")
+    fig.legend(*axes[0][0].get_legend_handles_labels(), loc="lower center", ncol=2, fontsize=7, frameon=False)
     return fig, {}
 
 
