@@ -161,8 +161,7 @@ for _name in study.PLATE_ORDER[1:]:
         "forceasm.wrist.device_dimensions) on the two hardest trials of the 2.5° task — the full tilt with no "
         "lateral error (upper half of each cell) and the full error and tilt leaning away (lower half); colour: "
         "the Drake outcome. Tables: wrist_design_plate_{trials,summary}.csv and wrist_design_plate_family.csv.",
-        data={study.DATA_FILE: ["plate_task", "plate_tilt_2_task", "plate_tilt_1p5_task", "plate_tilt_1_task",
-                                "family_lateral_stiffness",
+        data={study.DATA_FILE: [f"{name}_task" for name in study.PLATE_ORDER] + ["family_lateral_stiffness",
                                 "family_centre_heights", "family_tilt_stiffness", "family_corners"]},
         claims=["EXT-wrist-design-plate*"])
 def wd_plate_region():

@@ -10,7 +10,7 @@ tables' ``outcome_half`` and ``refinement`` columns).
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import pandas as pd
 
@@ -57,34 +57,14 @@ def plate_nominal() -> SuccessRate:
     return rate("plate", "nominal")
 
 
-def plate_tilt_2_designed() -> SuccessRate:
-    """The Plate 6.1 peg with the tilt bound at 2.0° (inside the drill-press range), its designed device."""
-    return rate("plate_tilt_2", "designed")
+def _plate_tilt_rates() -> dict:
+    """``plate_tilt_<bound>_{designed,nominal}``: the Plate 6.1 peg at each smaller tilt bound of
+    :data:`sims.pham1979.wrist_design.PLATE_ORDER`, the designed device and the thesis' on the same trials."""
+    return {f"{name}_{device}": partial(rate, name, device) for name in study.PLATE_ORDER[1:]
+            for device in ("designed", "nominal")}
 
 
-def plate_tilt_2_nominal() -> SuccessRate:
-    """The same trials with the thesis' device, the peg at its root."""
-    return rate("plate_tilt_2", "nominal")
-
-
-def plate_tilt_1p5_designed() -> SuccessRate:
-    """The Plate 6.1 peg with the tilt bound at 1.5° (the drill-press range's lower end), its designed device."""
-    return rate("plate_tilt_1p5", "designed")
-
-
-def plate_tilt_1p5_nominal() -> SuccessRate:
-    """The same trials with the thesis' device, the peg at its root."""
-    return rate("plate_tilt_1p5", "nominal")
-
-
-def plate_tilt_1_designed() -> SuccessRate:
-    """The Plate 6.1 peg with the tilt bound at 1.0°, its designed device."""
-    return rate("plate_tilt_1", "designed")
-
-
-def plate_tilt_1_nominal() -> SuccessRate:
-    """The same trials with the thesis' device, the peg at its root."""
-    return rate("plate_tilt_1", "nominal")
+globals().update(_plate_tilt_rates())
 
 
 def small_designed() -> SuccessRate:

@@ -2,7 +2,7 @@
 
 - scenario: the three tasks of ``data/pham1979/wrist_design.toml`` (the Plate 6.1 peg and the
   12 × 25 mm peg at 12 µm with the §6.4 drill-press misalignment, and a 6 mm pin of ours; the
-  Plate 6.1 peg also at smaller tilt bounds, 2.0°, 1.5° and 1.0°, :data:`PLATE_ORDER`), at
+  Plate 6.1 peg also at smaller tilt bounds, 2.0°, 1.75°, 1.5° and 1.0°, :data:`PLATE_ORDER`), at
   the insertion study's Hertz contact (``contact.toml`` through
   :func:`forceasm.sims.insertion.settings_from_data`) with the task's chamfer and push;
 - cells and sampling: per task, :func:`forceasm.sims.wrist_design.validation_trials` of the designed
@@ -59,8 +59,8 @@ SUMMARY_TABLE = "pham1979/results/wrist_design_summary.csv"
 ORDER = ("small", "pin")
 #: The Plate 6.1 task has a sweep of its own (its 50 mm runs cost 2–6 CPU s each): the task at
 #: §6.4's full drill-press misalignment, then at smaller tilt bounds (where the verdict turns; 2.0° was
-#: added after 1.5° met the target, to place the turn).
-PLATE_ORDER = ("plate", "plate_tilt_1p5", "plate_tilt_1", "plate_tilt_2")
+#: added after 1.5° met the target, and 1.75° after 2.0° did not, to place the turn).
+PLATE_ORDER = ("plate", "plate_tilt_1p5", "plate_tilt_1", "plate_tilt_2", "plate_tilt_1p75")
 PLATE_TRIALS_TABLE = "pham1979/results/wrist_design_plate_trials.csv"
 PLATE_SUMMARY_TABLE = "pham1979/results/wrist_design_plate_summary.csv"
 PLATE_TABLES = (PLATE_TRIALS_TABLE, PLATE_SUMMARY_TABLE)
@@ -305,7 +305,7 @@ def _sweep(tasks, tables):
 SWEEPS = (Sweep("wrist-design", "issue 25: designed vs the thesis' device vs a commercial RCC, 12 mm peg and 6 mm pin "
                 "(Drake) -> data/pham1979/results/wrist_design_*.csv", *_sweep(ORDER, (TRIALS_TABLE, SUMMARY_TABLE)),
                 uses_executor=True, takes_limit=True),
-          Sweep("wrist-design-plate", "issue 25: the designed and the thesis' device on the Plate 6.1 peg, tilt bounds 2.5°, 2.0°, 1.5°, 1.0° (Drake) -> "
+          Sweep("wrist-design-plate", "issue 25: the designed and the thesis' device on the Plate 6.1 peg, tilt bounds 2.5°, 2.0°, 1.75°, 1.5°, 1.0° (Drake) -> "
                 "data/pham1979/results/wrist_design_plate_*.csv", *_sweep(PLATE_ORDER, PLATE_TABLES),
                 uses_executor=True, takes_limit=True),
           Sweep("wrist-design-plate-family", "issue 25: 60 devices of Pham's family (lateral × O height × tilt "
