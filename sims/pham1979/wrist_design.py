@@ -160,8 +160,12 @@ def replay_row(key: dict) -> dict:
     """Canary of the trials table: trial ``key["index"]`` of ``key["device"]`` on ``key["task"]`` run again at
     its cell's refinement, and at half those steps (the canaries are checked trials: both outcomes pinned)."""
     _, settings, trials = task_trials(key["task"])
-    trial = trials[key["device"]][int(key["index"])]
-    at = halved_steps(settings, int(key["refinement"]))
+    return _replay_checked(trials[key["device"]][int(key["index"])], settings, int(key["refinement"]))
+
+
+def _replay_checked(trial, settings, refinement: int) -> dict:
+    """A checked trial's row, run again at its cell's ``refinement`` and at half those steps (``outcome_half``)."""
+    at = halved_steps(settings, refinement)
     inline = sweeps.InlineExecutor()
     result = run_trials([trial], at, executor=inline)[0]
     half = run_trials([trial], halved_steps(at), executor=inline)[0]
@@ -256,12 +260,7 @@ def replay_family_row(key: dict) -> dict:
     names = [c.device for c in cells_]
     if key["corner"] not in names:
         raise ValueError(f"corner must be one of {names}, got {key['corner']!r}")
-    trial = trials[names.index(key["corner"])][int(key["index"])]
-    at = halved_steps(settings, int(key["refinement"]))
-    inline = sweeps.InlineExecutor()
-    result = run_trials([trial], at, executor=inline)[0]
-    half = run_trials([trial], halved_steps(at), executor=inline)[0]
-    return result.row() | {"stopped_by": stopped_by(result, at.force_limit_N), "outcome_half": half.outcome}
+    return _replay_checked(trials[names.index(key["corner"])][int(key["index"])], settings, int(key["refinement"]))
 
 
 FAMILY_CANARIES = CanarySpec("sims.pham1979.wrist_design:replay_family_row", ("corner", "index", "refinement"),
