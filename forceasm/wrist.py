@@ -702,7 +702,7 @@ def design(*, peg_diameter, peg_length, diametral_clearance, chamfer_width, mu, 
     Drake trials, the pin and Plate 6.1 tasks of ``sims/pham1979/wrist_design.py`` test them).
     **Checked in Drake** (``sims/pham1979/wrist_design.py``, 60 trials a task at the Hertz
     contact): the 12 mm task 58/60, the 6 mm pin 59/60, the Plate 6.1 peg (50 mm at 20 µm,
-    ≤ 2 mm) 60/60 at tilt bounds of 1.0° and 1.5° but 49/60 at 2.0° and 32/60 at 2.5°, where the
+    ≤ 2 mm) 60/60 at tilt bounds of 1.0° and 1.5° but 53/60 at 1.75°, 49/60 at 2.0° and 32/60 at 2.5°, where the
     quasi-static check passes devices Drake wedges and no device of a 60-device family inserts
     both hardest trials. For a large peg in a tight hole with more than about 1.5° of tilt,
     validate the design (:func:`forceasm.sims.wrist_design.validate`) before trusting it.

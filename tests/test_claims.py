@@ -47,6 +47,8 @@ OUTCOME_PINS = {
     ("pham1979", "EXT-wrist-design-plate-nominal"): (41, 60, ledger.NOT_REPRODUCED),
     ("pham1979", "EXT-wrist-design-plate-tilt-2"): (49, 60, ledger.NOT_REPRODUCED),
     ("pham1979", "EXT-wrist-design-plate-tilt-2-nominal"): (47, 60, ledger.NOT_REPRODUCED),
+    ("pham1979", "EXT-wrist-design-plate-tilt-1p75"): (53, 60, ledger.NOT_REPRODUCED),
+    ("pham1979", "EXT-wrist-design-plate-tilt-1p75-nominal"): (50, 60, ledger.NOT_REPRODUCED),
     ("pham1979", "EXT-wrist-design-plate-tilt-1p5"): (60, 60, "pass"),
     ("pham1979", "EXT-wrist-design-plate-tilt-1p5-nominal"): (53, 60, ledger.NOT_REPRODUCED),
     ("pham1979", "EXT-wrist-design-plate-tilt-1"): (60, 60, "pass"),

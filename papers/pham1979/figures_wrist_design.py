@@ -177,7 +177,7 @@ def wd_plate_region():
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(13.5, 4.8), gridspec_kw={"width_ratios": [1, 1.6]})
     bounds = {name: math.degrees(study.task_arguments(name)["tilt"]) for name in study.PLATE_ORDER}
     rows = []
-    for which, offset, colour in (("designed", -0.03, "tab:blue"), ("nominal", 0.03, "tab:grey")):
+    for which, offset, colour in (("designed", -0.05, "tab:blue"), ("nominal", 0.05, "tab:grey")):
         for name, bound in bounds.items():
             mine = trials[(trials["task"] == name) & (trials["device"] == which)]
             if mine.empty:
@@ -186,12 +186,14 @@ def wd_plate_region():
             low, high = r.wilson()
             ax.errorbar(bound + offset, r.rate, yerr=[[r.rate - low], [high - r.rate]], fmt="o", color=colour,
                         capsize=3, label=which if name == study.PLATE_ORDER[0] else None)
-            ax.annotate(f"{r.k}/{r.n}", (bound + offset, r.rate), textcoords="offset points",
-                        xytext=(6 if which == "nominal" else -34, -4), fontsize=7, color=colour)
+            # k/n above the designed device's interval, below the thesis' device's
+            ax.annotate(f"{r.k}/{r.n}", (bound + offset, high if which == "designed" else low),
+                        textcoords="offset points", xytext=(0, 4 if which == "designed" else -10), ha="center",
+                        fontsize=7, color=colour)
             rows.append({"device": which, "tilt_bound_deg": bound, "k": r.k, "n": r.n, "low": low, "high": high})
     ax.axhline(0.95, color="black", ls="--", lw=0.8)
     ax.set(xlabel="tilt bound of the task (deg); lateral error bound 2 mm", ylabel="inserted in Drake",
-           ylim=(0, 1.05), xlim=(min(bounds.values()) - 0.35, max(bounds.values()) + 0.35),
+           ylim=(0, 1.08), xlim=(min(bounds.values()) - 0.35, max(bounds.values()) + 0.35),
            xticks=sorted(bounds.values()))
     ax.legend(fontsize=8, loc="lower left")
     corners = list(dict.fromkeys(family["corner"]))
