@@ -110,7 +110,10 @@ def family_inserting_both() -> int:
 
 
 def family_inserting_each() -> list[int]:
-    """Devices of the family inserting each hard trial: the full tilt with no error, the full error and tilt leaning away."""
+    """Devices of the family inserting each hard trial, in the order of ``family_corners`` (the full tilt with
+    no error, the full error and tilt leaning away)."""
+    from forceasm import data
+
     table = family_table()
     return [int(((table["corner"] == corner) & (table["outcome"] == "inserted")).sum())
-            for corner in ("full tilt, no lateral error", "full error and tilt, leaning away")]
+            for corner in data.value(study.DATA_FILE, "family_corners")]
